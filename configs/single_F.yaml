@@ -1,0 +1,15 @@
+# Single battery, Design F (Table 7-3: 4 × M10-215-08 at points 3 and 13, front and back)
+# with the silicone bump stops of Table 7-4 (no Y stops). Area per point 12 in² (Fig D-8).
+name: single-F
+assembly: single
+battery: {mass_kg: 412, size_m: [1.162, 0.498, 0.313]}
+clearance_in: {x: 3.25, y: 0.75, top: 0.75, bottom: 0.75}
+isolator:
+  part: M10-215-08
+  points: [3, 13]
+stiffness: auto
+bump_stops:
+  x: {material: HT-1250, sheets: 6, sheet_thickness_in: 0.125, area_in2: 12, points: [1, 5, 11, 15], engage_frac: 0.5}
+  top: {material: HT-1250, sheets: 2, sheet_thickness_in: 0.125, area_in2: 12, points: [1, 5, 26, 30], engage_frac: 0.75}
+  bottom: {material: HT-1250, sheets: 3, sheet_thickness_in: 0.125, area_in2: 12, points: [1, 5, 26, 30], engage_frac: 0.75}
+inputs: [severe_shock, typical_shock, vibration]

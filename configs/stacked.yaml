@@ -1,0 +1,23 @@
+# The stacked-battery design space of the thesis (section 7.3): M6-120/130/140 under the
+# stack (the parts that passed the geometric filter, Eq 7-1 with a 2.0 in isolator bay),
+# every count with a symmetric layout inside the static load range (Table 7-1), and bump stop
+# variants around Table 7-2. `batsusp designs configs/stacked.yaml` prints Table 7-1.
+name: stacked
+assembly: stacked
+battery: {mass_kg: 724, size_m: [0.989, 0.456, 0.536]}
+clearance_in: {x: 3.25, y: 0.75, top: 0.75, bottom: 0.75}
+isolator_bay_in: 2.0
+isolator:
+  part: M6-140-10
+  points: [1, 2, 3, 4, 5, 26, 27, 28, 29, 30]
+damping: {zeta_low: 0.05, zeta_high: 0.15, breakpoint_frac: 0.5, extra_zeta: 0.0, constant_zeta: null}
+stiffness: auto
+bump_stops:
+  x: {material: HT-1250, sheets: 4, sheet_thickness_in: 0.125, area_in2: 12, points: [5, 10, 15], engage_frac: 0.5}
+  y: {material: BF-1000, sheets: 1, sheet_thickness_in: 0.5, area_in2: 12, points: [1, 26], engage_frac: 0.5}
+  top: {material: HT-1250, sheets: 3, sheet_thickness_in: 0.125, area_in2: 12, points: [1, 5, 26, 30], engage_frac: 0.5}
+  bottom: {material: HT-1250, sheets: 4, sheet_thickness_in: 0.125, area_in2: 12, points: [6, 10, 21, 25], engage_frac: 0.5}
+inputs: [severe_shock, typical_shock, vibration]
+sweep:
+  isolator.part: [M6-120-10, M6-130-10, M6-140-10]
+  isolator.count: auto

@@ -1,0 +1,451 @@
+"""Catalogues of wire rope isolators and silicone bump stop materials (MODEL_NOTES §11).
+
+Every value carries its source: ``thesis``, ``vendor`` or ``estimate:<rule>``; the rules are
+written in ``catalogs/*/README.md`` and implemented here, once. Values are SI inside
+(``kv_comp_n_m``, ``max_shear_m``, ``load_min_n``); files keep their native units, named in
+their column or key names.
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .errors import BatsuspError
+from .paths import catalog_dir
+from .units import DAN_N, IN_M, LBF_IN_N_M, LBF_N, PSI_PA
+
+#: isolator fields, SI, in display order
+ISO_FIELDS = (
+    "load_min_n", "load_max_n",
+    "kv_comp_n_m", "ks_comp_n_m", "kv_tension_n_m", "ks_tension_n_m",
+    "kv_shear_n_m", "ks_shear_n_m", "kv_roll_n_m", "ks_roll_n_m",
+    "max_comp_m", "max_tension_m", "max_shear_m", "max_roll_m",
+    "height_m", "width_m",
+)
+#: the fields a simulation needs
+ISO_REQUIRED = (
+    "load_min_n", "load_max_n", "kv_comp_n_m", "ks_comp_n_m", "kv_tension_n_m", "ks_tension_n_m",
+    "kv_shear_n_m", "ks_shear_n_m", "kv_roll_n_m", "ks_roll_n_m",
+    "max_comp_m", "max_tension_m", "max_shear_m", "max_roll_m",
+)
+_UNIT_TO_SI = {"lbf_in": LBF_IN_N_M, "n_m": 1.0, "n_mm": 1000.0, "lbf": LBF_N, "n": 1.0,
+               "dan": DAN_N, "in": IN_M, "mm": 1e-3, "m": 1.0}
+_SI_UNIT = {"n_m": "n_m", "n": "n", "m": "m"}
+
+
+def _split_native_key(key: str) -> tuple[str, float, str]:
+    """'kv_comp_lbf_in' -> ('kv_comp_n_m', factor to SI, 'lbf_in')."""
+    for unit in sorted(_UNIT_TO_SI, key=len, reverse=True):
+        if key.lower().endswith("_" + unit):
+            base = key[: -len(unit) - 1]
+            si = {"lbf_in": "n_m", "n_mm": "n_m", "n_m": "n_m", "lbf": "n", "n": "n", "dan": "n",
+                  "in": "m", "mm": "m", "m": "m"}[unit]
+            return f"{base}_{si}", _UNIT_TO_SI[unit], unit
+    raise BatsuspError(f"catalogue key {key!r} carries no unit (…_lbf_in, …_n_mm, …_in, …_mm, …_lbf, …_n)")
+
+
+@dataclass(frozen=True)
+class Isolator:
+    """One wire rope isolator part: SI values, each with its source tag."""
+
+    part: str
+    family: str
+    values: dict = field(default_factory=dict)
+    sources: dict = field(default_factory=dict)
+    analogue: str | None = None
+    note: str = ""
+
+    def get(self, name: str) -> float | None:
+        return self.values.get(name)
+
+    @property
+    def complete(self) -> bool:
+        return all(self.values.get(f) is not None for f in ISO_REQUIRED if f != "load_min_n")
+
+    def missing(self) -> list[str]:
+        return [f for f in ISO_REQUIRED if f != "load_min_n" and self.values.get(f) is None]
+
+    def uses_estimates(self, names) -> bool:
+        return any(str(self.sources.get(n, "")).startswith("estimate") for n in names)
+
+
+@dataclass(frozen=True)
+class Silicone:
+    """A bump stop material: pressure p(ε%) = C1·ε% + C2·ε%² + C3·ε%³ in psi (Eq 4-7)."""
+
+    name: str
+    kind: str  # foam | solid | inline
+    c_psi: tuple  # (C1, C2, C3), psi per %^k
+    max_strain_frac: float
+    zeta: float = 0.05  # section 4.4.2
+    default_sheet_thickness_in: float | None = None
+    max_sheet_thickness_in: float | None = None
+    sources: dict = field(default_factory=dict)
+
+    def pressure_pa(self, strain_frac):
+        """Pressure (Pa) at a compressive strain (fraction), Eq 4-7."""
+        e = np.asarray(strain_frac, dtype=float) * 100.0
+        c1, c2, c3 = self.c_psi
+        return (c1 * e + c2 * e**2 + c3 * e**3) * PSI_PA
+
+    def uses_estimates(self) -> bool:
+        return any(str(s).startswith("estimate") for s in self.sources.values())
+
+
+# --------------------------------------------------------------------------- isolators
+
+#: vendor CSV columns -> our fields (native unit named by the column); one mapping per family
+_VENDOR_MAPS = {
+    "enidine_wr.csv": dict(
+        family="Enidine WR/CR/HR (ENI877R4)", part="model",
+        cols={"load_min": "vertical_static_load_min_n", "load_max": "vertical_static_load_max_n",
+              "kv_comp": "vertical_stiffness_n_mm", "ks_comp": "vertical_shock_stiffness_n_mm",
+              "kv_shear": "shear_stiffness_n_mm", "ks_shear": "shear_shock_stiffness_n_mm",
+              "kv_roll": "roll_stiffness_n_mm", "ks_roll": "roll_shock_stiffness_n_mm",
+              "max_comp": "max_dynamic_deflection_mm", "max_shear": "shear_max_deflection_mm",
+              "max_roll": "roll_max_deflection_mm", "height": "height_mm", "width": "width_mm"}),
+    "ekd_ovtw.csv": dict(
+        family="EKD/OVICTOR OVTW (2023)", part="model",
+        cols={"load_max": "vertical_static_load_max_n",
+              "kv_comp": "vertical_stiffness_n_mm", "ks_comp": "vertical_shock_stiffness_n_mm",
+              "kv_shear": "shear_stiffness_n_mm", "ks_shear": "shear_shock_stiffness_n_mm",
+              "kv_roll": "shear_stiffness_n_mm", "ks_roll": "shear_shock_stiffness_n_mm",
+              "max_comp": "max_dynamic_deflection_mm", "max_shear": "shear_max_deflection_mm",
+              "max_roll": "shear_max_deflection_mm", "height": "height_mm", "width": "width_mm"}),
+    "helical_cb.csv": dict(
+        family="Aeroflex/VMC/Socitec CB helical", part="part",
+        cols={"load_max": "max_static_f_comp_daN",
+              "kv_comp": "vib_k_comp_lb_in", "ks_comp": "shock_k_comp_lb_in",
+              "kv_shear": "vib_k_shear_lb_in", "ks_shear": "shock_k_shear_lb_in",
+              "kv_roll": "vib_k_shear_lb_in", "ks_roll": "shock_k_shear_lb_in",
+              "max_comp": "travel_comp_in", "max_shear": "travel_shear_in",
+              "max_roll": "travel_shear_in", "height": "height_mm", "width": "width_mm"}),
+}
+_VENDOR_MAPS["ekd_ovtc.csv"] = dict(_VENDOR_MAPS["ekd_ovtw.csv"], family="EKD/OVICTOR OVTC compact (2023)")
+
+_COL_UNIT = {"_n_mm": "n_mm", "_mm": "mm", "_n": "n", "_daN": "dan", "_lb_in": "lbf_in", "_in": "in"}
+
+
+def _col_factor(col: str) -> float:
+    for suffix in sorted(_COL_UNIT, key=len, reverse=True):
+        if col.endswith(suffix):
+            return _UNIT_TO_SI[_COL_UNIT[suffix]]
+    raise BatsuspError(f"vendor column {col!r} has no unit suffix")
+
+
+def _float_or_none(text):
+    text = (text or "").strip()
+    if not text:
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def _si_field(short: str) -> str:
+    if short.startswith(("k",)):
+        return short + "_n_m"
+    if short.startswith("load"):
+        return short + "_n"
+    return short + "_m"
+
+
+def _tension_equals_compression(values, sources):
+    """Rule tension-equals-compression: the thesis' own simplification (A.2)."""
+    for kind in ("kv", "ks"):
+        if values.get(f"{kind}_tension_n_m") is None and values.get(f"{kind}_comp_n_m") is not None:
+            values[f"{kind}_tension_n_m"] = values[f"{kind}_comp_n_m"]
+            sources[f"{kind}_tension_n_m"] = "estimate:tension-equals-compression"
+    if values.get("max_tension_m") is None and values.get("max_comp_m") is not None:
+        values["max_tension_m"] = values["max_comp_m"]
+        sources["max_tension_m"] = "estimate:tension-equals-compression"
+
+
+def _read_vendor(path: Path) -> list[Isolator]:
+    spec = _VENDOR_MAPS[path.name]
+    out = []
+    with open(path, newline="", encoding="utf-8") as fh:
+        for row in csv.DictReader(fh):
+            values, sources = {}, {}
+            for short, col in spec["cols"].items():
+                v = _float_or_none(row.get(col))
+                name = _si_field(short)
+                values[name] = None if v is None else v * _col_factor(col)
+                if v is not None:
+                    sources[name] = "vendor"
+            _tension_equals_compression(values, sources)
+            for f in ISO_FIELDS:
+                values.setdefault(f, None)
+            out.append(Isolator(part=row[spec["part"]].strip(), family=spec["family"],
+                                values=values, sources=sources, note=(row.get("remark") or "").strip()))
+    return out
+
+
+#: IDC cable series -> Enidine series of the nearest cable size (MODEL_NOTES §11)
+_IDC_ANALOGUE_SERIES = {"M6": ("WR6",), "M10": ("WR8", "WR12")}
+
+
+def _enidine_rows() -> list[dict]:
+    with open(catalog_dir() / "isolators" / "enidine_wr.csv", newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _analogue(series: str, max_comp_m: float | None, height_m: float, rows: list[dict]) -> dict:
+    """Rule enidine-analogue: the Enidine part of the nearest cable size with the nearest rated
+    compression travel; where the IDC travel is unknown, the nearest height."""
+    cands = [r for r in rows if r["series"] in _IDC_ANALOGUE_SERIES[series]]
+    if max_comp_m is not None:
+        key = lambda r: abs(float(r["max_dynamic_deflection_mm"]) * 1e-3 - max_comp_m)
+    else:
+        key = lambda r: abs(float(r["height_mm"]) * 1e-3 - height_m)
+    return min(cands, key=key)
+
+
+def _enid(row, col):
+    return float(row[col])
+
+
+def _read_idc(path: Path) -> list[Isolator]:
+    doc = yaml.safe_load(path.read_text())
+    rows = _enidine_rows()
+    parts: dict[str, Isolator] = {}
+    for part, raw in doc["parts"].items():
+        values = {f: None for f in ISO_FIELDS}
+        sources = {}
+        for key, item in (raw or {}).items():
+            value, source = (item["value"], item["source"]) if isinstance(item, dict) else (item, "thesis")
+            si, factor, _ = _split_native_key(key)
+            values[si] = float(value) * factor
+            sources[si] = source
+        series, height_code, _loops = part.split("-")
+        values["height_m"] = int(height_code) / 100 * IN_M
+        sources["height_m"] = "estimate:height-from-part-name"
+        parts[part] = _fill_idc(part, series, values, sources, rows, parts)
+    return list(parts.values())
+
+
+def _fill_idc(part, series, values, sources, rows, done) -> Isolator:
+    """Fill the unknown fields of one IDC part by the estimate rules of the catalogue README."""
+    an = _analogue(series, values["max_comp_m"], values["height_m"], rows)
+    tag = f"estimate:enidine-analogue({an['model']})"
+    k_ratio = _enid(an, "shear_stiffness_n_mm") / _enid(an, "vertical_stiffness_n_mm")
+    t_ratio = _enid(an, "shear_max_deflection_mm") / _enid(an, "max_dynamic_deflection_mm")
+    sibling = done.get("M10-215-08") if series == "M10" else None
+
+    def put(name, value, source):
+        if values[name] is None:
+            values[name] = value
+            sources[name] = source
+
+    if values["kv_comp_n_m"] is None and sibling is not None:
+        # Rule scaled-sibling: a part the thesis gives no numbers for is its thesis sibling
+        # scaled by the ratio of the two parts' Enidine analogues, column by column.
+        base = next(r for r in rows if r["model"] == sibling.analogue)
+        stag = f"estimate:scaled-sibling(M10-215-08 × {an['model']}/{base['model']})"
+        cols = {"load_min_n": "vertical_static_load_max_n", "load_max_n": "vertical_static_load_max_n",
+                "kv_comp_n_m": "vertical_stiffness_n_mm", "ks_comp_n_m": "vertical_shock_stiffness_n_mm",
+                "kv_shear_n_m": "shear_stiffness_n_mm", "ks_shear_n_m": "shear_shock_stiffness_n_mm",
+                "kv_roll_n_m": "roll_stiffness_n_mm", "ks_roll_n_m": "roll_shock_stiffness_n_mm",
+                "max_comp_m": "max_dynamic_deflection_mm", "max_shear_m": "shear_max_deflection_mm",
+                "max_roll_m": "roll_max_deflection_mm"}
+        for name, col in cols.items():
+            put(name, sibling.values[name] * _enid(an, col) / _enid(base, col), stag)
+    if values["max_comp_m"] is None:
+        put("max_comp_m", _enid(an, "max_dynamic_deflection_mm") * 1e-3, f"estimate:analogue-travel({an['model']})")
+    if values["ks_comp_n_m"] is None and values["kv_comp_n_m"] is not None:
+        ratio = _enid(an, "vertical_shock_stiffness_n_mm") / _enid(an, "vertical_stiffness_n_mm")
+        put("ks_comp_n_m", values["kv_comp_n_m"] * ratio, f"estimate:analogue-ks-kv({an['model']})")
+    for kind in ("kv", "ks"):
+        for mode in ("shear", "roll"):
+            put(f"{kind}_{mode}_n_m", values[f"{kind}_comp_n_m"] * k_ratio, tag)
+    put("max_shear_m", values["max_comp_m"] * t_ratio, tag)
+    put("max_roll_m", values["max_comp_m"] * t_ratio, tag)
+    _tension_equals_compression(values, sources)
+    return Isolator(part=part, family="IDC M-series", values=values, sources=sources, analogue=an["model"])
+
+
+@functools.lru_cache(maxsize=None)
+def _isolators_cached(root: str) -> dict[str, Isolator]:
+    folder = Path(root) / "isolators"
+    out: dict[str, Isolator] = {}
+    for iso in _read_idc(folder / "idc.yaml"):
+        out[iso.part] = iso
+    for name in ("enidine_wr.csv", "ekd_ovtw.csv", "ekd_ovtc.csv", "helical_cb.csv"):
+        for iso in _read_vendor(folder / name):
+            out.setdefault(iso.part, iso)
+    return out
+
+
+def isolators() -> dict[str, Isolator]:
+    """Every isolator part of every catalogue, by part name."""
+    return _isolators_cached(str(catalog_dir()))
+
+
+def isolator(part: str) -> Isolator:
+    """One isolator part by name; a clear error naming near matches when it is not catalogued."""
+    allp = isolators()
+    if part in allp:
+        iso = allp[part]
+        if not iso.complete:
+            raise BatsuspError(f"isolator {part!r} lacks {', '.join(iso.missing())} in its catalogue; "
+                               "give them inline under isolator.part")
+        return iso
+    near = [p for p in allp if p.lower().startswith(part.lower()[:4])][:8]
+    hint = f"; similar: {', '.join(near)}" if near else ""
+    raise BatsuspError(f"isolator.part: {part!r} is in no catalogue{hint} (see `batsusp catalog list isolators`)")
+
+
+def inline_isolator(mapping: dict, name: str = "inline") -> Isolator:
+    """An isolator given inline in a config, keys with units (``kv_comp_lbf_in``, ``max_shear_in``)."""
+    values = {f: None for f in ISO_FIELDS}
+    sources = {}
+    for key, value in mapping.items():
+        if key == "name":
+            name = str(value)
+            continue
+        try:
+            si, factor, _ = _split_native_key(key)
+        except BatsuspError as exc:
+            raise BatsuspError(f"isolator.part.{key}: {exc}") from None
+        if si not in values:
+            raise BatsuspError(f"isolator.part.{key}: unknown field; allowed: "
+                               + ", ".join(f.rsplit('_', 2)[0] + "_<unit>" for f in ISO_FIELDS[::2]))
+        values[si] = float(value) * factor
+        sources[si] = "user"
+    _tension_equals_compression(values, sources)
+    for kind in ("kv", "ks"):  # shear and roll stiffness are equal (section 4.3.1)
+        for a, b in (("shear", "roll"), ("roll", "shear")):
+            if values[f"{kind}_{a}_n_m"] is None and values[f"{kind}_{b}_n_m"] is not None:
+                values[f"{kind}_{a}_n_m"] = values[f"{kind}_{b}_n_m"]
+                sources[f"{kind}_{a}_n_m"] = sources[f"{kind}_{b}_n_m"]
+    for a, b in (("shear", "roll"), ("roll", "shear")):
+        if values[f"max_{a}_m"] is None and values[f"max_{b}_m"] is not None:
+            values[f"max_{a}_m"] = values[f"max_{b}_m"]
+            sources[f"max_{a}_m"] = sources[f"max_{b}_m"]
+    iso = Isolator(part=name, family="inline", values=values, sources=sources)
+    if not iso.complete:
+        raise BatsuspError(f"isolator.part (inline): missing {', '.join(iso.missing())}")
+    return iso
+
+
+# --------------------------------------------------------------------------- silicones
+
+def fit_cubic_psi(strain_pct, pressure_psi) -> tuple[float, float, float]:
+    """Least-squares fit of p = C1·ε + C2·ε² + C3·ε³ (ε in %, no constant term: p(0) = 0), Eq 4-7."""
+    e = np.asarray(strain_pct, dtype=float)
+    a = np.column_stack([e, e**2, e**3])
+    coef, *_ = np.linalg.lstsq(a, np.asarray(pressure_psi, dtype=float), rcond=None)
+    return tuple(float(c) for c in coef)
+
+
+def gent_modulus_pa(shore_a: float) -> float:
+    """Young's modulus from Shore A durometer by Gent's relation (MPa formula, returned in Pa)."""
+    return 0.0981 * (56.0 + 7.62336 * shore_a) / (0.137505 * (254.0 - 2.54 * shore_a)) * 1e6
+
+
+def neo_hookean_pressure_pa(strain_frac, modulus_pa: float):
+    """Nominal compressive stress of an incompressible neo-Hookean solid, p = (E/3)(λ⁻² − λ), λ = 1 − ε."""
+    lam = 1.0 - np.asarray(strain_frac, dtype=float)
+    return modulus_pa / 3.0 * (lam**-2 - lam)
+
+
+SOLID_FIT_MAX_STRAIN = 0.40  # the fit range 0–40 % of MODEL_NOTES §11
+
+
+@functools.lru_cache(maxsize=None)
+def _silicones_cached(root: str) -> dict[str, Silicone]:
+    folder = Path(root) / "silicones"
+    table: dict[str, list] = {}
+    with open(folder / "bisco_foams.csv", newline="") as fh:
+        for row in csv.DictReader(fh):
+            table.setdefault(row["material"], []).append((float(row["strain_pct"]), float(row["pressure_psi"])))
+    out = {}
+    with open(folder / "bisco_sheets.csv", newline="") as fh:
+        for row in csv.DictReader(fh):
+            name = row["material"]
+            sources = {"default_sheet_thickness_in": row["default_sheet_thickness_source"],
+                       "max_sheet_thickness_in": row["max_sheet_thickness_source"]}
+            if row["kind"] == "foam":
+                pts = np.array(table[name])
+                coef = fit_cubic_psi(pts[:, 0], pts[:, 1])
+                sources["c_psi"] = "thesis:Table 3-1, cubic fit by batsusp.catalog.fit_cubic_psi"
+                max_strain = pts[:, 0].max() / 100.0
+                sources["max_strain_frac"] = "estimate:largest-tabulated-compression"
+            else:
+                shore = float(row["durometer_shore_a"])
+                eps = np.linspace(0.0, SOLID_FIT_MAX_STRAIN, 41)
+                p_psi = neo_hookean_pressure_pa(eps, gent_modulus_pa(shore)) / PSI_PA
+                coef = fit_cubic_psi(eps * 100.0, p_psi)
+                sources["c_psi"] = f"estimate:neo-hookean-gent(Shore A {shore:g} from the part name)"
+                max_strain = SOLID_FIT_MAX_STRAIN
+                sources["max_strain_frac"] = "estimate:neo-hookean-fit-range"
+            sources["zeta"] = "thesis"
+            out[name] = Silicone(name=name, kind=row["kind"], c_psi=coef, max_strain_frac=max_strain,
+                                 default_sheet_thickness_in=float(row["default_sheet_thickness_in"]),
+                                 max_sheet_thickness_in=float(row["max_sheet_thickness_in"]),
+                                 sources=sources)
+    return out
+
+
+def silicones() -> dict[str, Silicone]:
+    """Every silicone material, by name."""
+    return _silicones_cached(str(catalog_dir()))
+
+
+def silicone(name: str) -> Silicone:
+    allm = silicones()
+    if name not in allm:
+        raise BatsuspError(f"material {name!r} is in no catalogue; allowed: linear, "
+                           + ", ".join(allm) + ", or an inline {c1_psi, c2_psi, c3_psi, max_strain_frac}")
+    return allm[name]
+
+
+def inline_silicone(mapping: dict, name: str = "inline") -> Silicone:
+    return Silicone(name=name, kind="inline",
+                    c_psi=(float(mapping["c1_psi"]), float(mapping["c2_psi"]), float(mapping["c3_psi"])),
+                    max_strain_frac=float(mapping["max_strain_frac"]),
+                    zeta=float(mapping.get("zeta", 0.05)),
+                    sources={"c_psi": "user", "max_strain_frac": "user"})
+
+
+# --------------------------------------------------------------------------- display
+
+_DISPLAY = {"n_m": ("lbf_in", 1 / LBF_IN_N_M), "n": ("lbf", 1 / LBF_N), "m": ("in", 1 / IN_M)}
+
+
+def describe_isolator(iso: Isolator) -> list[tuple[str, str, str, str]]:
+    """Rows (field, SI value, inch-pound value, source) for display."""
+    rows = []
+    for f in ISO_FIELDS:
+        v = iso.values.get(f)
+        unit = f.rsplit("_", 1)[1] if not f.endswith("_n_m") else "n_m"
+        base = f[: -len(unit) - 1]
+        ip_unit, ip_factor = _DISPLAY[unit]
+        si_txt = "—" if v is None else f"{v:.6g} {unit.replace('_', '/')}"
+        ip_txt = "—" if v is None else f"{v * ip_factor:.4g} {ip_unit.replace('_', '/')}"
+        rows.append((base, si_txt, ip_txt, iso.sources.get(f, "not published" if v is None else "")))
+    return rows
+
+
+def describe_silicone(mat: Silicone) -> list[tuple[str, str, str]]:
+    c1, c2, c3 = mat.c_psi
+    p40 = float(mat.pressure_pa(0.40)) / PSI_PA
+    return [
+        ("kind", mat.kind, ""),
+        ("c1_psi", f"{c1:.6g}", mat.sources.get("c_psi", "")),
+        ("c2_psi", f"{c2:.6g}", mat.sources.get("c_psi", "")),
+        ("c3_psi", f"{c3:.6g}", mat.sources.get("c_psi", "")),
+        ("pressure_at_40pct_psi", f"{p40:.4g}", mat.sources.get("c_psi", "")),
+        ("max_strain_frac", f"{mat.max_strain_frac:.3g}", mat.sources.get("max_strain_frac", "")),
+        ("zeta", f"{mat.zeta:.3g}", mat.sources.get("zeta", "thesis")),
+        ("default_sheet_thickness_in", f"{mat.default_sheet_thickness_in}", mat.sources.get("default_sheet_thickness_in", "")),
+        ("max_sheet_thickness_in", f"{mat.max_sheet_thickness_in}", mat.sources.get("max_sheet_thickness_in", "")),
+    ]
+

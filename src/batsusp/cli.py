@@ -1,0 +1,233 @@
+"""The ``batsusp`` command line: thin click commands over the library.
+
+Bad input (config keys, catalogue parts, files) ends with a one-line ``Error: …`` and exit
+code 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import sys
+import time
+from pathlib import Path
+
+import click
+
+from . import __version__
+from .errors import BatsuspError
+
+
+class UserError(click.ClickException):
+    exit_code = 2
+
+
+def user_errors(fn):
+    """Turn the library's user-facing errors into one-line CLI errors with exit code 2."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except BatsuspError as exc:
+            raise UserError(str(exc)) from None
+
+    return wrapper
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="batsusp")
+def main():
+    """Battery-pack suspension design: simulate one design, or sweep them all."""
+
+
+# --------------------------------------------------------------------------- simulate
+
+def _progress_runner(label: str):
+    """A progress callback that shows a bar only once the run is seen to take over a second."""
+    state = {"bar": None, "t0": time.perf_counter(), "last": 0}
+
+    def cb(done, total):
+        elapsed = time.perf_counter() - state["t0"]
+        if state["bar"] is None and done < total and elapsed / max(done, 1) * total > 1.0:
+            state["bar"] = click.progressbar(length=total, label=label, file=sys.stderr, show_eta=True)
+            state["bar"].__enter__()
+        if state["bar"] is not None:
+            state["bar"].update(done - state["last"])
+            state["last"] = done
+            if done >= total:
+                state["bar"].__exit__(None, None, None)
+
+    return cb
+
+
+@main.command()
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("--input", "input_names", multiple=True, help="Run only this input of the config (a shipped name, a file, or its index). Repeatable.")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default=None, help="Output folder [default: out/<config name>].")
+@click.option("--plots", is_flag=True, help="Also write the figures (PNG) into the output folder.")
+@user_errors
+def simulate(config, input_names, out_dir, plots):
+    """Simulate one design under its inputs: time histories (Parquet), summary (JSON), Collision report."""
+    from .config import load_config
+    from .design import design_from_config
+    from .inputs import load_input
+    from .simulate import collision_report, simulate as run, write_outputs
+
+    cfg = load_config(config)
+    design = design_from_config(cfg)
+    specs = list(cfg.inputs)
+    if input_names:
+        chosen = []
+        for name in input_names:
+            if name.isdigit() and int(name) < len(specs):
+                chosen.append(specs[int(name)])
+            else:
+                chosen.append(name)
+        specs = chosen
+    out = Path(out_dir or Path("out") / cfg.name)
+    base = Path(config).resolve().parent
+    for spec in specs:
+        inp = load_input(spec, base_dir=base)
+        res = run(design, inp, progress=_progress_runner(f"{design.name} / {inp.name}"))
+        target = out if len(specs) == 1 else out / inp.name
+        summary = write_outputs(res, target)
+        click.echo(collision_report(summary, design.assembly))
+        click.echo(f"  wrote {target / 'timeseries.parquet'} and {target / 'summary.json'} "
+                   f"({inp.n} samples in {res.elapsed_s:.3f} s)")
+        if plots:
+            from .plots import write_simulation_figures
+
+            files = write_simulation_figures(res, target)
+            click.echo(f"  wrote {len(files)} figures to {target}")
+        click.echo("")
+
+
+# --------------------------------------------------------------------------- designs
+
+@main.command()
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("--format", "fmt", type=click.Choice(["table", "csv", "json"]), default="table", show_default=True)
+@user_errors
+def designs(config, fmt):
+    """The statically feasible isolator designs (Tables 7-1 / 7-3) for the parts a config lists."""
+    from .config import load_config
+    from .space import config_parts
+    from .feasibility import static_designs
+    from .units import IN_M
+
+    cfg = load_config(config)
+    parts = config_parts(cfg)
+    res = static_designs(cfg.assembly, parts, cfg.battery.mass_kg,
+                         None if cfg.isolator_bay_in is None else cfg.isolator_bay_in * IN_M,
+                         cfg.clearance_in.x * IN_M)
+    rows = [{"design": d.label, "part": d.part, "load_min_lbf": d.load_min_lbf, "load_max_lbf": d.load_max_lbf,
+             "mg_over_load_max": round(d.mg_over_load_max, 4),
+             "mg_over_load_min": None if d.mg_over_load_min is None else round(d.mg_over_load_min, 4),
+             "count": d.count, "d_static_in": round(d.d_static_in, 4), "d_static_m": d.d_static_m,
+             "points": d.points, "geometry": d.geometry} for d in res.feasible]
+    rejected = [{"part": r.part, "count": r.count, "rule": r.rule} for r in res.rejected]
+    if fmt == "json":
+        click.echo(json.dumps({"feasible": rows, "rejected": rejected}, indent=2))
+        return
+    if fmt == "csv":
+        import csv
+
+        w = csv.DictWriter(sys.stdout, fieldnames=list(rows[0]) if rows else ["design"])
+        w.writeheader()
+        for r in rows:
+            w.writerow({**r, "points": " ".join(map(str, r["points"]))})
+        return
+    title = {"stacked": "stacked battery configuration (cf. Table 7-1)", "single": "single battery configuration (cf. Table 7-3)"}
+    click.echo(f"Statically-feasible isolator designs for the {title[cfg.assembly]}, m = {cfg.battery.mass_kg:g} kg")
+    head = f"{'Design':<7}{'Isolator':<12}{'Load_min':>9}{'Load_max':>9}{'mg/Lmax':>9}{'mg/Lmin':>9}{'#':>4}{'D_static':>10}{'D_static':>10}  Attachment points"
+    click.echo(head)
+    click.echo(f"{'':<7}{'':<12}{'[lbf]':>9}{'[lbf]':>9}{'':>9}{'':>9}{'':>4}{'[in]':>10}{'[m]':>10}")
+    for r in rows:
+        lmin = "—" if r["load_min_lbf"] is None else f"{r['load_min_lbf']:.0f}"
+        mgmin = "—" if r["mg_over_load_min"] is None else f"{r['mg_over_load_min']:.2f}"
+        click.echo(f"{r['design']:<7}{r['part']:<12}{lmin:>9}{r['load_max_lbf']:>9.0f}{r['mg_over_load_max']:>9.2f}"
+                   f"{mgmin:>9}{r['count']:>4}{r['d_static_in']:>10.4f}{r['d_static_m']:>10.6f}  "
+                   f"{_ranges(r['points'])}" + ("" if r["geometry"] == "pass" else "  (geometry not checked)"))
+    if rejected:
+        click.echo("\nRejected:")
+        for r in rejected:
+            what = r["part"] if r["count"] is None else f"{r['part']} × {r['count']}"
+            click.echo(f"  {what}: {r['rule']}")
+
+
+def _ranges(points) -> str:
+    """1,2,3,4,5,26 -> '1-5, 26' (the thesis' notation)."""
+    out, run = [], [points[0]] if points else []
+    for p in points[1:]:
+        if p == run[-1] + 1:
+            run.append(p)
+        else:
+            out.append(run)
+            run = [p]
+    if run:
+        out.append(run)
+    return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 2 else ", ".join(map(str, r)) for r in out)
+
+
+# --------------------------------------------------------------------------- catalog
+
+@main.group()
+def catalog():
+    """The isolator and silicone catalogues, with the source of every value."""
+
+
+@catalog.command("list")
+@click.argument("what", type=click.Choice(["isolators", "silicones", "all"]), default="all")
+@user_errors
+def catalog_list(what):
+    """List catalogued parts; the last column counts values that are estimates."""
+    from . import catalog as cat
+    from .units import IN_M, LBF_IN_N_M, LBF_N, PSI_PA
+
+    if what in ("isolators", "all"):
+        click.echo(f"{'part':<16}{'family':<36}{'load_max_lbf':>13}{'kv_comp_lbf_in':>15}{'max_comp_in':>12}  estimates")
+        for iso in cat.isolators().values():
+            v = iso.values
+            est = sum(str(s).startswith("estimate") for s in iso.sources.values())
+            lm = "—" if v["load_max_n"] is None else f"{v['load_max_n'] / LBF_N:.0f}"
+            kv = "—" if v["kv_comp_n_m"] is None else f"{v['kv_comp_n_m'] / LBF_IN_N_M:.0f}"
+            mc = "—" if v["max_comp_m"] is None else f"{v['max_comp_m'] / IN_M:.2f}"
+            flag = "" if iso.complete else "  (incomplete: " + ", ".join(iso.missing()) + ")"
+            click.echo(f"{iso.part:<16}{iso.family[:35]:<36}{lm:>13}{kv:>15}{mc:>12}  {est}{flag}")
+    if what in ("silicones", "all"):
+        if what == "all":
+            click.echo("")
+        click.echo(f"{'material':<10}{'kind':<7}{'p(40%)_psi':>11}{'max_strain':>11}{'sheet_in':>9}  estimates")
+        for m in cat.silicones().values():
+            est = sum(str(s).startswith("estimate") for s in m.sources.values())
+            click.echo(f"{m.name:<10}{m.kind:<7}{float(m.pressure_pa(0.4)) / PSI_PA:>11.2f}{m.max_strain_frac:>11.2f}"
+                       f"{m.default_sheet_thickness_in:>9.3f}  {est}")
+
+
+@catalog.command("show")
+@click.argument("part")
+@user_errors
+def catalog_show(part):
+    """Every value of one part or material, in SI and inch-pound units, with its source."""
+    from . import catalog as cat
+
+    if part in cat.isolators():
+        iso = cat.isolators()[part]
+        click.echo(f"{iso.part}  ({iso.family})" + (f"  analogue for estimates: {iso.analogue}" if iso.analogue else ""))
+        for name, si, ip, src in cat.describe_isolator(iso):
+            click.echo(f"  {name:<12}{si:>18}{ip:>16}  {src}")
+        if iso.note:
+            click.echo(f"  note: {iso.note}")
+        return
+    if part in cat.silicones():
+        m = cat.silicones()[part]
+        click.echo(f"{m.name}  (BISCO silicone {m.kind}); p(ε%) = C1·ε + C2·ε² + C3·ε³ psi (Eq 4-7)")
+        for name, value, src in cat.describe_silicone(m):
+            click.echo(f"  {name:<28}{value:>14}  {src}")
+        return
+    raise BatsuspError(f"{part!r} is in no catalogue (see `batsusp catalog list`)")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,176 @@
+"""The YAML config schema (pydantic), and one-line error messages that name the key.
+
+One schema serves a single design and a sweep: a sweep config is a design config plus a
+``sweep:`` mapping from dotted key paths to lists of values (see :mod:`batsusp.sweep`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal, Union
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from .errors import ConfigError
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=False)
+
+
+class BatteryConfig(_Strict):
+    mass_kg: float = Field(gt=0)
+    size_m: tuple[float, float, float]
+
+    @field_validator("size_m")
+    @classmethod
+    def _positive(cls, v):
+        if any(s <= 0 for s in v):
+            raise ValueError("every dimension must be > 0 (metres: [Lx, Ly, Lz])")
+        return v
+
+
+class ClearanceConfig(_Strict):
+    """Battery-to-tray gaps in inches (D.1 Step 3); X and Y are the same on both sides."""
+
+    x: float = Field(gt=0)
+    y: float = Field(gt=0)
+    top: float = Field(gt=0)
+    bottom: float = Field(gt=0)
+
+
+class IsolatorConfig(_Strict):
+    part: Union[str, dict[str, Any]]
+    points: Union[list[int], Literal["auto"]] = "auto"
+    count: int | None = Field(default=None, gt=0)
+
+
+class DampingConfig(_Strict):
+    """Isolator damping ratios (Fig 4-5) and the supplementary damping of section 7.5.2."""
+
+    zeta_low: float = Field(default=0.05, ge=0)
+    zeta_high: float = Field(default=0.15, ge=0)
+    breakpoint_frac: float = Field(default=0.5, gt=0)
+    extra_zeta: float = Field(default=0.0, ge=0)
+    constant_zeta: float | None = Field(default=None, ge=0)
+
+
+class BumpStopConfig(_Strict):
+    """One direction group (x, y, top, bottom) of bump stops.
+
+    ``material: linear`` takes ``stiffness_n_m`` (per element) and ``zeta``; a silicone takes
+    ``sheets``, ``sheet_thickness_in`` (default: the catalogue's) and ``area_in2`` (per point).
+    """
+
+    material: Union[str, dict[str, float]]
+    points: list[int]
+    engage_frac: float = Field(ge=0)
+    sheets: int | None = Field(default=None, ge=1)
+    sheet_thickness_in: float | None = Field(default=None, gt=0)
+    area_in2: float | None = Field(default=None, gt=0)
+    stiffness_n_m: float | None = Field(default=None, ge=0)
+    zeta: float | None = Field(default=None, ge=0)
+
+
+GroupName = Literal["x", "y", "top", "bottom"]
+
+
+class DesignConfig(_Strict):
+    name: str = "design"
+    assembly: Literal["stacked", "single"]
+    battery: BatteryConfig
+    clearance_in: ClearanceConfig
+    isolator_bay_in: float | None = Field(default=None, gt=0)
+    isolator: IsolatorConfig
+    damping: DampingConfig = DampingConfig()
+    stiffness: Literal["auto", "vibration", "shock"] = "auto"
+    bump_stops: dict[GroupName, BumpStopConfig] = {}
+    inputs: list[Union[str, dict[str, Any]]] = ["severe_shock"]
+    initial_state: list[float] | None = None
+    substeps: int = Field(default=1, ge=1)
+    sweep: dict[str, Any] | None = None
+
+    @field_validator("initial_state")
+    @classmethod
+    def _twelve(cls, v):
+        if v is not None and len(v) != 12:
+            raise ValueError("needs 12 values [Dx, Dy, Dz, phi, theta, psi, vx, vy, vz, p, q, r] in SI")
+        return v
+
+    @field_validator("inputs")
+    @classmethod
+    def _nonempty(cls, v):
+        if not v:
+            raise ValueError("needs at least one input (vibration, typical_shock, severe_shock, a file or a generator)")
+        return v
+
+
+def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str] | None:
+    """The field names allowed at ``loc`` (the parent of an unknown key)."""
+    cls: Any = model
+    for part in loc:
+        if isinstance(part, int) or cls is None:
+            continue
+        fields = getattr(cls, "model_fields", None)
+        if fields is None:
+            return None
+        if part in fields:
+            ann = fields[part].annotation
+            nxt = None
+            for cand in getattr(ann, "__args__", ()) + (ann,):
+                if isinstance(cand, type) and issubclass(cand, BaseModel):
+                    nxt = cand
+                for sub in getattr(cand, "__args__", ()):
+                    if isinstance(sub, type) and issubclass(sub, BaseModel):
+                        nxt = sub
+            cls = nxt
+        # dict keys (group names) pass through to the value model
+    fields = getattr(cls, "model_fields", None)
+    return list(fields) if fields else None
+
+
+def format_validation_error(exc: ValidationError, model: type[BaseModel] = DesignConfig) -> str:
+    """The first error as one line: ``key.path: what is wrong (allowed: …)``."""
+    errs = exc.errors()
+    err = errs[0]
+    loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and ("[" in p or p in ("str", "dict[str,any]", "list[int]"))))
+    path = ".".join(str(p) for p in loc) or "(top level)"
+    if err["type"] == "extra_forbidden":
+        allowed = _allowed_keys(model, loc[:-1])
+        msg = f"{path}: unknown key" + (f"; allowed: {', '.join(allowed)}" if allowed else "")
+    elif err["type"] == "missing":
+        msg = f"{path}: required key is missing"
+    else:
+        msg = f"{path}: {err['msg']}"
+        if "input" in err and not isinstance(err["input"], (dict, list)):
+            msg += f" (got {err['input']!r})"
+    more = len(errs) - 1
+    return msg + (f" [+{more} more]" if more > 0 else "")
+
+
+def parse_config(data: dict, source: str = "config") -> DesignConfig:
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: the top level must be a mapping of keys (name, assembly, battery, …)")
+    try:
+        return DesignConfig.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(format_validation_error(exc)) from None
+
+
+def load_yaml(path) -> dict:
+    path = Path(path)
+    if not path.exists():
+        raise ConfigError(f"config file {str(path)!r} does not exist")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark else ""
+        raise ConfigError(f"{path.name}: not valid YAML{where}") from None
+    return data
+
+
+def load_config(path) -> DesignConfig:
+    """Read and validate a YAML config file."""
+    return parse_config(load_yaml(path), source=str(path))

@@ -1,0 +1,305 @@
+"""A Design (one point of the design space) and its compilation to the kernel's flat arrays.
+
+All unit conversions and derived constants (D_static, damping coefficients, engage
+distances, silicone fit coefficients in metres) happen here, once (MODEL_NOTES §3–4).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import catalog, geometry, kernel
+from .catalog import Isolator, Silicone
+from .config import DesignConfig
+from .errors import ConfigError, BatsuspError
+from .units import G_M_S2, IN2_M2, IN_M, PSI_PA
+
+#: isolator layouts symmetric about the CG (MODEL_NOTES §9). Stacked: bottom face points;
+#: single: the same points on front and back, so count = 2 × points.
+LAYOUTS = {
+    "stacked": {6: [1, 3, 5, 26, 28, 30], 8: [1, 2, 4, 5, 26, 27, 29, 30],
+                10: [1, 2, 3, 4, 5, 26, 27, 28, 29, 30],
+                12: [1, 2, 3, 4, 5, 6, 10, 21, 25, 26, 27, 28, 29, 30]},
+    "single": {4: [3, 13], 6: [3, 8, 13], 8: [1, 5, 11, 15]},
+}
+#: isolator faces per assembly
+ISO_FACES = {"stacked": ("bottom",), "single": ("front", "back")}
+#: which isolator mode each tray axis loads (MODEL_NOTES §3)
+AXIS_MODES = {"stacked": ("shear", "roll"), "single": ("roll", "shear")}
+#: the isolator mode whose rated travel sets each bump stop group's engage distance (§4)
+GROUP_MODE_AXIS = {"x": 0, "y": 1, "bottom": 2, "top": 3}  # rows of iso_props
+
+
+@dataclass
+class Damping:
+    zeta_low: float = 0.05
+    zeta_high: float = 0.15
+    breakpoint_frac: float = 0.5
+    extra_zeta: float = 0.0
+    constant_zeta: float | None = None
+
+
+@dataclass
+class BumpGroup:
+    """One direction group of stops: silicone (``material`` set) or linear (``stiffness_n_m`` set)."""
+
+    group: str
+    points: list
+    engage_frac: float
+    material: Silicone | None = None
+    sheets: int = 1
+    sheet_thickness_m: float = 0.0
+    area_m2: float = 0.0
+    stiffness_n_m: float = 0.0
+    zeta: float = 0.05
+
+    @property
+    def is_linear(self) -> bool:
+        return self.material is None
+
+    @property
+    def stack_thickness_m(self) -> float:
+        return self.sheets * self.sheet_thickness_m  # Eq 4-12
+
+
+@dataclass
+class Design:
+    name: str
+    assembly: str
+    mass_kg: float
+    size_m: tuple
+    clearance_m: dict
+    isolator: Isolator
+    iso_points: list
+    damping: Damping = field(default_factory=Damping)
+    bumps: dict = field(default_factory=dict)  # group -> BumpGroup
+    stiffness: str = "auto"
+    isolator_bay_m: float | None = None
+    substeps: int = 1
+    initial_state: np.ndarray | None = None
+
+    @property
+    def n_iso(self) -> int:
+        return len(self.iso_points) * len(ISO_FACES[self.assembly])
+
+    @property
+    def d_static_m(self) -> float:
+        """Static deflection, Eq 5-27 (always from k_v,comp)."""
+        return self.mass_kg * G_M_S2 / (self.n_iso * self.isolator.values["kv_comp_n_m"])
+
+    def axis_mode(self, axis: int) -> str:
+        """Isolator mode loaded by tray axis 0..3 (x, y, comp, tension)."""
+        return (*AXIS_MODES[self.assembly], "comp", "tension")[axis]
+
+    def travel_m(self) -> np.ndarray:
+        """Rated travel along x, y, compression, tension (m)."""
+        v = self.isolator.values
+        return np.array([v[f"max_{self.axis_mode(a)}_m"] for a in range(4)])
+
+    def iso_positions_m(self) -> np.ndarray:
+        return np.vstack([geometry.point_coords(face, self.iso_points, self.size_m)
+                          for face in ISO_FACES[self.assembly]])
+
+    def engage_m(self, group: str) -> float:
+        return self.bumps[group].engage_frac * self.travel_m()[GROUP_MODE_AXIS[group]]
+
+    def uses_estimates(self, stiffness_set: str = "shock") -> bool:
+        kind = "kv" if stiffness_set == "vibration" else "ks"
+        names = ["load_min_n", "load_max_n", "kv_comp_n_m"]
+        for a in range(4):
+            mode = self.axis_mode(a)
+            names += [f"{kind}_{mode}_n_m", f"max_{mode}_m"]
+        if self.isolator.uses_estimates(names):
+            return True
+        return any((not b.is_linear) and b.material.uses_estimates() for b in self.bumps.values())
+
+
+# --------------------------------------------------------------------------- from a config
+
+def _points(key: str, points, face: str) -> list:
+    n = geometry.face_point_count(face)
+    bad = [p for p in points if not 1 <= p <= n]
+    if bad or not points:
+        raise ConfigError(f"{key}: points {bad or points} are off the {face} face; allowed: 1..{n}")
+    if len(set(points)) != len(points):
+        raise ConfigError(f"{key}: points repeat; each attachment point may appear once")
+    return sorted(points)
+
+
+def resolve_isolator(part) -> Isolator:
+    if isinstance(part, dict):
+        return catalog.inline_isolator(part)
+    try:
+        return catalog.isolator(part)
+    except BatsuspError as exc:
+        raise ConfigError(str(exc)) from None
+
+
+def resolve_material(key: str, material) -> Silicone | None:
+    if isinstance(material, dict):
+        need = {"c1_psi", "c2_psi", "c3_psi", "max_strain_frac"}
+        extra = set(material) - need - {"zeta"}
+        if not need <= set(material) or extra:
+            raise ConfigError(f"{key}: an inline silicone takes c1_psi, c2_psi, c3_psi, max_strain_frac (and zeta)")
+        return catalog.inline_silicone(material)
+    if material == "linear":
+        return None
+    try:
+        return catalog.silicone(material)
+    except BatsuspError as exc:
+        raise ConfigError(f"{key}: {exc}") from None
+
+
+def bump_group(group: str, cfg, size_m) -> BumpGroup:
+    key = f"bump_stops.{group}"
+    faces = geometry.GROUP_FACES[group]
+    points = _points(f"{key}.points", cfg.points, faces[0])
+    mat = resolve_material(f"{key}.material", cfg.material)
+    if mat is None:
+        if cfg.stiffness_n_m is None:
+            raise ConfigError(f"{key}.stiffness_n_m: required for material: linear")
+        for k in ("sheets", "sheet_thickness_in", "area_in2"):
+            if getattr(cfg, k) is not None:
+                raise ConfigError(f"{key}.{k}: not used by material: linear; allowed: stiffness_n_m, zeta, points, engage_frac")
+        return BumpGroup(group, points, cfg.engage_frac, stiffness_n_m=cfg.stiffness_n_m,
+                         zeta=0.05 if cfg.zeta is None else cfg.zeta)
+    if cfg.stiffness_n_m is not None:
+        raise ConfigError(f"{key}.stiffness_n_m: only for material: linear")
+    if cfg.area_in2 is None:
+        raise ConfigError(f"{key}.area_in2: required for a silicone stop (area per attachment point)")
+    amax = geometry.max_area_per_point_m2(faces[0], size_m) / IN2_M2
+    if cfg.area_in2 > amax * (1 + 1e-9):
+        raise ConfigError(f"{key}.area_in2: {cfg.area_in2} exceeds the {faces[0]} face's {amax:.2f} in² per point (Eq 5-34)")
+    thick = cfg.sheet_thickness_in or mat.default_sheet_thickness_in
+    if thick is None:
+        raise ConfigError(f"{key}.sheet_thickness_in: required for an inline material")
+    if mat.max_sheet_thickness_in is not None and thick > mat.max_sheet_thickness_in + 1e-12:
+        raise ConfigError(f"{key}.sheet_thickness_in: {thick} exceeds {mat.name}'s {mat.max_sheet_thickness_in} in sheets")
+    return BumpGroup(group, points, cfg.engage_frac, material=mat, sheets=cfg.sheets or 1,
+                     sheet_thickness_m=thick * IN_M, area_m2=cfg.area_in2 * IN2_M2,
+                     zeta=mat.zeta if cfg.zeta is None else cfg.zeta)
+
+
+def auto_points(assembly: str, iso: Isolator, mass_kg: float, count: int | None) -> list:
+    """Points of the layout for ``count``, or of the smallest count inside the static load range."""
+    layouts = LAYOUTS[assembly]
+    per = len(ISO_FACES[assembly])
+    if count is not None:
+        if count not in layouts:
+            raise ConfigError(f"isolator.count: {count} has no symmetric layout for {assembly}; allowed: "
+                              + ", ".join(map(str, layouts)))
+        return layouts[count]
+    from .feasibility import load_ok
+
+    for n, pts in layouts.items():
+        if load_ok(iso, mass_kg, n):
+            return pts
+    raise ConfigError(f"isolator.points: auto found no count of {iso.part} inside its static load range "
+                      f"(layouts: {', '.join(map(str, layouts))}); give points or another part")
+
+
+def design_from_config(cfg: DesignConfig) -> Design:
+    """Resolve catalogue names and points; raises :class:`ConfigError` naming the key."""
+    iso = resolve_isolator(cfg.isolator.part)
+    face = ISO_FACES[cfg.assembly][0]
+    if cfg.isolator.points == "auto":
+        points = auto_points(cfg.assembly, iso, cfg.battery.mass_kg, cfg.isolator.count)
+    else:
+        points = _points("isolator.points", cfg.isolator.points, face)
+        if cfg.isolator.count is not None and cfg.isolator.count != len(points) * len(ISO_FACES[cfg.assembly]):
+            raise ConfigError(f"isolator.count: {cfg.isolator.count} does not match the {len(points)} points given"
+                              + (" (single: count = 2 × points, front and back)" if cfg.assembly == "single" else ""))
+    d = cfg.damping
+    if d.zeta_low >= 1 or d.zeta_high >= 1:
+        raise ConfigError("damping: zeta_low and zeta_high must be below 1 (underdamped)")
+    bumps = {g: bump_group(g, b, cfg.battery.size_m) for g, b in cfg.bump_stops.items()}
+    x0 = None if cfg.initial_state is None else np.asarray(cfg.initial_state, dtype=float)
+    clear = cfg.clearance_in
+    return Design(name=cfg.name, assembly=cfg.assembly, mass_kg=cfg.battery.mass_kg, size_m=tuple(cfg.battery.size_m),
+                  clearance_m={k: getattr(clear, k) * IN_M for k in ("x", "y", "top", "bottom")},
+                  isolator=iso, iso_points=points,
+                  damping=Damping(d.zeta_low, d.zeta_high, d.breakpoint_frac, d.extra_zeta, d.constant_zeta),
+                  bumps=bumps, stiffness=cfg.stiffness,
+                  isolator_bay_m=None if cfg.isolator_bay_in is None else cfg.isolator_bay_in * IN_M,
+                  substeps=cfg.substeps, initial_state=x0)
+
+
+# --------------------------------------------------------------------------- compile
+
+@dataclass
+class DesignArrays:
+    """The flat arrays the kernel takes (layout in :mod:`batsusp.kernel`)."""
+
+    params: np.ndarray
+    iso_pos: np.ndarray
+    iso_props: np.ndarray
+    bump_pos: np.ndarray
+    bump_props: np.ndarray
+    bump_labels: list  # (face, point) per bump element
+    stiffness_set: str
+
+    def kernel_args(self):
+        return self.params, self.iso_pos, self.iso_props, self.bump_pos, self.bump_props
+
+
+def stiffness_set_for(design: Design, input_kind: str) -> str:
+    """``vibration`` (k_v) or ``shock`` (k_s): the config's choice, or from the input's kind (§4.3.1)."""
+    return input_kind if design.stiffness == "auto" else design.stiffness
+
+
+def iso_props(design: Design, stiffness_set: str) -> np.ndarray:
+    """Rows x, y, comp, tension; columns k, c_low, c_high, travel (Eq 4-6, Fig 4-5)."""
+    v = design.isolator.values
+    kind = "kv" if stiffness_set == "vibration" else "ks"
+    m_iso = design.mass_kg / design.n_iso
+    d = design.damping
+    z_lo, z_hi = (d.constant_zeta, d.constant_zeta) if d.constant_zeta is not None else (d.zeta_low, d.zeta_high)
+    z_lo, z_hi = z_lo + d.extra_zeta, z_hi + d.extra_zeta
+    out = np.zeros((4, kernel.N_ISO_PROPS))
+    travel = design.travel_m()
+    for a in range(4):
+        k = v[f"{kind}_{design.axis_mode(a)}_n_m"]
+        out[a] = (k, 2 * z_lo * np.sqrt(m_iso * k), 2 * z_hi * np.sqrt(m_iso * k), travel[a])
+    return out
+
+
+def bump_elements(design: Design):
+    """Per element: position (3,), props (8,), label (face, point)."""
+    pos, props, labels = [], [], []
+    for group, b in design.bumps.items():
+        engage = design.engage_m(group)
+        m_bump = design.mass_kg / len(b.points)  # Eq 4-8, elements on that face
+        if b.is_linear:
+            a = (b.stiffness_n_m, 0.0, 0.0)
+            c = 2 * b.zeta * np.sqrt(m_bump * b.stiffness_n_m)  # MODEL_NOTES §10 item 7
+            thick = 0.0
+        else:
+            thick = b.stack_thickness_m
+            c1, c2, c3 = b.material.c_psi
+            s = 100.0 / thick  # ε% per metre of penetration (Eq 4-14, 5-36)
+            a = (b.area_m2 * c1 * s * PSI_PA, b.area_m2 * c2 * s**2 * PSI_PA, b.area_m2 * c3 * s**3 * PSI_PA)
+            p40 = float(b.material.pressure_pa(0.40)) - float(b.material.pressure_pa(0.0))
+            k_lin = p40 / 0.40 * b.area_m2 / b.sheet_thickness_m  # Eq 4-9
+            c = 2 * b.zeta * np.sqrt(m_bump * k_lin) / b.sheets  # Eq 4-10, 4-16
+        for face in geometry.GROUP_FACES[group]:
+            axis, sigma = geometry.FACE_NORMAL[face]
+            for p, r in zip(b.points, geometry.point_coords(face, b.points, design.size_m)):
+                pos.append(r)
+                props.append((axis, sigma, engage, *a, c, thick))
+                labels.append((face, p))
+    pos = np.array(pos, dtype=float).reshape(-1, 3)
+    props = np.array(props, dtype=float).reshape(-1, kernel.N_BUMP_PROPS)
+    return pos, props, labels
+
+
+def compile_design(design: Design, stiffness_set: str) -> DesignArrays:
+    """Flat kernel arrays for one design and one stiffness set (``vibration`` or ``shock``)."""
+    if stiffness_set not in ("vibration", "shock"):
+        raise BatsuspError(f"stiffness set {stiffness_set!r}; allowed: vibration, shock")
+    j = geometry.inertia_kg_m2(design.mass_kg, design.size_m)
+    params = np.array([design.mass_kg, j[0], j[1], j[2], design.d_static_m, design.damping.breakpoint_frac])
+    bpos, bprops, labels = bump_elements(design)
+    return DesignArrays(params, np.ascontiguousarray(design.iso_positions_m()), iso_props(design, stiffness_set),
+                        np.ascontiguousarray(bpos), np.ascontiguousarray(bprops), labels, stiffness_set)

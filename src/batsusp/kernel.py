@@ -1,0 +1,248 @@
+"""The numba kernels: the 6-DOF right-hand side and the fixed-step RK4 integrator.
+
+Knows nothing of YAML, catalogues or pandas: it takes flat arrays built by
+:func:`batsusp.design.compile_design` and returns arrays. Layout (SI):
+
+``params`` (6,)
+    ``[m, Jx, Jy, Jz, D_static, breakpoint_frac]``
+``iso_pos`` (n_iso, 3)
+    isolator attachment points, body frame.
+``iso_props`` (4, 4)
+    rows ``x, y, comp, tension``; columns ``k, c_low, c_high, rated travel``.
+``bump_pos`` (n_bump, 3)
+    bump stop element points, body frame.
+``bump_props`` (n_bump, 8)
+    ``[axis, sigma, engage, a1, a2, a3, c, stack_thickness]``: spring force
+    ``a1·e + a2·e² + a3·e³`` at penetration ``e`` (silicone Eq 4-7 rewritten in metres; linear
+    stop a1 = k), damper ``c``; stack thickness 0 marks a linear stop.
+
+State ``x = [Dx, Dy, Dz, φ, θ, ψ, Ḋx, Ḋy, Ḋz, p, q, r]`` (MODEL_NOTES §1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+P_MASS, P_JX, P_JY, P_JZ, P_DSTATIC, P_BREAK = range(6)
+I_K, I_CLO, I_CHI, I_TRAVEL = range(4)
+B_AXIS, B_SIGMA, B_ENGAGE, B_A1, B_A2, B_A3, B_C, B_THICK = range(8)
+N_PARAMS, N_ISO_PROPS, N_BUMP_PROPS = 6, 4, 8
+
+
+@njit(cache=True, inline="always")
+def rotation(phi, th, psi):
+    """Small-angle 3-2-1 rotation body→tray, Eq 5-12, as its nine entries (row major)."""
+    return (1.0, phi * th - psi, th + phi * psi,
+            psi, phi * th * psi + 1.0, th * psi - phi,
+            -th, phi, 1.0)
+
+
+@njit(cache=True, inline="always")
+def rotation_rate(phi, th, psi, dphi, dth, dpsi):
+    """Time derivative of Eq 5-12, Eq 5-18, row major."""
+    return (0.0, phi * dth + th * dphi - dpsi, dth + phi * dpsi + psi * dphi,
+            dpsi, phi * psi * dth + phi * th * dpsi + th * psi * dphi, th * dpsi + psi * dth - dphi,
+            -dth, dphi, 0.0)
+
+
+@njit(cache=True, inline="always")
+def euler_rates(phi, th, p, q, r):
+    """Eq 5-21..5-23 (small-angle Euler kinematics)."""
+    return p + q * phi * th + r * th, q - r * phi, q * phi + r
+
+
+@njit(cache=True)
+def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
+    """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
+
+    Writes ``xdot`` (12,) and ``force`` (3,): the total suspension force on the battery in tray
+    axes, so that ``force / m`` is the battery's absolute acceleration (Eq 5-48).
+    """
+    m = params[P_MASS]
+    jx = params[P_JX]
+    jy = params[P_JY]
+    jz = params[P_JZ]
+    dstat = params[P_DSTATIC]
+    brk = params[P_BREAK]
+    phi, th, psi = x[3], x[4], x[5]
+    p, q, r = x[9], x[10], x[11]
+    dphi, dth, dpsi = euler_rates(phi, th, p, q, r)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(phi, th, psi)
+    d00, d01, d02, d10, d11, d12, d20, d21, d22 = rotation_rate(phi, th, psi, dphi, dth, dpsi)
+    fx = 0.0
+    fy = 0.0
+    fz = 0.0
+    tx = 0.0
+    ty = 0.0
+    tz = 0.0
+    for i in range(iso_pos.shape[0]):
+        px, py, pz = iso_pos[i, 0], iso_pos[i, 1], iso_pos[i, 2]
+        # δ = D + (R − I)·r_i, δ̇ = Ḋ + Ṙ·r_i  (Eq 5-13..5-20)
+        dx = x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
+        dy = x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
+        dz = x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz
+        vx = x[6] + d00 * px + d01 * py + d02 * pz
+        vy = x[7] + d10 * px + d11 * py + d12 * pz
+        vz = x[8] + d20 * px + d21 * py + d22 * pz
+        # lateral pairs, Eq 5-24/5-25/5-28/5-29; ζ by |δ| against the mode's rated travel (Fig 4-5)
+        c = iso_props[0, I_CLO] if abs(dx) < brk * iso_props[0, I_TRAVEL] else iso_props[0, I_CHI]
+        gx = -iso_props[0, I_K] * dx - c * vx
+        c = iso_props[1, I_CLO] if abs(dy) < brk * iso_props[1, I_TRAVEL] else iso_props[1, I_CHI]
+        gy = -iso_props[1, I_K] * dy - c * vy
+        # vertical: bilinear about the unloaded point, s = δz + D_static (MODEL_NOTES §3)
+        s = dz + dstat
+        if s >= 0.0:
+            c = iso_props[2, I_CLO] if s < brk * iso_props[2, I_TRAVEL] else iso_props[2, I_CHI]
+            gz = -iso_props[2, I_K] * dz - c * vz
+        else:
+            c = iso_props[3, I_CLO] if -s < brk * iso_props[3, I_TRAVEL] else iso_props[3, I_CHI]
+            gz = -iso_props[3, I_K] * s + iso_props[2, I_K] * dstat - c * vz
+        fx += gx
+        fy += gy
+        fz += gz
+        # τ = r_i × (Rᵀ·F_i), Eq 5-47
+        bx = r00 * gx + r10 * gy + r20 * gz
+        by = r01 * gx + r11 * gy + r21 * gz
+        bz = r02 * gx + r12 * gy + r22 * gz
+        tx += py * bz - pz * by
+        ty += pz * bx - px * bz
+        tz += px * by - py * bx
+    for j in range(bump_pos.shape[0]):
+        px, py, pz = bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2]
+        axis = int(bump_props[j, B_AXIS])
+        sigma = bump_props[j, B_SIGMA]
+        if axis == 0:
+            da = x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
+            va = x[6] + d00 * px + d01 * py + d02 * pz
+        elif axis == 1:
+            da = x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
+            va = x[7] + d10 * px + d11 * py + d12 * pz
+        else:
+            da = x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz
+            va = x[8] + d20 * px + d21 * py + d22 * pz
+        e = sigma * da - bump_props[j, B_ENGAGE]  # penetration, MODEL_NOTES §4
+        if e <= 0.0:
+            continue
+        mag = e * (bump_props[j, B_A1] + e * (bump_props[j, B_A2] + e * bump_props[j, B_A3]))
+        mag += bump_props[j, B_C] * sigma * va
+        if mag <= 0.0:
+            continue  # a stop pushes, never pulls
+        g = -sigma * mag
+        gx = g if axis == 0 else 0.0
+        gy = g if axis == 1 else 0.0
+        gz = g if axis == 2 else 0.0
+        fx += gx
+        fy += gy
+        fz += gz
+        bx = r00 * gx + r10 * gy + r20 * gz
+        by = r01 * gx + r11 * gy + r21 * gz
+        bz = r02 * gx + r12 * gy + r22 * gz
+        tx += py * bz - pz * by
+        ty += pz * bx - px * bz
+        tz += px * by - py * bx
+    xdot[0] = x[6]
+    xdot[1] = x[7]
+    xdot[2] = x[8]
+    xdot[3] = dphi
+    xdot[4] = dth
+    xdot[5] = dpsi
+    xdot[6] = fx / m - u[0]  # Eq 5-43 without the printed extra m
+    xdot[7] = fy / m - u[1]
+    xdot[8] = fz / m - u[2]
+    xdot[9] = ((jy - jz) * q * r + tx) / jx  # Eq 5-44..5-46
+    xdot[10] = ((jz - jx) * p * r + ty) / jy
+    xdot[11] = ((jx - jy) * p * q + tz) / jz
+    force[0] = fx
+    force[1] = fy
+    force[2] = fz
+
+
+@njit(cache=True)
+def rk4_step(x, u0, u1, h, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
+             k1, k2, k3, k4, tmp, um, force):
+    """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps.
+
+    The input is linearly interpolated between the samples ``u0`` and ``u1`` (MODEL_NOTES §6);
+    ``force`` returns the suspension force at the start of the interval.
+    """
+    hs = h / substeps
+    for s in range(substeps):
+        a0 = s / substeps
+        am = (s + 0.5) / substeps
+        a1 = (s + 1.0) / substeps
+        for i in range(3):
+            um[i] = u0[i] + a0 * (u1[i] - u0[i])
+        rhs(x, um, params, iso_pos, iso_props, bump_pos, bump_props, k1, tmp[12:15])
+        if s == 0:
+            force[0] = tmp[12]
+            force[1] = tmp[13]
+            force[2] = tmp[14]
+        for i in range(3):
+            um[i] = u0[i] + am * (u1[i] - u0[i])
+        for i in range(12):
+            tmp[i] = x[i] + 0.5 * hs * k1[i]
+        rhs(tmp[:12], um, params, iso_pos, iso_props, bump_pos, bump_props, k2, tmp[12:15])
+        for i in range(12):
+            tmp[i] = x[i] + 0.5 * hs * k2[i]
+        rhs(tmp[:12], um, params, iso_pos, iso_props, bump_pos, bump_props, k3, tmp[12:15])
+        for i in range(3):
+            um[i] = u0[i] + a1 * (u1[i] - u0[i])
+        for i in range(12):
+            tmp[i] = x[i] + hs * k3[i]
+        rhs(tmp[:12], um, params, iso_pos, iso_props, bump_pos, bump_props, k4, tmp[12:15])
+        for i in range(12):
+            x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@njit(cache=True)
+def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, states, forces):
+    """Integrate over every sample of ``u`` (n, 3); fills ``states`` (n, 12) and ``forces`` (n, 3).
+
+    Row k holds the state at sample k and the suspension force there. ``x0`` is the state at
+    sample 0; call again with the last state to continue (blocks for a progress bar).
+    """
+    n = u.shape[0]
+    x = x0.copy()
+    k1 = np.empty(12)
+    k2 = np.empty(12)
+    k3 = np.empty(12)
+    k4 = np.empty(12)
+    tmp = np.empty(15)
+    um = np.empty(3)
+    f = np.empty(3)
+    for k in range(n - 1):
+        states[k, :] = x
+        rk4_step(x, u[k], u[k + 1], dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
+                 k1, k2, k3, k4, tmp, um, f)
+        forces[k, :] = f
+    states[n - 1, :] = x
+    rhs(x, u[n - 1], params, iso_pos, iso_props, bump_pos, bump_props, k1, f)
+    forces[n - 1, :] = f
+    return x
+
+
+@njit(cache=True)
+def point_deflections(states, pts, out):
+    """Deflection δ = D + (R − I)·r (tray axes) of body points ``pts`` (p, 3) for every state.
+
+    ``out`` has shape (n, p, 3).
+    """
+    for k in range(states.shape[0]):
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(states[k, 3], states[k, 4], states[k, 5])
+        for i in range(pts.shape[0]):
+            px, py, pz = pts[i, 0], pts[i, 1], pts[i, 2]
+            out[k, i, 0] = states[k, 0] + (r00 - 1.0) * px + r01 * py + r02 * pz
+            out[k, i, 1] = states[k, 1] + r10 * px + (r11 - 1.0) * py + r12 * pz
+            out[k, i, 2] = states[k, 2] + r20 * px + r21 * py + (r22 - 1.0) * pz
+
+
+@njit(cache=True)
+def body_accel(states, accel_tray, out):
+    """Battery acceleration in body axes, Rᵀ·a (MODEL_NOTES §5, Eq 5-49 with Rᵀ)."""
+    for k in range(states.shape[0]):
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(states[k, 3], states[k, 4], states[k, 5])
+        ax, ay, az = accel_tray[k, 0], accel_tray[k, 1], accel_tray[k, 2]
+        out[k, 0] = r00 * ax + r10 * ay + r20 * az
+        out[k, 1] = r01 * ax + r11 * ay + r21 * az
+        out[k, 2] = r02 * ax + r12 * ay + r22 * az

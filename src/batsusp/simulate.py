@@ -1,0 +1,253 @@
+"""One design under one input: full time histories, the summary, and the Collision report (C.6.1)."""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import geometry, kernel
+from .design import Design, DesignArrays, ISO_FACES, compile_design, stiffness_set_for
+from .feasibility import dynamic_reasons, load_ok, weight_n
+from .inputs import TrayInput
+from .units import G_M_S2, IN_M, LBF_N
+
+WALLS = ("front", "back", "right", "left", "top", "bottom")
+WALL_GROUP = {"front": "x", "back": "x", "right": "y", "left": "y", "top": "top", "bottom": "bottom"}
+
+
+@dataclass
+class SimResult:
+    design: Design
+    input: TrayInput
+    arrays: DesignArrays
+    states: np.ndarray  # (n, 12)
+    accel_tray_m_s2: np.ndarray  # (n, 3) absolute battery acceleration, tray axes (F/m)
+    accel_body_m_s2: np.ndarray  # (n, 3) body axes (Rᵀ·F/m)
+    iso_defl_m: np.ndarray  # (n, n_iso, 3): x, y deflection and the isolator's own s (compression > 0)
+    corner_defl_m: np.ndarray  # (n, 8, 3)
+    bump_pen_m: np.ndarray  # (n, n_bump) penetration past engage, ≥ 0
+    elapsed_s: float = 0.0
+
+    @property
+    def t_s(self) -> np.ndarray:
+        return self.input.t_s
+
+    def iso_labels(self) -> list[str]:
+        faces = ISO_FACES[self.design.assembly]
+        if len(faces) == 1:
+            return [str(p) for p in self.design.iso_points]
+        return [f"{f}_{p}" for f in faces for p in self.design.iso_points]
+
+
+def simulate(design: Design, inp: TrayInput, x0=None, progress=None, block_samples: int | None = None) -> SimResult:
+    """Integrate ``design`` under ``inp`` with the RK4 kernel and derive every output history.
+
+    ``progress(done, total)`` is called after each block of samples (for a progress bar).
+    """
+    arrays = compile_design(design, stiffness_set_for(design, inp.kind))
+    n = inp.n
+    u = inp.accel_m_s2
+    x = np.zeros(12) if x0 is None else np.asarray(x0, dtype=float).copy()
+    if x0 is None and design.initial_state is not None:
+        x = design.initial_state.copy()
+    states = np.empty((n, 12))
+    forces = np.empty((n, 3))
+    block = block_samples or max(2, n // 50)
+    t0 = time.perf_counter()
+    start = 0
+    while start < n - 1:
+        stop = min(n, start + block + 1)
+        x = kernel.integrate(x, u[start:stop], inp.dt_s, design.substeps, *arrays.kernel_args(),
+                             states[start:stop], forces[start:stop])
+        start = stop - 1
+        if progress is not None:
+            progress(start + 1, n)
+    elapsed = time.perf_counter() - t0
+    accel = forces / design.mass_kg
+    body = np.empty_like(accel)
+    kernel.body_accel(states, accel, body)
+    iso = np.empty((n, arrays.iso_pos.shape[0], 3))
+    kernel.point_deflections(states, arrays.iso_pos, iso)
+    iso[:, :, 2] += design.d_static_m  # the isolator's own deflection s (D.2 Step 7)
+    corners = np.empty((n, 8, 3))
+    kernel.point_deflections(states, geometry.corners(design.size_m), corners)
+    pen = np.zeros((n, arrays.bump_pos.shape[0]))
+    if arrays.bump_pos.shape[0]:
+        d = np.empty((n, arrays.bump_pos.shape[0], 3))
+        kernel.point_deflections(states, arrays.bump_pos, d)
+        axis = arrays.bump_props[:, kernel.B_AXIS].astype(int)
+        sigma = arrays.bump_props[:, kernel.B_SIGMA]
+        along = np.take_along_axis(d, axis[None, :, None], axis=2)[:, :, 0]
+        pen = np.maximum(sigma * along - arrays.bump_props[:, kernel.B_ENGAGE], 0.0)
+    return SimResult(design, inp, arrays, states, accel, body, iso, corners, pen, elapsed)
+
+
+def bump_strain(res: SimResult) -> np.ndarray:
+    """Silicone strain (fraction) per element; NaN for linear stops, which have no thickness."""
+    thick = res.arrays.bump_props[:, kernel.B_THICK]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(thick > 0, res.bump_pen_m / np.where(thick > 0, thick, 1.0), np.nan)
+
+
+def timeseries_frame(res: SimResult):
+    """Every history as one pandas DataFrame with units in the column names."""
+    import pandas as pd
+
+    cols = {"t_s": res.t_s}
+    g_in = res.input.accel_g
+    g_out = res.accel_body_m_s2 / G_M_S2
+    for i, ax in enumerate("xyz"):
+        cols[f"input_{ax}_g"] = g_in[:, i]
+    for i, ax in enumerate("xyz"):
+        cols[f"accel_{ax}_g"] = g_out[:, i]
+    names = ["dx_m", "dy_m", "dz_m", "phi_rad", "theta_rad", "psi_rad",
+             "vx_m_s", "vy_m_s", "vz_m_s", "p_rad_s", "q_rad_s", "r_rad_s"]
+    for i, name in enumerate(names):
+        cols[name] = res.states[:, i]
+    for j, label in enumerate(res.iso_labels()):
+        for i, ax in enumerate("xyz"):
+            cols[f"iso_{label}_{ax}_m"] = res.iso_defl_m[:, j, i]
+    for c in range(8):
+        for i, ax in enumerate("xyz"):
+            cols[f"corner_{c + 1}_{ax}_m"] = res.corner_defl_m[:, c, i]
+    strain = bump_strain(res)
+    for j, (face, point) in enumerate(res.arrays.bump_labels):
+        if res.arrays.bump_props[j, kernel.B_THICK] > 0:
+            cols[f"bump_{face}_{point}_strain"] = strain[:, j]
+        else:
+            cols[f"bump_{face}_{point}_pen_m"] = res.bump_pen_m[:, j]
+    return pd.DataFrame(cols)
+
+
+def summarize(res: SimResult) -> dict:
+    """Peaks, travel fractions, clearance margins, bump strains and the feasibility verdict."""
+    d = res.design
+    travel = d.travel_m()
+    iso = res.iso_defl_m
+    modes = {}
+    modes[d.axis_mode(0)] = float(np.abs(iso[:, :, 0]).max() / travel[0])
+    modes[d.axis_mode(1)] = float(np.abs(iso[:, :, 1]).max() / travel[1])
+    modes["comp"] = float(max(iso[:, :, 2].max(), 0.0) / travel[2])
+    modes["tension"] = float(max((-iso[:, :, 2]).max(), 0.0) / travel[3])
+    c = res.corner_defl_m
+    cl = d.clearance_m
+    margin_m = {
+        "front": cl["x"] - c[:, :, 0].max(), "back": cl["x"] + c[:, :, 0].min(),
+        "right": cl["y"] - c[:, :, 1].max(), "left": cl["y"] + c[:, :, 1].min(),
+        "bottom": cl["bottom"] - c[:, :, 2].max(), "top": cl["top"] + c[:, :, 2].min(),
+    }
+    by_wall = {w: float(m / IN_M) for w, m in margin_m.items()}
+    by_group = {}
+    for w, g in WALL_GROUP.items():
+        by_group[g] = min(by_group.get(g, np.inf), by_wall[w])
+    strain = bump_strain(res)
+    max_strain, limits, contact = {}, {}, np.zeros(res.input.n, dtype=bool)
+    for g, b in d.bumps.items():
+        idx = [i for i, (f, _) in enumerate(res.arrays.bump_labels) if f in geometry.GROUP_FACES[g]]
+        if b.is_linear:
+            max_strain[g] = None
+        else:
+            max_strain[g] = float(np.nanmax(strain[:, idx])) if idx else 0.0
+            limits[g] = b.material.max_strain_frac
+        contact |= (res.bump_pen_m[:, idx] > 0).any(axis=1)
+    g_in = res.input.accel_g
+    g_out = res.accel_body_m_s2 / G_M_S2
+    mg_per = weight_n(d.mass_kg) / d.n_iso
+    summary = {
+        "design": d.name, "input": res.input.name, "input_kind": res.input.kind,
+        "stiffness_set": res.arrays.stiffness_set, "duration_s": res.input.duration_s,
+        "isolator_part": d.isolator.part, "isolator_count": d.n_iso, "isolator_points": list(d.iso_points),
+        "d_static_in": d.d_static_m / IN_M,
+        "peak_input_g": {ax: float(np.abs(g_in[:, i]).max()) for i, ax in enumerate("xyz")},
+        "peak_accel_g": {ax: float(np.abs(g_out[:, i]).max()) for i, ax in enumerate("xyz")},
+        "max_iso_frac": modes,
+        "min_clearance_in_by_wall": by_wall,
+        "min_clearance_in": by_group,
+        "max_bump_strain": max_strain,
+        "bump_strain_limit": limits,
+        "bump_contact_frac": float(contact.mean()) if d.bumps else 0.0,
+        "static_load_per_isolator_lbf": mg_per / LBF_N,
+        "static_load_ok": load_ok(d.isolator, d.mass_kg, d.n_iso),
+        "uses_estimates": d.uses_estimates(res.arrays.stiffness_set),
+        "elapsed_s": res.elapsed_s,
+    }
+    reasons = dynamic_reasons(summary)
+    if not summary["static_load_ok"]:
+        reasons.append(f"static load {mg_per / LBF_N:.1f} lbf per isolator outside the rated range")
+    summary["collision"] = any(m <= 0 for m in by_wall.values())
+    summary["bottom_out"] = any(f >= 1.0 for f in modes.values())
+    summary["feasible"] = not reasons
+    summary["reasons"] = reasons
+    return summary
+
+
+_MODE_AXIS = {"shear": None, "roll": None, "comp": "Z Direction (Compression)", "tension": "Z Direction (Tension)"}
+
+
+def collision_report(summary: dict, assembly: str) -> str:
+    """The text of the thesis' Collision tool (C.6.1), with the numbers behind each verdict."""
+    axis_of = {"stacked": {"shear": "X", "roll": "Y"}, "single": {"roll": "X", "shear": "Y"}}[assembly]
+    lines = [f"Design {summary['design']} under {summary['input']} ({summary['stiffness_set']} stiffness)",
+             "Isolator Deflection Analysis..."]
+    bottomed = False
+    for mode, frac in summary["max_iso_frac"].items():
+        where = _MODE_AXIS[mode] or f"{axis_of[mode]} Direction ({mode.capitalize()})"
+        if frac >= 1.0:
+            bottomed = True
+            lines.append(f"  Isolator Bottom Out in {where}: {100 * frac:.0f} % of rated travel")
+        else:
+            lines.append(f"  {where}: {100 * frac:.0f} % of rated travel")
+    if not bottomed:
+        lines.append("  No isolator bottoms out")
+    lines.append("Tray-Collision Analysis...")
+    hit = False
+    for wall, margin in summary["min_clearance_in_by_wall"].items():
+        if margin <= 0:
+            hit = True
+            lines.append(f"  Collision Detected with {wall.capitalize()} of Tray ({-margin:.3f} in past the clearance)")
+    if not hit:
+        worst = min(summary["min_clearance_in_by_wall"].items(), key=lambda kv: kv[1])
+        lines.append(f"  No collision (closest: {worst[0]} wall, {worst[1]:.3f} in to spare)")
+    if summary["max_bump_strain"]:
+        lines.append("Bump Stop Compression Analysis...")
+        for g, s in summary["max_bump_strain"].items():
+            limit = summary["bump_strain_limit"].get(g)
+            if limit is None:
+                lines.append(f"  {g}: linear stop (no rated compression)")
+            else:
+                verdict = "exceeds" if s > limit else "within"
+                lines.append(f"  {g}: {100 * s:.0f} % strain, {verdict} the rated {100 * limit:.0f} %")
+    lines.append("Isolator Static Load Analysis...")
+    per = summary["static_load_per_isolator_lbf"]
+    if summary["static_load_ok"]:
+        lines.append(f"  Rated static load of isolators is not exceeded ({per:.1f} lbf per isolator)")
+    else:
+        lines.append(f"  Static load {per:.1f} lbf per isolator is outside the rated range")
+    lines.append("Dynamically feasible" if summary["feasible"] else "NOT feasible: " + "; ".join(summary["reasons"]))
+    if summary["uses_estimates"]:
+        lines.append("Note: this design leans on estimated catalogue values (see `batsusp catalog show`).")
+    return "\n".join(lines)
+
+
+def write_outputs(res: SimResult, out_dir: Path, suffix: str = "") -> dict:
+    """Write ``timeseries{suffix}.parquet`` and ``summary{suffix}.json``; return the summary."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    df = timeseries_frame(res)
+    tmp = out_dir / f".timeseries{suffix}.parquet.tmp"
+    df.to_parquet(tmp, index=False)
+    tmp.replace(out_dir / f"timeseries{suffix}.parquet")
+    summary = summarize(res)
+    (out_dir / f"summary{suffix}.json").write_text(json.dumps(summary, indent=2, default=_json_default))
+    return summary
+
+
+def _json_default(o):
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, np.bool_):
+        return bool(o)
+    raise TypeError(type(o))
