@@ -1,0 +1,31 @@
+"""Shared builders: designs from plain dicts, so each test states what it changes."""
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from batsusp.config import parse_config
+from batsusp.design import design_from_config
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = ROOT / "configs"
+
+
+def config_dict(name: str) -> dict:
+    return yaml.safe_load((CONFIGS / name).read_text())
+
+
+def make_design(base: str = "stacked_E.yaml", drop=(), **overrides):
+    """A Design from a shipped config, with top-level keys dropped or replaced."""
+    data = copy.deepcopy(config_dict(base))
+    for key in drop:
+        data.pop(key, None)
+    data.update(overrides)
+    return design_from_config(parse_config(data))
+
+
+@pytest.fixture
+def root():
+    return ROOT

@@ -1,0 +1,43 @@
+"""The simulate command end to end: real Parquet and JSON files, and the Collision report."""
+
+import json
+
+import numpy as np
+import pandas as pd
+from click.testing import CliRunner
+
+from batsusp.cli import main
+
+from conftest import CONFIGS
+
+
+def test_simulate_writes_timeseries_summary_and_report(tmp_path):
+    out = CliRunner().invoke(main, ["simulate", str(CONFIGS / "stacked_E.yaml"), "--input", "severe_shock", "--out", str(tmp_path)])
+    assert out.exit_code == 0, out.output
+    for words in ("Isolator Deflection Analysis", "Tray-Collision Analysis", "Isolator Static Load Analysis"):
+        assert words in out.output
+    df = pd.read_parquet(tmp_path / "timeseries.parquet")
+    assert len(df) == 5000 and df["t_s"].iloc[-1] == 4999 / 2000
+    for col in ("input_x_g", "accel_z_g", "dz_m", "psi_rad", "r_rad_s", "iso_30_z_m", "corner_8_y_m", "bump_front_5_strain", "bump_top_30_strain"):
+        assert col in df.columns
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert set(s["max_iso_frac"]) == {"shear", "roll", "comp", "tension"}
+    assert s["peak_input_g"]["z"] == np.abs(df["input_z_g"]).max()
+    assert s["peak_accel_g"]["z"] == np.abs(df["accel_z_g"]).max()
+    assert isinstance(s["feasible"], bool) and (s["feasible"] == (not s["reasons"]))
+    # the isolator's own z deflection includes the static compression
+    assert abs(df["iso_30_z_m"].iloc[0] - s["d_static_in"] * 0.0254) < 1e-12
+
+
+def test_single_assembly_names_isolators_by_face(tmp_path):
+    out = CliRunner().invoke(main, ["simulate", str(CONFIGS / "appendix_a.yaml"), "--out", str(tmp_path)])
+    assert out.exit_code == 0, out.output
+    df = pd.read_parquet(tmp_path / "timeseries.parquet")
+    assert {"iso_front_3_x_m", "iso_back_13_z_m"} <= set(df.columns)
+
+
+def test_catalog_list_and_show_print_sources():
+    out = CliRunner().invoke(main, ["catalog", "show", "M6-140-10"])
+    assert out.exit_code == 0 and "thesis" in out.output and "estimate:enidine-analogue(WR6-400-10)" in out.output
+    out = CliRunner().invoke(main, ["catalog", "list", "silicones"])
+    assert "HT-1250" in out.output and "BF-1000" in out.output
