@@ -52,6 +52,16 @@ def euler_rates(phi, th, p, q, r):
     return p + q * phi * th + r * th, q - r * phi, q * phi + r
 
 
+@njit(cache=True, inline="always")
+def body_moment(rot, px, py, pz, gx, gy, gz):
+    """Moment r × (Rᵀ·F) of a tray-axis force F at body point r (Eq 5-47)."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    bx = r00 * gx + r10 * gy + r20 * gz
+    by = r01 * gx + r11 * gy + r21 * gz
+    bz = r02 * gx + r12 * gy + r22 * gz
+    return py * bz - pz * by, pz * bx - px * bz, px * by - py * bx
+
+
 @njit(cache=True)
 def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
     """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
@@ -68,7 +78,8 @@ def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
     phi, th, psi = x[3], x[4], x[5]
     p, q, r = x[9], x[10], x[11]
     dphi, dth, dpsi = euler_rates(phi, th, p, q, r)
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(phi, th, psi)
+    rot = rotation(phi, th, psi)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     d00, d01, d02, d10, d11, d12, d20, d21, d22 = rotation_rate(phi, th, psi, dphi, dth, dpsi)
     fx = 0.0
     fy = 0.0
@@ -101,13 +112,10 @@ def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
         fx += gx
         fy += gy
         fz += gz
-        # τ = r_i × (Rᵀ·F_i), Eq 5-47
-        bx = r00 * gx + r10 * gy + r20 * gz
-        by = r01 * gx + r11 * gy + r21 * gz
-        bz = r02 * gx + r12 * gy + r22 * gz
-        tx += py * bz - pz * by
-        ty += pz * bx - px * bz
-        tz += px * by - py * bx
+        mx, my, mz = body_moment(rot, px, py, pz, gx, gy, gz)
+        tx += mx
+        ty += my
+        tz += mz
     for j in range(bump_pos.shape[0]):
         px, py, pz = bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2]
         axis = int(bump_props[j, B_AXIS])
@@ -135,12 +143,10 @@ def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
         fx += gx
         fy += gy
         fz += gz
-        bx = r00 * gx + r10 * gy + r20 * gz
-        by = r01 * gx + r11 * gy + r21 * gz
-        bz = r02 * gx + r12 * gy + r22 * gz
-        tx += py * bz - pz * by
-        ty += pz * bx - px * bz
-        tz += px * by - py * bx
+        mx, my, mz = body_moment(rot, px, py, pz, gx, gy, gz)
+        tx += mx
+        ty += my
+        tz += mz
     xdot[0] = x[6]
     xdot[1] = x[7]
     xdot[2] = x[8]
