@@ -41,3 +41,20 @@ def test_catalog_list_and_show_print_sources():
     assert out.exit_code == 0 and "thesis" in out.output and "estimate:enidine-analogue(WR6-400-10)" in out.output
     out = CliRunner().invoke(main, ["catalog", "list", "silicones"])
     assert "HT-1250" in out.output and "BF-1000" in out.output
+
+
+def test_srs_psd_and_modes_commands(tmp_path, root):
+    out = CliRunner().invoke(main, ["simulate", str(CONFIGS / "single_F.yaml"), "--input", "typical_shock", "--out", str(tmp_path)])
+    assert out.exit_code == 0, out.output
+    ts = tmp_path / "timeseries.parquet"
+    res = CliRunner().invoke(main, ["srs", str(ts), "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    assert "out z" in res.output and (tmp_path / "srs.png").stat().st_size > 5000
+    res = CliRunner().invoke(main, ["psd", str(ts), "--out", str(tmp_path)])
+    assert res.exit_code == 0 and "isolation at 35 Hz" in res.output and (tmp_path / "psd.png").exists()
+    res = CliRunner().invoke(main, ["srs", str(root / "inputs" / "severe_shock.parquet"), "--out", str(tmp_path)])
+    assert res.exit_code == 0 and "in z" in res.output and "out z" not in res.output
+    res = CliRunner().invoke(main, ["modes", str(CONFIGS / "single.yaml"), "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    assert sum(line[:1] in "ABCDEF" and "M" in line for line in res.output.splitlines()) == 6
+    assert (tmp_path / "modes.png").exists()

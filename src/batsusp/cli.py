@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import click
+import numpy as np
 
 from . import __version__
 from .errors import BatsuspError
@@ -112,20 +113,15 @@ def simulate(config, input_names, out_dir, plots):
 def designs(config, fmt):
     """The statically feasible isolator designs (Tables 7-1 / 7-3) for the parts a config lists."""
     from .config import load_config
-    from .space import config_parts
-    from .feasibility import static_designs
-    from .units import IN_M
+    from .space import static_result
 
     cfg = load_config(config)
-    parts = config_parts(cfg)
-    res = static_designs(cfg.assembly, parts, cfg.battery.mass_kg,
-                         None if cfg.isolator_bay_in is None else cfg.isolator_bay_in * IN_M,
-                         cfg.clearance_in.x * IN_M)
+    res = static_result(cfg)
     rows = [{"design": d.label, "part": d.part, "load_min_lbf": d.load_min_lbf, "load_max_lbf": d.load_max_lbf,
              "mg_over_load_max": round(d.mg_over_load_max, 4),
              "mg_over_load_min": None if d.mg_over_load_min is None else round(d.mg_over_load_min, 4),
              "count": d.count, "d_static_in": round(d.d_static_in, 4), "d_static_m": d.d_static_m,
-             "points": d.points, "geometry": d.geometry} for d in res.feasible]
+             "points": d.points, "simulated_points": d.sim_points, "geometry": d.geometry} for d in res.feasible]
     rejected = [{"part": r.part, "count": r.count, "rule": r.rule} for r in res.rejected]
     if fmt == "json":
         click.echo(json.dumps({"feasible": rows, "rejected": rejected}, indent=2))
@@ -136,7 +132,8 @@ def designs(config, fmt):
         w = csv.DictWriter(sys.stdout, fieldnames=list(rows[0]) if rows else ["design"])
         w.writeheader()
         for r in rows:
-            w.writerow({**r, "points": " ".join(map(str, r["points"]))})
+            w.writerow({**r, "points": " ".join(map(str, r["points"])),
+                        "simulated_points": " ".join(map(str, r["simulated_points"]))})
         return
     title = {"stacked": "stacked battery configuration (cf. Table 7-1)", "single": "single battery configuration (cf. Table 7-3)"}
     click.echo(f"Statically-feasible isolator designs for the {title[cfg.assembly]}, m = {cfg.battery.mass_kg:g} kg")
@@ -148,7 +145,12 @@ def designs(config, fmt):
         mgmin = "—" if r["mg_over_load_min"] is None else f"{r['mg_over_load_min']:.2f}"
         click.echo(f"{r['design']:<7}{r['part']:<12}{lmin:>9}{r['load_max_lbf']:>9.0f}{r['mg_over_load_max']:>9.2f}"
                    f"{mgmin:>9}{r['count']:>4}{r['d_static_in']:>10.4f}{r['d_static_m']:>10.6f}  "
-                   f"{_ranges(r['points'])}" + ("" if r["geometry"] == "pass" else "  (geometry not checked)"))
+                   f"{_ranges(r['points'])}" + ("" if r["geometry"] == "pass" else "  (geometry not checked)")
+                   + ("" if r["points"] == r["simulated_points"] else "  *"))
+    odd = [r for r in rows if r["points"] != r["simulated_points"]]
+    for r in odd:
+        click.echo(f"  * as printed in the thesis: {len(r['points'])} points for {r['count']} isolators; "
+                   f"simulations use {_ranges(r['simulated_points'])}")
     if rejected:
         click.echo("\nRejected:")
         for r in rejected:
@@ -157,10 +159,10 @@ def designs(config, fmt):
 
 
 def _ranges(points) -> str:
-    """1,2,3,4,5,26 -> '1-5, 26' (the thesis' notation)."""
+    """1,2,3,4,5,6,10,26 -> '1-5, 6, 10, 26' (the thesis' notation: runs within a column of 5)."""
     out, run = [], [points[0]] if points else []
     for p in points[1:]:
-        if p == run[-1] + 1:
+        if p == run[-1] + 1 and (p - 1) // 5 == (run[-1] - 1) // 5:
             run.append(p)
         else:
             out.append(run)
@@ -168,6 +170,104 @@ def _ranges(points) -> str:
     if run:
         out.append(run)
     return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 2 else ", ".join(map(str, r)) for r in out)
+
+
+# --------------------------------------------------------------------------- analyses
+
+def _figure_path(out, file, name):
+    base = Path(out) if out else Path(file).resolve().parent
+    return base / name
+
+
+@main.command()
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--q", "q", type=float, default=10.0, show_default=True, help="Dynamic amplification Q = 1/(2ζ).")
+@click.option("--f-min", "f_min", type=float, default=1.0, show_default=True, help="Lowest natural frequency [Hz].")
+@click.option("--f-max", "f_max", type=float, default=200.0, show_default=True, help="Highest natural frequency [Hz].")
+@click.option("--per-octave", type=int, default=12, show_default=True)
+@click.option("--out", type=click.Path(file_okay=False), default=None, help="Folder for srs.png [default: beside FILE].")
+@user_errors
+def srs(file, q, f_min, f_max, per_octave, out):
+    """Shock response spectrum of a time history (a shipped input, a record, or a timeseries.parquet)."""
+    from . import analysis
+    from .inputs import read_history
+    from .plots import plot_srs, save
+
+    sr, gin, gout, name = read_history(file)
+    f = analysis.srs_freqs(f_min, f_max, per_octave)
+    s_in = analysis.srs(gin, sr, f, q)
+    s_out = None if gout is None else analysis.srs(gout, sr, f, q)
+    head = f"{'f_n [Hz]':>9}" + "".join(f"{'in ' + a:>10}" for a in "xyz")
+    if s_out is not None:
+        head += "".join(f"{'out ' + a:>10}" for a in "xyz")
+    click.echo(f"SRS (maximax absolute acceleration, Q = {q:g}) [g] of {name}")
+    click.echo(head)
+    for i in range(0, len(f), max(1, per_octave // 3)):
+        row = f"{f[i]:>9.2f}" + "".join(f"{v:>10.3f}" for v in s_in[i])
+        if s_out is not None:
+            row += "".join(f"{v:>10.3f}" for v in s_out[i])
+        click.echo(row)
+    path = save(plot_srs(f, s_in, s_out if s_out is not None else {}, f"SRS — {name}"), _figure_path(out, file, "srs.png"))
+    click.echo(f"wrote {path}")
+
+
+@main.command()
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--resolution", "resolution_hz", type=float, default=0.5, show_default=True, help="Welch segment resolution [Hz].")
+@click.option("--at", "at_hz", type=float, default=35.0, show_default=True, help="Frequency of the isolation figure [Hz].")
+@click.option("--out", type=click.Path(file_okay=False), default=None, help="Folder for psd.png [default: beside FILE].")
+@user_errors
+def psd(file, resolution_hz, at_hz, out):
+    """Power spectral density of a time history, and the isolation at 35 Hz when it has a response."""
+    from . import analysis
+    from .inputs import read_history
+    from .plots import plot_psd, save
+
+    sr, gin, gout, name = read_history(file)
+    f, p_in = analysis.psd(gin, sr, resolution_hz)
+    p_out = None if gout is None else analysis.psd(gout, sr, resolution_hz)[1]
+    click.echo(f"PSD (Welch, Hann, 50 % overlap, {f[1] - f[0]:.3g} Hz resolution) [g²/Hz] of {name}")
+    for target in (1.5, 2.5, 5.0, 10.0, at_hz, 100.0):
+        i = int(np.argmin(np.abs(f - target)))
+        row = f"{f[i]:>8.2f} Hz" + "".join(f"{v:>12.3e}" for v in p_in[i])
+        if p_out is not None:
+            row += "   response" + "".join(f"{v:>12.3e}" for v in p_out[i])
+        click.echo(row)
+    if gout is not None:
+        iso = analysis.isolation_at(at_hz, gin, gout, sr, resolution_hz=resolution_hz)
+        click.echo(f"isolation at {at_hz:g} Hz (1/3-octave band average): "
+                   + ", ".join(f"{a} {d:+.1f} dB" for a, d in zip("xyz", iso.db)))
+    path = save(plot_psd(f, p_in, p_out if p_out is not None else {}, f"PSD — {name}"), _figure_path(out, file, "psd.png"))
+    click.echo(f"wrote {path}")
+
+
+@main.command()
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("--stiffness", type=click.Choice(["vibration", "shock"]), default="vibration", show_default=True)
+@click.option("--out", type=click.Path(file_okay=False), default=None, help="Also write modes.png here.")
+@user_errors
+def modes(config, stiffness, out):
+    """Natural frequencies and mode directions of every statically feasible design of a config."""
+    from . import analysis
+    from .config import load_config
+    from .design import design_from_config
+    from .space import static_space
+
+    cfg = load_config(config)
+    space = static_space(cfg) if cfg.sweep else [("-", None, design_from_config(cfg))]
+    results = {}
+    click.echo(f"Natural frequencies [Hz] ({stiffness} stiffness, linearised about equilibrium, isolators only)")
+    click.echo(f"{'design':<7}{'isolator':<12}{'#':>3}  " + "".join(f"{'mode ' + str(k + 1):>15}" for k in range(6)))
+    for label, _, design in space:
+        m = analysis.modes(design, stiffness)
+        results[f"{label} {design.isolator.part}×{design.n_iso}"] = m
+        cells = "".join(f"{f:>8.2f} {d:<6}" for f, d in zip(m.freqs_hz, m.direction))
+        click.echo(f"{label:<7}{design.isolator.part:<12}{design.n_iso:>3}  {cells}")
+    if out:
+        from .plots import plot_modes, save
+
+        path = save(plot_modes(results, f"Natural frequencies — {cfg.name} ({stiffness} stiffness)"), Path(out) / "modes.png")
+        click.echo(f"wrote {path}")
 
 
 # --------------------------------------------------------------------------- catalog

@@ -24,6 +24,17 @@ LAYOUTS = {
                 12: [1, 2, 3, 4, 5, 6, 10, 21, 25, 26, 27, 28, 29, 30]},
     "single": {4: [3, 13], 6: [3, 8, 13], 8: [1, 5, 11, 15]},
 }
+#: The thesis prints 14 points ("1-5, 6, 10, 21, 25, 26-30") for its 12-isolator stacked layout
+#: (Table 7-1; its D_static 0.0532 in is that of 12). ``designs`` reports the printed list;
+#: a simulation needs a consistent one, the 8-layout plus the four points 6, 10, 21, 25.
+SIMULATED_LAYOUTS = {("stacked", 12): [1, 2, 4, 5, 6, 10, 21, 25, 26, 27, 29, 30]}
+
+
+def layout_points(assembly: str, count: int) -> list:
+    """The points a simulation uses for a layout count (consistent with the count)."""
+    return SIMULATED_LAYOUTS.get((assembly, count), LAYOUTS[assembly][count])
+
+
 #: isolator faces per assembly
 ISO_FACES = {"stacked": ("bottom",), "single": ("front", "back")}
 #: which isolator mode each tray axis loads (MODEL_NOTES §3)
@@ -185,17 +196,16 @@ def bump_group(group: str, cfg, size_m) -> BumpGroup:
 def auto_points(assembly: str, iso: Isolator, mass_kg: float, count: int | None) -> list:
     """Points of the layout for ``count``, or of the smallest count inside the static load range."""
     layouts = LAYOUTS[assembly]
-    per = len(ISO_FACES[assembly])
     if count is not None:
         if count not in layouts:
             raise ConfigError(f"isolator.count: {count} has no symmetric layout for {assembly}; allowed: "
                               + ", ".join(map(str, layouts)))
-        return layouts[count]
+        return layout_points(assembly, count)
     from .feasibility import load_ok
 
-    for n, pts in layouts.items():
+    for n in layouts:
         if load_ok(iso, mass_kg, n):
-            return pts
+            return layout_points(assembly, n)
     raise ConfigError(f"isolator.points: auto found no count of {iso.part} inside its static load range "
                       f"(layouts: {', '.join(map(str, layouts))}); give points or another part")
 

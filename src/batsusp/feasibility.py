@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from .catalog import Isolator
-from .design import LAYOUTS
+from .design import LAYOUTS, layout_points
 from .units import G_M_S2, IN_M, LBF_N
 
 
@@ -55,6 +55,7 @@ class StaticDesign:
     load_min_lbf: float | None
     load_max_lbf: float
     geometry: str  # pass | not checked
+    sim_points: list = field(default_factory=list)  # the points a simulation uses (see design.SIMULATED_LAYOUTS)
     label: str = ""
 
 
@@ -95,7 +96,8 @@ def static_designs(assembly: str, parts: list[Isolator], mass_kg: float, bay_m: 
                 part=iso.part, count=count, points=list(pts), mg_over_load_max=w / hi,
                 mg_over_load_min=None if lo is None else w / lo, d_static_in=d / IN_M, d_static_m=d,
                 load_min_lbf=None if lo is None else lo / LBF_N, load_max_lbf=hi / LBF_N,
-                geometry="pass" if status == "pass" else "not checked"))
+                geometry="pass" if status == "pass" else "not checked",
+                sim_points=layout_points(assembly, count)))
     for i, d in enumerate(out.feasible):
         d.label = chr(ord("A") + i) if i < 26 else str(i + 1)
     return out

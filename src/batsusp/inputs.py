@@ -311,3 +311,25 @@ def load_input(spec, base_dir: Path | None = None) -> TrayInput:
     if path.suffix:
         return read_record(path)
     raise BatsuspError(f"inputs: {spec!r} is not a shipped input ({', '.join(SHIPPED)}), a file, or a generator mapping")
+
+
+def read_history(path):
+    """A time history for the analysis commands: ``(sample_rate_hz, input_g, response_g, name)``.
+
+    A ``timeseries.parquet`` written by ``batsusp simulate`` gives both the tray input and the
+    battery response (``input_*_g``, ``accel_*_g``); any other record (shipped input, CSV,
+    Parquet, .mat) gives its input and ``None`` for the response.
+    """
+    path = Path(path)
+    if path.suffix.lower() == ".parquet":
+        import pandas as pd
+
+        df = pd.read_parquet(path)
+        if {"input_x_g", "accel_x_g", "t_s"} <= set(df.columns):
+            t = df["t_s"].to_numpy()
+            sr = 1.0 / float(np.mean(np.diff(t)))
+            gin = df[[f"input_{a}_g" for a in AXES]].to_numpy()
+            gout = df[[f"accel_{a}_g" for a in AXES]].to_numpy()
+            return sr, gin, gout, path.parent.name or path.stem
+    inp = load_input(str(path)) if path.stem in SHIPPED and not path.exists() else read_record(path)
+    return inp.sample_rate_hz, inp.accel_g, None, inp.name

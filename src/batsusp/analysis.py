@@ -1,0 +1,266 @@
+"""Analyses of section 7.2 and appendix C.6: SRS, PSD, isolation at 35 Hz, FFT, modes, transmissibility.
+
+Plain functions over numpy arrays; signals are ``(n,)`` or ``(n, columns)`` with one column
+per axis, units carried by the caller (g in, g out for the spectra).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .errors import BatsuspError
+
+# --------------------------------------------------------------------------- SRS
+
+
+def srs_freqs(f_min_hz: float = 1.0, f_max_hz: float = 200.0, per_octave: int = 12) -> np.ndarray:
+    """Log-spaced natural frequencies, ``per_octave`` per octave from ``f_min_hz`` up to ``f_max_hz``."""
+    if not 0 < f_min_hz < f_max_hz:
+        raise BatsuspError("srs_freqs: need 0 < f_min_hz < f_max_hz")
+    n = int(np.floor(np.log2(f_max_hz / f_min_hz) * per_octave + 1e-9))
+    return f_min_hz * 2.0 ** (np.arange(n + 1) / per_octave)
+
+
+def srs_coefficients(freqs_hz, sample_rate_hz: float, q: float = 10.0):
+    """Smallwood ramp-invariant filter coefficients for absolute acceleration (ISO 18431-4).
+
+    Returns ``b, a`` of shape ``(len(freqs), 3)``: ``y[n] = b0 x[n] + b1 x[n-1] + b2 x[n-2]
+    - a1 y[n-1] - a2 y[n-2]`` (a0 = 1). Smallwood (1980), in the form of pyyeti's ``absacce``.
+    """
+    if q <= 0.5:
+        raise BatsuspError("srs: q must be > 0.5 (underdamped oscillators)")
+    wn = 2 * np.pi * np.asarray(freqs_hz, dtype=float)
+    dt = 1.0 / sample_rate_hz
+    zeta = 1.0 / (2.0 * q)
+    wd = wn * np.sqrt(1 - zeta**2)
+    e = np.exp(-zeta * wn * dt)
+    k = dt * wd
+    c = e * np.cos(k)
+    sp = e * np.sin(k) / k
+    b = np.column_stack([1.0 - sp, 2.0 * (sp - c), e**2 - sp])
+    a = np.column_stack([np.ones_like(c), -2.0 * c, e**2])
+    return b, a
+
+
+@njit(cache=True)
+def _srs_maximax(x, b, a, n_pad, out):
+    """max |y| of each filter (rows of b, a) over each column of x followed by n_pad zeros."""
+    n, ncol = x.shape
+    for j in range(b.shape[0]):
+        b0, b1, b2 = b[j, 0], b[j, 1], b[j, 2]
+        a1, a2 = a[j, 1], a[j, 2]
+        for c in range(ncol):
+            x1 = 0.0
+            x2 = 0.0
+            y1 = 0.0
+            y2 = 0.0
+            peak = 0.0
+            for i in range(n + n_pad):
+                x0 = x[i, c] if i < n else 0.0
+                y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2
+                if abs(y0) > peak:
+                    peak = abs(y0)
+                x2 = x1
+                x1 = x0
+                y2 = y1
+                y1 = y0
+            out[j, c] = peak
+
+
+def srs(accel, sample_rate_hz: float, freqs_hz, q: float = 10.0, upsample: bool = True) -> np.ndarray:
+    """Maximax absolute-acceleration shock response spectrum, primary plus residual.
+
+    Each column of ``accel`` drives a bank of SDOF oscillators (natural frequencies
+    ``freqs_hz``, amplification ``q``, ζ = 1/(2q)) through the Smallwood ramp-invariant filter
+    [1]_, [2]_, from rest. The record is followed by zeros for at least one period of the lowest
+    frequency (``ceil(sr / f_min)`` samples) so the residual response counts ("total" time frame).
+
+    The ramp-invariant filter under-reads by about ``1 - sinc²(f/sr)`` near the sample rate, so
+    natural frequencies must stay at or below ``sample_rate_hz / 10``. Above that, with
+    ``upsample=True`` the signal is first resampled by the smallest integer factor that brings
+    ``sr`` to at least 10 × the highest frequency, with :func:`scipy.signal.resample_poly` (a
+    Kaiser-windowed FIR anti-imaging filter, i.e. band-limited interpolation); with
+    ``upsample=False`` it raises :class:`~batsusp.errors.BatsuspError`.
+
+    Parameters
+    ----------
+    accel : (n,) or (n, k) array, acceleration (any unit; the SRS has the same unit).
+    sample_rate_hz : sampling rate of ``accel``.
+    freqs_hz : natural frequencies (Hz), > 0.
+    q : dynamic amplification, Q = 1/(2ζ); 10 by default (MODEL_NOTES §8).
+
+    Returns
+    -------
+    (len(freqs_hz),) or (len(freqs_hz), k) array of peak |absolute acceleration|.
+
+    References
+    ----------
+    .. [1] ISO 18431-4, "Mechanical vibration and shock — Signal processing — Part 4:
+       Shock-response spectrum analysis".
+    .. [2] D. Smallwood, "An Improved Recursive Formula for Calculating Shock Response
+       Spectra", 51st Shock and Vibration Bulletin (1980).
+    """
+    x = np.asarray(accel, dtype=float)
+    one_d = x.ndim == 1
+    x = x.reshape(x.shape[0], -1)
+    freqs = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
+    if freqs.min() <= 0:
+        raise BatsuspError("srs: natural frequencies must be > 0 Hz")
+    sr = float(sample_rate_hz)
+    if freqs.max() > sr / 10 * (1 + 1e-12):
+        if not upsample:
+            raise BatsuspError(f"srs: {freqs.max():g} Hz is above sample_rate/10 = {sr / 10:g} Hz; "
+                               "upsample the signal or lower the frequencies")
+        from scipy.signal import resample_poly
+
+        factor = int(np.ceil(10 * freqs.max() / sr))
+        x = resample_poly(x, factor, 1, axis=0)
+        sr *= factor
+    b, a = srs_coefficients(freqs, sr, q)
+    out = np.empty((freqs.size, x.shape[1]))
+    _srs_maximax(np.ascontiguousarray(x), b, a, int(np.ceil(sr / freqs.min())), out)
+    return out[:, 0] if one_d else out
+
+
+# --------------------------------------------------------------------------- PSD, FFT
+
+def psd(accel, sample_rate_hz: float, resolution_hz: float = 0.5):
+    """One-sided power spectral density by Welch's method: Hann window, 50 % overlap.
+
+    Segments are ``round(sample_rate_hz / resolution_hz)`` samples long (shorter records use
+    their whole length, coarsening the resolution to ``sample_rate_hz / n``); each segment's
+    mean is removed. Units: (input unit)²/Hz, e.g. g²/Hz.
+
+    Returns ``freq_hz, psd`` with ``psd`` of shape (len(freq_hz),) or (len(freq_hz), k).
+    """
+    from scipy.signal import welch
+
+    x = np.asarray(accel, dtype=float)
+    nper = int(round(sample_rate_hz / resolution_hz))
+    nper = max(8, min(nper, x.shape[0]))
+    f, p = welch(x, fs=sample_rate_hz, window="hann", nperseg=nper, noverlap=nper // 2,
+                 detrend="constant", return_onesided=True, scaling="density", axis=0)
+    return f, p
+
+
+@dataclass
+class Isolation:
+    freq_hz: float
+    band_hz: tuple
+    ratio: np.ndarray  # response PSD / input PSD, band-averaged, per column
+    db: np.ndarray  # 10·log10(ratio): negative = isolation
+
+
+def isolation_at(freq_hz: float, input, response, sample_rate_hz: float, band_octave: float = 1 / 3,
+                 resolution_hz: float = 0.5) -> Isolation:
+    """Vibration isolation at ``freq_hz`` (section 7.2): response PSD over input PSD per column.
+
+    Both PSDs (Welch, :func:`psd`) are averaged over the band ``freq · 2^(±band_octave/2)`` before
+    the ratio is taken, so one noisy bin does not decide a design.
+    """
+    f, p_in = psd(input, sample_rate_hz, resolution_hz)
+    _, p_out = psd(response, sample_rate_hz, resolution_hz)
+    lo, hi = freq_hz * 2 ** (-band_octave / 2), freq_hz * 2 ** (band_octave / 2)
+    band = (f >= lo) & (f <= hi)
+    if not band.any():
+        raise BatsuspError(f"isolation_at: no PSD bin within {lo:.2f}-{hi:.2f} Hz; use a finer resolution")
+    ratio = p_out[band].mean(axis=0) / p_in[band].mean(axis=0)
+    return Isolation(freq_hz, (lo, hi), ratio, 10 * np.log10(ratio))
+
+
+def fft_amplitude(accel, sample_rate_hz: float):
+    """Single-sided amplitude spectrum (FFTEval, C.6.2): a sine of amplitude A gives A at its bin."""
+    x = np.asarray(accel, dtype=float)
+    n = x.shape[0]
+    spec = np.abs(np.fft.rfft(x, axis=0)) / n
+    spec[1:] *= 2
+    if n % 2 == 0:
+        spec[-1] /= 2
+    return np.fft.rfftfreq(n, 1.0 / sample_rate_hz), spec
+
+
+# --------------------------------------------------------------------------- modes
+
+DOF_NAMES = ("x", "y", "z", "roll", "pitch", "yaw")
+
+
+@dataclass
+class Modes:
+    mass: np.ndarray  # (6, 6)
+    stiffness: np.ndarray
+    damping: np.ndarray
+    freqs_hz: np.ndarray  # (6,), ascending
+    shapes: np.ndarray  # (6, 6) columns mass-normalised
+    zeta: np.ndarray  # (6,) modal damping ratios φᵀCφ / (2ω)
+    direction: list  # dominant DOF per mode (largest kinetic-energy share)
+
+
+def linear_matrices(design, stiffness_set: str = "vibration"):
+    """M, K, C (6×6) of the design linearised about static equilibrium, isolators only.
+
+    Generalised coordinates [Dx, Dy, Dz, φ, θ, ψ]. An isolator at body point r deflects
+    δ = D + θ × r = T·q with T = [I, −[r]×] (Eq 5-12 to first order), so K = Σ Tᵀ K_i T with
+    K_i = diag(k_x, k_y, k_comp) (at equilibrium every isolator is in compression) and C the
+    same with the low-deflection damping of Fig 4-5 (or the constant ζ).
+    """
+    from .design import compile_design
+
+    arrays = compile_design(design, stiffness_set)
+    from . import kernel
+
+    k_axes = arrays.iso_props[:3, kernel.I_K]
+    c_axes = arrays.iso_props[:3, kernel.I_CLO]
+    m = design.mass_kg
+    j = arrays.params[1:4]
+    mass = np.diag([m, m, m, *j])
+    stiff = np.zeros((6, 6))
+    damp = np.zeros((6, 6))
+    for r in arrays.iso_pos:
+        cross = np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+        t = np.hstack([np.eye(3), -cross])
+        stiff += t.T @ np.diag(k_axes) @ t
+        damp += t.T @ np.diag(c_axes) @ t
+    return mass, stiff, damp
+
+
+def modes(design, stiffness_set: str = "vibration") -> Modes:
+    """Natural frequencies (Hz), mass-normalised mode shapes, modal damping and dominant directions.
+
+    Modal damping ratios are ζ_j = φ_jᵀ C φ_j / (2 ω_j) with mass-normalised φ_j (exact when C
+    is classical; otherwise the usual diagonal approximation).
+    """
+    from scipy.linalg import eigh
+
+    mass, stiff, damp = linear_matrices(design, stiffness_set)
+    w2, phi = eigh(stiff, mass)
+    w2 = np.clip(w2, 0, None)
+    omega = np.sqrt(w2)
+    zeta = np.array([phi[:, i] @ damp @ phi[:, i] / (2 * omega[i]) if omega[i] > 0 else 0.0 for i in range(6)])
+    energy = np.diag(mass)[:, None] * phi**2
+    direction = [DOF_NAMES[int(np.argmax(energy[:, i]))] for i in range(6)]
+    return Modes(mass, stiff, damp, omega / (2 * np.pi), phi, zeta, direction)
+
+
+def transmissibility(design, freqs_hz, axis: str = "z", stiffness_set: str = "vibration"):
+    """Linear frequency response from tray acceleration along ``axis`` to battery acceleration.
+
+    Solves (K − ω²M + iωC)·q = −M·e·u for the linearised design (:func:`linear_matrices`), e
+    the unit tray acceleration on the translational DOF ``axis``; the battery's absolute
+    acceleration is −ω²·q_trans + e·u (tray axes, equal to body axes to first order).
+
+    Returns ``(magnitude, phase_rad)``, each (len(freqs_hz), 3) for battery axes x, y, z.
+    """
+    if axis not in ("x", "y", "z"):
+        raise BatsuspError(f"transmissibility: axis {axis!r}; allowed: x, y, z")
+    mass, stiff, damp = linear_matrices(design, stiffness_set)
+    e = np.zeros(6)
+    e["xyz".index(axis)] = 1.0
+    out = np.empty((len(np.atleast_1d(freqs_hz)), 3), dtype=complex)
+    for i, f in enumerate(np.atleast_1d(freqs_hz)):
+        w = 2 * np.pi * f
+        q = np.linalg.solve(stiff - w**2 * mass + 1j * w * damp, -mass @ e)
+        out[i] = -(w**2) * q[:3] + e[:3]
+    return np.abs(out), np.angle(out)
