@@ -193,17 +193,26 @@ def plot_psd(freq_hz, psd_input, psd_response, title: str, labels=("input", "res
     return fig
 
 
+def modes_by_direction(m) -> np.ndarray:
+    """Frequencies ordered x, y, z, roll, pitch, yaw: each the lowest mode that DOF dominates (NaN if none)."""
+    out = np.full(6, np.nan)
+    for f, d in sorted(zip(m.freqs_hz, m.direction)):
+        i = analysis.DOF_NAMES.index(d)
+        if np.isnan(out[i]):
+            out[i] = f
+    return out
+
+
 def plot_modes(modes_by_design: dict, title: str = "Natural frequencies"):
-    """Natural frequencies per design as grouped bars, one group per mode number (as Fig 7-43)."""
+    """Natural frequencies per design as grouped bars, one group per dominant direction (as Fig 7-43)."""
     names = list(modes_by_design)
-    freqs = np.array([modes_by_design[n].freqs_hz for n in names])  # (designs, 6)
+    freqs = np.array([modes_by_direction(modes_by_design[n]) for n in names])  # (designs, 6)
     fig, ax = plt.subplots(figsize=(10, 4.5))
     width = 0.8 / len(names)
     x = np.arange(6)
     for i, name in enumerate(names):
         ax.bar(x + (i - (len(names) - 1) / 2) * width, freqs[i], width, label=name)
-    first = modes_by_design[names[0]]
-    ax.set_xticks(x, [f"mode {k + 1}\n({first.direction[k]})" for k in range(6)])
+    ax.set_xticks(x, [f"{d} mode" for d in analysis.DOF_NAMES])
     ax.set_ylabel("natural frequency [Hz]")
     ax.set_title(title)
     ax.grid(True, axis="y", alpha=0.3)
