@@ -12,6 +12,7 @@ import numpy as np
 from numba import njit
 
 from .errors import BatsuspError
+from .kernel import srs_filter_step
 
 # --------------------------------------------------------------------------- SRS
 
@@ -50,8 +51,6 @@ def _srs_maximax(x, b, a, n_pad, out):
     """max |y| of each filter (rows of b, a) over each column of x followed by n_pad zeros."""
     n, ncol = x.shape
     for j in range(b.shape[0]):
-        b0, b1, b2 = b[j, 0], b[j, 1], b[j, 2]
-        a1, a2 = a[j, 1], a[j, 2]
         for c in range(ncol):
             x1 = 0.0
             x2 = 0.0
@@ -60,7 +59,7 @@ def _srs_maximax(x, b, a, n_pad, out):
             peak = 0.0
             for i in range(n + n_pad):
                 x0 = x[i, c] if i < n else 0.0
-                y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2
+                y0 = srs_filter_step(b, a, j, x0, x1, x2, y1, y2)
                 if abs(y0) > peak:
                     peak = abs(y0)
                 x2 = x1

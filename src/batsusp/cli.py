@@ -172,6 +172,79 @@ def _ranges(points) -> str:
     return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 2 else ", ".join(map(str, r)) for r in out)
 
 
+# --------------------------------------------------------------------------- sweep
+
+class _SweepProgress:
+    """A progress bar with designs/s and ETA, shown once the run looks longer than a second."""
+
+    def __init__(self):
+        self.bar = None
+        self.t0 = time.perf_counter()
+        self.first = None
+        self.last = 0
+
+    def __call__(self, done, total):
+        if self.first is None:
+            self.first = done
+            self.t0 = time.perf_counter()
+        if self.bar is None and total:
+            self.bar = click.progressbar(length=total, label="designs", file=sys.stderr, show_eta=True,
+                                         item_show_func=lambda _: self.rate())
+            self.bar.__enter__()
+            self.bar.update(done)
+            self.last = done
+            return
+        self.bar.update(done - self.last, current_item=done)
+        self.last = done
+
+    def rate(self):
+        dt = time.perf_counter() - self.t0
+        n = self.last - (self.first or 0)
+        return f"{n / dt:.0f} designs/s" if dt > 0 and n > 0 else ""
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.__exit__(None, None, None)
+
+
+@main.command()
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default=None, help="Dataset folder [default: results/<config name>/].")
+@click.option("--dry-run", is_flag=True, help="Print the design count, the pruning and a run-time estimate; simulate nothing.")
+@click.option("--chunk-size", type=int, default=None, help="Designs per chunk file [default: 256].")
+@click.option("--workers", type=int, default=None, help="Threads (local) or Dask workers [default: all cores].")
+@click.option("--executor", type=click.Choice(["local", "dask"]), default="local", show_default=True)
+@click.option("--scheduler", default=None, help="Dask scheduler address (default: start a LocalCluster).")
+@click.option("--overwrite", is_flag=True, help="Replace a dataset of another config in OUT.")
+@user_errors
+def sweep(config, out_dir, dry_run, chunk_size, workers, executor, scheduler, overwrite):
+    """Every design of the config's sweep under every input: metrics to a Parquet dataset."""
+    from .sweep import DEFAULT_CHUNK, estimate_seconds, plan_sweep, read_results, run_sweep, summary_table
+
+    chunk = chunk_size or DEFAULT_CHUNK
+    plan = plan_sweep(config, chunk)
+    sp = plan.space
+    click.echo(f"{plan.cfg.name}: {sp.total} designs in the space, {len(sp)} after static pruning, "
+               f"× {len(plan.inputs)} inputs ({', '.join(i.name for i in plan.inputs)}) = {len(sp) * len(plan.inputs)} rows")
+    for rule, n in sorted(sp.pruned.items(), key=lambda kv: -kv[1]):
+        click.echo(f"  removed {n:>7} by {rule}")
+    if dry_run:
+        est = estimate_seconds(plan)
+        click.echo(f"estimated run time: {est:.0f} s on this machine ({plan.n_chunks} chunks of ≤ {chunk} designs)")
+        return
+    bar = _SweepProgress()
+    t0 = time.perf_counter()
+    try:
+        manifest = run_sweep(config, out_dir, chunk_size=chunk, workers=workers, executor=executor,
+                             scheduler=scheduler, overwrite=overwrite, progress=bar)
+    finally:
+        bar.close()
+    out = Path(out_dir or Path("results") / plan.cfg.name)
+    df = read_results(out)
+    click.echo(f"wrote {manifest['n_chunks']} chunks, {len(df)} rows to {out}/ in {time.perf_counter() - t0:.1f} s")
+    click.echo(summary_table(df))
+
+
 # --------------------------------------------------------------------------- analyses
 
 def _figure_path(out, file, name):

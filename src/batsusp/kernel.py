@@ -22,7 +22,7 @@ State ``x = [Dx, Dy, Dz, φ, θ, ψ, Ḋx, Ḋy, Ḋz, p, q, r]`` (MODEL_NOTES �
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 P_MASS, P_JX, P_JY, P_JZ, P_DSTATIC, P_BREAK = range(6)
 I_K, I_CLO, I_CHI, I_TRAVEL = range(4)
@@ -164,39 +164,68 @@ def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
     force[2] = fz
 
 
+@njit(cache=True, inline="always")
+def deflection_along(x, rot, px, py, pz, axis):
+    """Component ``axis`` of δ = D + (R − I)·r at body point r."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    if axis == 0:
+        return x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
+    if axis == 1:
+        return x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
+    return x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz
+
+
+@njit(cache=True, inline="always")
+def update_probes(x, probe_pos, probe_as, probe_max):
+    """Track max σ·δ_axis of probe points over every state the integrator evaluates.
+
+    Probes let a stops-free run prove that a stop would never have engaged (vibration reuse):
+    ``probe_as[j] = (axis, sigma)``.
+    """
+    if probe_pos.shape[0] == 0:
+        return
+    rot = rotation(x[3], x[4], x[5])
+    for j in range(probe_pos.shape[0]):
+        v = probe_as[j, 1] * deflection_along(x, rot, probe_pos[j, 0], probe_pos[j, 1], probe_pos[j, 2],
+                                              int(probe_as[j, 0]))
+        if v > probe_max[j]:
+            probe_max[j] = v
+
+
 @njit(cache=True)
 def rk4_step(x, u0, u1, h, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
-             k1, k2, k3, k4, tmp, um, force):
+             k1, k2, k3, k4, tmp, um, fscratch, probe_pos, probe_as, probe_max):
     """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps.
 
-    The input is linearly interpolated between the samples ``u0`` and ``u1`` (MODEL_NOTES §6);
-    ``force`` returns the suspension force at the start of the interval.
+    On entry ``k1`` must hold ``rhs(x, u0)`` (the caller needs that force for its outputs).
+    The input is linearly interpolated between the samples ``u0`` and ``u1`` (MODEL_NOTES §6).
     """
     hs = h / substeps
     for s in range(substeps):
-        a0 = s / substeps
         am = (s + 0.5) / substeps
         a1 = (s + 1.0) / substeps
-        for i in range(3):
-            um[i] = u0[i] + a0 * (u1[i] - u0[i])
-        rhs(x, um, params, iso_pos, iso_props, bump_pos, bump_props, k1, tmp[12:15])
-        if s == 0:
-            force[0] = tmp[12]
-            force[1] = tmp[13]
-            force[2] = tmp[14]
+        if s > 0:
+            a0 = s / substeps
+            for i in range(3):
+                um[i] = u0[i] + a0 * (u1[i] - u0[i])
+            rhs(x, um, params, iso_pos, iso_props, bump_pos, bump_props, k1, fscratch)
+        update_probes(x, probe_pos, probe_as, probe_max)
         for i in range(3):
             um[i] = u0[i] + am * (u1[i] - u0[i])
         for i in range(12):
             tmp[i] = x[i] + 0.5 * hs * k1[i]
-        rhs(tmp[:12], um, params, iso_pos, iso_props, bump_pos, bump_props, k2, tmp[12:15])
+        update_probes(tmp, probe_pos, probe_as, probe_max)
+        rhs(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, k2, fscratch)
         for i in range(12):
             tmp[i] = x[i] + 0.5 * hs * k2[i]
-        rhs(tmp[:12], um, params, iso_pos, iso_props, bump_pos, bump_props, k3, tmp[12:15])
+        update_probes(tmp, probe_pos, probe_as, probe_max)
+        rhs(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, k3, fscratch)
         for i in range(3):
             um[i] = u0[i] + a1 * (u1[i] - u0[i])
         for i in range(12):
             tmp[i] = x[i] + hs * k3[i]
-        rhs(tmp[:12], um, params, iso_pos, iso_props, bump_pos, bump_props, k4, tmp[12:15])
+        update_probes(tmp, probe_pos, probe_as, probe_max)
+        rhs(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, k4, fscratch)
         for i in range(12):
             x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
@@ -214,17 +243,20 @@ def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_pr
     k2 = np.empty(12)
     k3 = np.empty(12)
     k4 = np.empty(12)
-    tmp = np.empty(15)
+    tmp = np.empty(12)
     um = np.empty(3)
     f = np.empty(3)
-    for k in range(n - 1):
+    fs = np.empty(3)
+    no_pos = np.zeros((0, 3))
+    no_as = np.zeros((0, 2))
+    no_max = np.zeros(0)
+    for k in range(n):
+        rhs(x, u[k], params, iso_pos, iso_props, bump_pos, bump_props, k1, f)
         states[k, :] = x
-        rk4_step(x, u[k], u[k + 1], dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
-                 k1, k2, k3, k4, tmp, um, f)
         forces[k, :] = f
-    states[n - 1, :] = x
-    rhs(x, u[n - 1], params, iso_pos, iso_props, bump_pos, bump_props, k1, f)
-    forces[n - 1, :] = f
+        if k < n - 1:
+            rk4_step(x, u[k], u[k + 1], dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
+                     k1, k2, k3, k4, tmp, um, fs, no_pos, no_as, no_max)
     return x
 
 
@@ -252,3 +284,160 @@ def body_accel(states, accel_tray, out):
         out[k, 0] = r00 * ax + r10 * ay + r20 * az
         out[k, 1] = r01 * ax + r11 * ay + r21 * az
         out[k, 2] = r02 * ax + r12 * ay + r22 * az
+
+
+# --------------------------------------------------------------------------- batched sweep kernel
+
+G_M_S2 = 9.81  # the same g as batsusp.units, for outputs in g
+
+#: indices of the per-design metric vector ``scalars`` of :func:`sweep_batch`
+(M_PEAK_X, M_PEAK_Y, M_PEAK_Z, M_ISO_X, M_ISO_Y, M_ISO_COMP, M_ISO_TENS,
+ M_CX_MAX, M_CX_MIN, M_CY_MAX, M_CY_MIN, M_CZ_MAX, M_CZ_MIN, M_CONTACT) = range(14)
+N_SCALARS = 14
+
+
+@njit(cache=True, inline="always")
+def srs_filter_step(b, a, j, x0, x1, x2, y1, y2):
+    """One sample of the ramp-invariant SRS recursion for natural frequency j."""
+    return b[j, 0] * x0 + b[j, 1] * x1 + b[j, 2] * x2 - a[j, 1] * y1 - a[j, 2] * y2
+
+
+@njit(cache=True, inline="always")
+def _srs_axis(x0, x1, x2, b0, b1, b2, a1, a2, y1, y2, peak):
+    """One sample of every SRS filter of one axis; a plain loop over frequencies so LLVM vectorises it."""
+    for j in range(b0.shape[0]):
+        y0 = b0[j] * x0 + b1[j] * x1 + b2[j] * x2 - a1[j] * y1[j] - a2[j] * y2[j]
+        y2[j] = y1[j]
+        y1[j] = y0
+        peak[j] = max(peak[j], abs(y0))
+
+
+@njit(cache=True)
+def _srs_sample(g, coef, xs, ys, peak):
+    """Advance the SRS filters of the three axes by one sample of ``g`` (3,), tracking peaks.
+
+    ``coef`` (5, nf) holds b0, b1, b2, a1, a2 (the same recursion as :func:`srs_filter_step`);
+    ``xs`` (3, 2) the last two inputs per axis, ``ys`` (3, 2, nf) the last two outputs.
+    """
+    for c in range(3):
+        _srs_axis(g[c], xs[c, 0], xs[c, 1], coef[0], coef[1], coef[2], coef[3], coef[4], ys[c, 0], ys[c, 1], peak[c])
+        xs[c, 1] = xs[c, 0]
+        xs[c, 0] = g[c]
+
+
+@njit(cache=True)
+def _sample_metrics(x, force, params, iso_pos, bump_pos, bump_props, corners, scalars, pen_max, g):
+    """Fold the outputs at one sample into the running metrics (the same formulas as simulate)."""
+    rot = rotation(x[3], x[4], x[5])
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    m = params[P_MASS]
+    ax, ay, az = force[0] / m, force[1] / m, force[2] / m
+    g[0] = (r00 * ax + r10 * ay + r20 * az) / G_M_S2  # body axes, Rᵀ·F/m
+    g[1] = (r01 * ax + r11 * ay + r21 * az) / G_M_S2
+    g[2] = (r02 * ax + r12 * ay + r22 * az) / G_M_S2
+    for c in range(3):
+        if abs(g[c]) > scalars[M_PEAK_X + c]:
+            scalars[M_PEAK_X + c] = abs(g[c])
+    dstat = params[P_DSTATIC]
+    for i in range(iso_pos.shape[0]):
+        px, py, pz = iso_pos[i, 0], iso_pos[i, 1], iso_pos[i, 2]
+        dx = x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
+        dy = x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
+        s = x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz + dstat
+        scalars[M_ISO_X] = max(scalars[M_ISO_X], abs(dx))
+        scalars[M_ISO_Y] = max(scalars[M_ISO_Y], abs(dy))
+        scalars[M_ISO_COMP] = max(scalars[M_ISO_COMP], s)
+        scalars[M_ISO_TENS] = max(scalars[M_ISO_TENS], -s)
+    for i in range(8):
+        px, py, pz = corners[i, 0], corners[i, 1], corners[i, 2]
+        for c in range(3):
+            v = deflection_along(x, rot, px, py, pz, c)
+            scalars[M_CX_MAX + 2 * c] = max(scalars[M_CX_MAX + 2 * c], v)
+            scalars[M_CX_MIN + 2 * c] = min(scalars[M_CX_MIN + 2 * c], v)
+    touching = False
+    for j in range(bump_pos.shape[0]):
+        e = bump_props[j, B_SIGMA] * deflection_along(x, rot, bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2],
+                                                      int(bump_props[j, B_AXIS])) - bump_props[j, B_ENGAGE]
+        pen = max(e, 0.0)
+        if pen > pen_max[j]:
+            pen_max[j] = pen
+        if pen > 0.0:
+            touching = True
+    if touching:
+        scalars[M_CONTACT] += 1.0
+
+
+@njit(cache=True)
+def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_props, corners,
+               srs_b, srs_a, n_pad, probe_pos, probe_as,
+               scalars, srs_peak, pen_max, probe_max, hist):
+    """Integrate one design over the whole input, folding every metric in as it goes.
+
+    No time history is stored unless ``hist`` has a row per sample (vibration isolation).
+    """
+    n = u.shape[0]
+    x = x0.copy()
+    k1 = np.empty(12)
+    k2 = np.empty(12)
+    k3 = np.empty(12)
+    k4 = np.empty(12)
+    tmp = np.empty(12)
+    um = np.empty(3)
+    f = np.empty(3)
+    fs = np.empty(3)
+    g = np.empty(3)
+    xs = np.zeros((3, 2))
+    ys = np.zeros((3, 2, srs_b.shape[0]))
+    coef = np.empty((5, srs_b.shape[0]))
+    for j in range(srs_b.shape[0]):
+        coef[0, j] = srs_b[j, 0]
+        coef[1, j] = srs_b[j, 1]
+        coef[2, j] = srs_b[j, 2]
+        coef[3, j] = srs_a[j, 1]
+        coef[4, j] = srs_a[j, 2]
+    for c in range(scalars.shape[0]):
+        scalars[c] = 0.0
+    for c in range(3):
+        scalars[M_ISO_COMP] = -np.inf
+        scalars[M_ISO_TENS] = -np.inf
+        scalars[M_CX_MAX + 2 * c] = -np.inf
+        scalars[M_CX_MIN + 2 * c] = np.inf
+    srs_peak[:, :] = 0.0
+    pen_max[:] = 0.0
+    probe_max[:] = -np.inf
+    keep = hist.shape[0] == n
+    for k in range(n):
+        rhs(x, u[k], params, iso_pos, iso_props, bump_pos, bump_props, k1, f)
+        _sample_metrics(x, f, params, iso_pos, bump_pos, bump_props, corners, scalars, pen_max, g)
+        _srs_sample(g, coef, xs, ys, srs_peak)
+        if keep:
+            hist[k, 0] = g[0]
+            hist[k, 1] = g[1]
+            hist[k, 2] = g[2]
+        if k < n - 1:
+            rk4_step(x, u[k], u[k + 1], dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
+                     k1, k2, k3, k4, tmp, um, fs, probe_pos, probe_as, probe_max)
+    update_probes(x, probe_pos, probe_as, probe_max)
+    g[0] = 0.0
+    g[1] = 0.0
+    g[2] = 0.0
+    for k in range(n_pad):  # residual SRS: zeros after the record (analysis.srs, "total")
+        _srs_sample(g, coef, xs, ys, srs_peak)
+
+
+@njit(cache=True, parallel=True)
+def sweep_batch(u, dt, substeps, x0, params, iso_pos, n_iso, iso_props, bump_pos, n_bump, bump_props, corners,
+                srs_b, srs_a, n_pad, probe_pos, n_probe, probe_as,
+                scalars, srs_peak, pen_max, probe_max, hist):
+    """:func:`run_design` for every design of a padded batch, designs spread over threads.
+
+    Per design d: ``x0[d]``, ``params[d]``, the first ``n_iso[d]`` rows of ``iso_pos[d]``, the
+    first ``n_bump[d]`` of ``bump_pos[d]``/``bump_props[d]``, ``corners[d]``; outputs
+    ``scalars[d]`` (see ``M_*``), ``srs_peak[d]`` (3, nf), ``pen_max[d]`` (n_bump), ``probe_max[d]``
+    and, when ``hist.shape[1] == len(u)``, ``hist[d]`` (n, 3) body accelerations in g.
+    """
+    for d in prange(x0.shape[0]):
+        run_design(u, dt, substeps, x0[d], params[d], iso_pos[d, :n_iso[d]], iso_props[d],
+                   bump_pos[d, :n_bump[d]], bump_props[d, :n_bump[d]], corners[d],
+                   srs_b, srs_a, n_pad, probe_pos[d, :n_probe[d]], probe_as[d, :n_probe[d]],
+                   scalars[d], srs_peak[d], pen_max[d, :n_bump[d]], probe_max[d, :n_probe[d]], hist[d])

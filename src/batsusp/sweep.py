@@ -1,0 +1,514 @@
+"""The sweep engine: every design of a space under every input, metrics to a Parquet dataset.
+
+``run_sweep(config_path, out_dir)`` enumerates and prunes the space (:mod:`batsusp.space`),
+cuts it into chunks, and for each chunk integrates all its designs with the batched numba
+kernel (:func:`batsusp.kernel.sweep_batch`), metrics fused in, no time history kept. Each chunk
+is written to ``part-<chunk>.parquet`` under a temporary name and renamed, and
+``_manifest.json`` records the config, its hash, versions, catalogue and input hashes, and the
+chunk list, so an interrupted run resumes with only the missing chunks.
+
+Vibration inputs: bump stops do not change the response while they are not touched (§7.6),
+so each distinct isolator/damping design is simulated once without stops, with probes at every
+stop element of its variants; a variant whose stops the probes prove untouched (over every
+state the integrator evaluated) reuses that run exactly, the others are simulated in full.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__, analysis, geometry, kernel
+from .config import DesignConfig, load_yaml, parse_config
+from .design import Design, compile_design, stiffness_set_for
+from .errors import BatsuspError, ConfigError
+from .feasibility import dynamic_reasons, load_ok
+from .inputs import TrayInput, load_input
+from .paths import catalog_dir
+from .space import Space, build_space, design_id, design_params, silicone_area_in2
+from .units import IN_M
+
+DEFAULT_CHUNK = 256
+#: the manifest's name: the leading underscore makes pyarrow (and so ``pandas.read_parquet(OUT)``)
+#: skip it when reading OUT as a dataset
+MANIFEST = "_manifest.json"
+SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE, SRS_Q = 1.0, 200.0, 12, 10.0
+ISOLATION_HZ = 35.0
+#: designs per vibration batch (each keeps a (n, 3) history for the PSD)
+VIB_BATCH = 16
+
+
+# --------------------------------------------------------------------------- batching
+
+@dataclass
+class Batch:
+    """Padded structure-of-arrays kernel inputs for several designs under one stiffness set."""
+
+    x0: np.ndarray
+    params: np.ndarray
+    iso_pos: np.ndarray
+    n_iso: np.ndarray
+    iso_props: np.ndarray
+    bump_pos: np.ndarray
+    n_bump: np.ndarray
+    bump_props: np.ndarray
+    corners: np.ndarray
+    probe_pos: np.ndarray
+    n_probe: np.ndarray
+    probe_as: np.ndarray
+    arrays: list  # DesignArrays per design
+
+
+def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None, strip_bumps=False) -> Batch:
+    """Pad the compiled arrays of ``designs`` into one batch; ``probes[d]`` = (pos, axis-sign) arrays."""
+    arrays = [compile_design(d, s) for d, s in zip(designs, stiffness_sets)]
+    n = len(designs)
+    ni = max(a.iso_pos.shape[0] for a in arrays)
+    nb = 0 if strip_bumps else max([a.bump_pos.shape[0] for a in arrays] + [0])
+    npr = max([p[0].shape[0] for p in probes] + [0]) if probes else 0
+    b = Batch(x0=np.zeros((n, 12)), params=np.zeros((n, kernel.N_PARAMS)), iso_pos=np.zeros((n, ni, 3)),
+              n_iso=np.zeros(n, dtype=np.int64), iso_props=np.zeros((n, 4, kernel.N_ISO_PROPS)),
+              bump_pos=np.zeros((n, max(nb, 1), 3)), n_bump=np.zeros(n, dtype=np.int64),
+              bump_props=np.zeros((n, max(nb, 1), kernel.N_BUMP_PROPS)), corners=np.zeros((n, 8, 3)),
+              probe_pos=np.zeros((n, max(npr, 1), 3)), n_probe=np.zeros(n, dtype=np.int64),
+              probe_as=np.zeros((n, max(npr, 1), 2)), arrays=arrays)
+    for i, (d, a) in enumerate(zip(designs, arrays)):
+        if d.initial_state is not None:
+            b.x0[i] = d.initial_state
+        b.params[i] = a.params
+        b.iso_pos[i, : a.iso_pos.shape[0]] = a.iso_pos
+        b.n_iso[i] = a.iso_pos.shape[0]
+        b.iso_props[i] = a.iso_props
+        if not strip_bumps:
+            k = a.bump_pos.shape[0]
+            b.bump_pos[i, :k] = a.bump_pos
+            b.bump_props[i, :k] = a.bump_props
+            b.n_bump[i] = k
+        b.corners[i] = geometry.corners(d.size_m)
+        if probes:
+            pos, axs = probes[i]
+            b.probe_pos[i, : pos.shape[0]] = pos
+            b.probe_as[i, : pos.shape[0]] = axs
+            b.n_probe[i] = pos.shape[0]
+    return b
+
+
+@dataclass
+class BatchResult:
+    scalars: np.ndarray  # (n, N_SCALARS)
+    srs: np.ndarray  # (n, 3, nf)
+    pen_max: np.ndarray  # (n, nb)
+    probe_max: np.ndarray  # (n, np)
+    hist: np.ndarray  # (n, len(u), 3) or (n, 0, 3)
+
+
+def srs_setup(sample_rate_hz: float):
+    freqs = analysis.srs_freqs(SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE)
+    if freqs.max() > sample_rate_hz / 10 * (1 + 1e-12):
+        raise BatsuspError(f"sweep: the SRS reaches {freqs.max():g} Hz, above a tenth of the input's "
+                           f"{sample_rate_hz:g} Hz sample rate; resample the input to ≥ {10 * freqs.max():g} Hz")
+    b, a = analysis.srs_coefficients(freqs, sample_rate_hz, SRS_Q)
+    return freqs, b, a, int(np.ceil(sample_rate_hz / freqs.min()))
+
+
+def run_batch(batch: Batch, inp: TrayInput, substeps: int, keep_history: bool = False) -> BatchResult:
+    """Integrate a batch under one input with every metric fused (:func:`kernel.sweep_batch`)."""
+    freqs, b, a, n_pad = srs_setup(inp.sample_rate_hz)
+    n = batch.x0.shape[0]
+    out = BatchResult(scalars=np.zeros((n, kernel.N_SCALARS)), srs=np.zeros((n, 3, freqs.size)),
+                      pen_max=np.zeros(batch.bump_props.shape[:2]), probe_max=np.zeros(batch.probe_pos.shape[:2]),
+                      hist=np.zeros((n, inp.n if keep_history else 0, 3)))
+    kernel.sweep_batch(inp.accel_m_s2, inp.dt_s, substeps, batch.x0, batch.params, batch.iso_pos, batch.n_iso,
+                       batch.iso_props, batch.bump_pos, batch.n_bump, batch.bump_props, batch.corners,
+                       b, a, n_pad, batch.probe_pos, batch.n_probe, batch.probe_as,
+                       out.scalars, out.srs, out.pen_max, out.probe_max, out.hist)
+    return out
+
+
+# --------------------------------------------------------------------------- metrics → rows
+
+def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_max, isolation_db=None) -> dict:
+    """The sweep metrics of one design under one input (the same definitions as simulate.summarize)."""
+    travel = design.travel_m()
+    modes = {design.axis_mode(0): scalars[kernel.M_ISO_X] / travel[0],
+             design.axis_mode(1): scalars[kernel.M_ISO_Y] / travel[1],
+             "comp": max(scalars[kernel.M_ISO_COMP], 0.0) / travel[2],
+             "tension": max(scalars[kernel.M_ISO_TENS], 0.0) / travel[3]}
+    cl = design.clearance_m
+    by_wall = {"front": (cl["x"] - scalars[kernel.M_CX_MAX]) / IN_M, "back": (cl["x"] + scalars[kernel.M_CX_MIN]) / IN_M,
+               "right": (cl["y"] - scalars[kernel.M_CY_MAX]) / IN_M, "left": (cl["y"] + scalars[kernel.M_CY_MIN]) / IN_M,
+               "bottom": (cl["bottom"] - scalars[kernel.M_CZ_MAX]) / IN_M, "top": (cl["top"] + scalars[kernel.M_CZ_MIN]) / IN_M}
+    strain, limits = {}, {}
+    labels = arrays.bump_labels
+    thick = arrays.bump_props[:, kernel.B_THICK]
+    for g, b in design.bumps.items():
+        idx = [i for i, (f, _) in enumerate(labels) if f in geometry.GROUP_FACES[g]]
+        if b.is_linear:
+            strain[g] = None
+        else:
+            strain[g] = float(max(pen_max[i] / thick[i] for i in idx))
+            limits[g] = b.material.max_strain_frac
+    summary = {"max_iso_frac": modes, "min_clearance_in_by_wall": by_wall, "max_bump_strain": strain,
+               "bump_strain_limit": limits}
+    reasons = dynamic_reasons(summary)
+    static_ok = load_ok(design.isolator, design.mass_kg, design.n_iso)
+    if not static_ok:
+        reasons.append("static load outside the rated range")
+    g_in = inp.accel_g
+    row = {
+        "input": inp.name, "input_kind": inp.kind, "stiffness_set": arrays.stiffness_set,
+        "d_static_in": design.d_static_m / IN_M,
+    }
+    for c, ax in enumerate("xyz"):
+        row[f"peak_accel_{ax}_g"] = float(scalars[kernel.M_PEAK_X + c])
+    for c, ax in enumerate("xyz"):
+        row[f"peak_input_{ax}_g"] = float(np.abs(g_in[:, c]).max())
+    for c, ax in enumerate("xyz"):
+        row[f"srs_max_{ax}_g"] = float(srs_peak[c].max())
+    for c, ax in enumerate("xyz"):
+        row[f"srs_{ax}_g"] = srs_peak[c].astype(float).tolist()
+    for mode in ("shear", "roll", "comp", "tension"):
+        row[f"max_iso_{mode}_frac"] = float(modes[mode])
+    for g in ("x", "y", "top", "bottom"):
+        walls = [w for w, gg in (("front", "x"), ("back", "x"), ("right", "y"), ("left", "y"), ("top", "top"), ("bottom", "bottom")) if gg == g]
+        row[f"min_clearance_{g}_in"] = float(min(by_wall[w] for w in walls))
+    for g in ("x", "y", "top", "bottom"):
+        v = strain.get(g)
+        row[f"max_bump_strain_{g}"] = np.nan if v is None else v
+    row["bump_contact_frac"] = float(scalars[kernel.M_CONTACT] / inp.n) if design.bumps else 0.0
+    for c, ax in enumerate("xyz"):
+        row[f"isolation_35hz_{ax}_db"] = np.nan if isolation_db is None else float(isolation_db[c])
+    row["collision"] = any(m <= 0 for m in by_wall.values())
+    row["bottom_out"] = any(f >= 1.0 for f in modes.values())
+    row["feasible"] = not reasons
+    row["reasons"] = "; ".join(reasons)
+    row["silicone_area_in2"] = silicone_area_in2(design)
+    row["uses_estimates"] = design.uses_estimates(arrays.stiffness_set)
+    return row
+
+
+def _probe_points(design: Design):
+    """Every stop element of a design as a probe: positions and (axis, sigma)."""
+    from .design import bump_elements
+
+    pos, props, _ = bump_elements(design)
+    return pos, props[:, [kernel.B_AXIS, kernel.B_SIGMA]].copy()
+
+
+def _isolator_key(design: Design) -> str:
+    p = design_params(design)
+    return json.dumps({k: v for k, v in p.items() if not k.startswith("bump_")}, sort_keys=True, default=str)
+
+
+def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibration: bool = True) -> list[dict]:
+    """Rows (design × input) of metrics for a list of designs; the work of one chunk."""
+    rows = []
+    params = [design_params(d) for d in designs]
+    ids = [design_id(p) for p in params]
+    substeps = {d.substeps for d in designs}
+    if len(substeps) != 1:
+        raise ConfigError("sweep: substeps must be the same for every design of a sweep")
+    substeps = substeps.pop()
+    for inp in inputs:
+        sets = [stiffness_set_for(d, inp.kind) for d in designs]
+        if inp.kind == "vibration":
+            results = _vibration(designs, sets, inp, substeps, reuse_vibration)
+        else:
+            batch = make_batch(designs, sets)
+            r = run_batch(batch, inp, substeps)
+            results = [(batch.arrays[i], r.scalars[i], r.srs[i], r.pen_max[i, : batch.n_bump[i]], None, False)
+                       for i in range(len(designs))]
+        for d, p, did, (arr, sc, srs_peak, pen, iso_db, reused) in zip(designs, params, ids, results):
+            row = {"design_id": did, **p}
+            row.update(metric_row(d, arr, inp, sc, srs_peak, pen, iso_db))
+            row["vibration_reused"] = reused
+            rows.append(row)
+    return rows
+
+
+def _isolation(hist, inp):
+    return analysis.isolation_at(ISOLATION_HZ, inp.accel_g, hist, inp.sample_rate_hz).db
+
+
+def _vibration(designs, sets, inp, substeps, reuse):
+    """Vibration metrics, once per isolator/damping design where the stops stay untouched."""
+    n = len(designs)
+    results = [None] * n
+    todo = list(range(n))
+    if reuse:
+        groups: dict = {}
+        for i, d in enumerate(designs):
+            groups.setdefault(_isolator_key(d), []).append(i)
+        reps = [members[0] for members in groups.values()]
+        # one stops-free run per isolator design, probing every stop element of its variants
+        for start in range(0, len(reps), VIB_BATCH):
+            chunk = reps[start:start + VIB_BATCH]
+            member_lists = [groups[_isolator_key(designs[i])] for i in chunk]
+            probes = []
+            for members in member_lists:
+                pts = [_probe_points(designs[m]) for m in members]
+                probes.append((np.vstack([p[0] for p in pts]).reshape(-1, 3),
+                               np.vstack([p[1] for p in pts]).reshape(-1, 2)))
+            batch = make_batch([designs[i] for i in chunk], [sets[i] for i in chunk], probes=probes, strip_bumps=True)
+            r = run_batch(batch, inp, substeps, keep_history=True)
+            for k, members in enumerate(member_lists):
+                iso_db = _isolation(r.hist[k], inp)
+                offset = 0
+                for m in members:
+                    arr = compile_design(designs[m], sets[m])
+                    nb = arr.bump_pos.shape[0]
+                    reach = r.probe_max[k, offset: offset + nb]
+                    engage = arr.bump_props[:, kernel.B_ENGAGE]
+                    offset += nb
+                    if nb == 0 or np.all(reach <= engage):
+                        results[m] = (arr, r.scalars[k], r.srs[k], np.zeros(nb), iso_db, nb > 0)
+        todo = [i for i in range(n) if results[i] is None]
+    for start in range(0, len(todo), VIB_BATCH):
+        chunk = todo[start:start + VIB_BATCH]
+        batch = make_batch([designs[i] for i in chunk], [sets[i] for i in chunk])
+        r = run_batch(batch, inp, substeps, keep_history=True)
+        for k, i in enumerate(chunk):
+            results[i] = (batch.arrays[k], r.scalars[k], r.srs[k], r.pen_max[k, : batch.n_bump[k]],
+                          _isolation(r.hist[k], inp), False)
+    return results
+
+
+# --------------------------------------------------------------------------- dataset on disk
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _catalog_hashes() -> dict:
+    root = catalog_dir()
+    return {str(p.relative_to(root)): _sha256(p) for p in sorted(root.rglob("*")) if p.is_file() and p.suffix in (".csv", ".yaml")}
+
+
+def _input_hashes(inputs: list[TrayInput]) -> dict:
+    return {inp.name: hashlib.sha256(np.ascontiguousarray(inp.accel_m_s2).tobytes()).hexdigest() for inp in inputs}
+
+
+def _atomic_write_text(path: Path, text: str):
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def rows_to_table(rows: list[dict], metadata: dict):
+    import pyarrow as pa
+
+    table = pa.Table.from_pylist(rows)
+    meta = {f"batsusp.{k}": json.dumps(v) for k, v in metadata.items()}
+    return table.replace_schema_metadata(meta)
+
+
+def write_chunk(out_dir: Path, index: int, rows: list[dict], metadata: dict) -> Path:
+    """Write one chunk atomically: temporary name, then rename."""
+    import pyarrow.parquet as pq
+
+    final = out_dir / f"part-{index:05d}.parquet"
+    tmp = out_dir / f".part-{index:05d}.parquet.{os.getpid()}.tmp"
+    pq.write_table(rows_to_table(rows, metadata), tmp)
+    os.replace(tmp, final)
+    return final
+
+
+@dataclass
+class SweepPlan:
+    cfg: DesignConfig
+    raw: dict
+    space: Space
+    inputs: list
+    chunk_size: int
+    config_hash: str
+    srs_freqs_hz: list
+
+    @property
+    def n_chunks(self) -> int:
+        return (len(self.space) + self.chunk_size - 1) // self.chunk_size
+
+    def chunk_range(self, index: int) -> tuple[int, int]:
+        start = index * self.chunk_size
+        return start, min(len(self.space), start + self.chunk_size)
+
+
+def plan_sweep(config_path, chunk_size: int = DEFAULT_CHUNK) -> SweepPlan:
+    """Read, validate, enumerate and prune a sweep config; load its inputs."""
+    raw = load_yaml(config_path)
+    cfg = parse_config(raw, source=str(config_path))
+    if not cfg.sweep:
+        raise ConfigError("sweep: the config has no sweep: mapping (key paths → lists of values)")
+    if chunk_size < 1:
+        raise BatsuspError("--chunk-size must be ≥ 1")
+    space = build_space(cfg, raw)
+    base_dir = Path(config_path).resolve().parent
+    inputs = [load_input(s, base_dir=base_dir) for s in cfg.inputs]
+    names = [i.name for i in inputs]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"inputs: names repeat ({names}); give each input a distinct name")
+    freqs = [float(f) for f in analysis.srs_freqs(SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE)]
+    ident = json.dumps({"config": cfg.model_dump(mode="json"), "chunk_size": chunk_size}, sort_keys=True)
+    return SweepPlan(cfg, raw, space, inputs, chunk_size, hashlib.sha256(ident.encode()).hexdigest(), freqs)
+
+
+def _manifest(plan: SweepPlan, done: dict) -> dict:
+    return {
+        "config": plan.raw, "config_hash": plan.config_hash, "package_version": __version__,
+        "catalog_hashes": _catalog_hashes(), "input_hashes": _input_hashes(plan.inputs),
+        "inputs": [i.name for i in plan.inputs], "srs_freqs_hz": plan.srs_freqs_hz, "srs_q": SRS_Q,
+        "n_designs_total": plan.space.total, "n_designs": len(plan.space), "pruned": plan.space.pruned,
+        "chunk_size": plan.chunk_size, "n_chunks": plan.n_chunks,
+        "chunks": [{"index": i, "file": f"part-{i:05d}.parquet", "designs": list(plan.chunk_range(i)),
+                    "status": "done" if i in done else "pending", **({"rows": done[i]} if i in done else {})}
+                   for i in range(plan.n_chunks)],
+    }
+
+
+def chunk_metadata(plan: SweepPlan) -> dict:
+    return {"config_hash": plan.config_hash, "srs_freqs_hz": plan.srs_freqs_hz, "srs_q": SRS_Q,
+            "package_version": __version__}
+
+
+def compute_chunk(plan: SweepPlan, index: int) -> list[dict]:
+    start, stop = plan.chunk_range(index)
+    designs = [plan.space.design(i) for i in range(start, stop)]
+    return evaluate_designs(designs, plan.inputs)
+
+
+def prepare_out(plan: SweepPlan, out_dir: Path, overwrite: bool) -> dict:
+    """Create or reopen OUT; returns {chunk index: rows} already done. Refuses to mix configs."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    man_path = out_dir / MANIFEST
+    if man_path.exists():
+        old = json.loads(man_path.read_text())
+        if old.get("config_hash") != plan.config_hash:
+            if not overwrite:
+                raise BatsuspError(f"{out_dir} holds a sweep of another config (or chunk size); "
+                                   "use --overwrite to replace it, or another --out")
+            for p in out_dir.glob("part-*.parquet"):
+                p.unlink()
+            man_path.unlink()
+    for p in out_dir.glob(".part-*.tmp"):
+        p.unlink()  # leftovers of a killed run
+    done = {}
+    import pyarrow.parquet as pq
+
+    for i in range(plan.n_chunks):
+        f = out_dir / f"part-{i:05d}.parquet"
+        if f.exists():
+            done[i] = pq.read_metadata(f).num_rows
+    for p in out_dir.glob("part-*.parquet"):
+        if int(p.stem.split("-")[1]) >= plan.n_chunks:
+            p.unlink()
+    _atomic_write_text(man_path, json.dumps(_manifest(plan, done), indent=1))
+    return done
+
+
+def run_sweep(config_path, out_dir=None, *, chunk_size: int = DEFAULT_CHUNK, workers: int | None = None,
+              executor: str = "local", scheduler: str | None = None, overwrite: bool = False,
+              progress=None) -> dict:
+    """Run (or resume) a sweep; returns the final manifest.
+
+    ``progress(designs_done, designs_total)`` is called as chunks finish.
+    """
+    plan = plan_sweep(config_path, chunk_size)
+    out = Path(out_dir or Path("results") / plan.cfg.name)
+    done = prepare_out(plan, out, overwrite)
+    meta = chunk_metadata(plan)
+    todo = [i for i in range(plan.n_chunks) if i not in done]
+    designs_done = sum(plan.chunk_range(i)[1] - plan.chunk_range(i)[0] for i in done)
+    if progress:
+        progress(designs_done, len(plan.space))
+
+    def finish(index, nrows):
+        nonlocal designs_done
+        done[index] = nrows
+        a, b = plan.chunk_range(index)
+        designs_done += b - a
+        _atomic_write_text(out / MANIFEST, json.dumps(_manifest(plan, done), indent=1))
+        if progress:
+            progress(designs_done, len(plan.space))
+
+    if executor == "local":
+        if workers:
+            import numba
+
+            numba.set_num_threads(min(workers, numba.config.NUMBA_NUM_THREADS))
+        for i in todo:
+            rows = compute_chunk(plan, i)
+            write_chunk(out, i, rows, meta)
+            finish(i, len(rows))
+    elif executor == "dask":
+        from .distributed import run_dask
+
+        run_dask(config_path, out, plan, todo, meta, finish, workers=workers, scheduler=scheduler)
+    else:
+        raise BatsuspError(f"--executor {executor!r}; allowed: local, dask")
+    return json.loads((out / MANIFEST).read_text())
+
+
+def estimate_seconds(plan: SweepPlan, sample_designs: int = 8) -> float:
+    """Run-time estimate from a short timed run of a few designs (compile time excluded)."""
+    n = len(plan.space)
+    if n == 0:
+        return 0.0
+    pick = np.linspace(0, n - 1, min(sample_designs, n)).astype(int)
+    designs = [plan.space.design(int(i)) for i in pick]
+    steps_total = 0.0
+    per_step = []
+    for inp in plan.inputs:
+        m = min(inp.n, 400)
+        short = TrayInput(inp.name, inp.accel_m_s2[:m], inp.sample_rate_hz, inp.kind)
+        batch = make_batch(designs, [stiffness_set_for(d, inp.kind) for d in designs])
+        run_batch(batch, short, designs[0].substeps)  # warm (compile or cache load)
+        t0 = time.perf_counter()
+        run_batch(batch, short, designs[0].substeps)
+        per_step.append((time.perf_counter() - t0) / (len(designs) * m))
+        steps_total += inp.n * (1 if inp.kind == "shock" else 0.2)  # vibration: mostly reused
+    return float(np.mean(per_step) * steps_total * n)
+
+
+def read_results(out_dir):
+    """The whole dataset as one pandas DataFrame (``pandas.read_parquet(out_dir)`` does the same)."""
+    import pandas as pd
+
+    return pd.read_parquet(out_dir)
+
+
+#: metrics for the end-of-sweep table: column, lower is better
+BEST_METRICS = ("peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g", "srs_max_z_g", "max_iso_comp_frac",
+                "silicone_area_in2", "isolation_35hz_z_db")
+
+
+def summary_table(df) -> str:
+    """Designs and feasible designs per input, and the best feasible design per metric."""
+    lines = [f"{'input':<16}{'designs':>9}{'feasible':>10}"]
+    for name, g in df.groupby("input", sort=False):
+        lines.append(f"{name:<16}{len(g):>9}{int(g['feasible'].sum()):>10}")
+    ok_all = df.groupby("design_id")["feasible"].all()
+    lines.append(f"{'all inputs':<16}{ok_all.size:>9}{int(ok_all.sum()):>10}")
+    lines.append("")
+    lines.append("best feasible design per metric:")
+    for name, g in df.groupby("input", sort=False):
+        g = g[g["feasible"]]
+        if g.empty:
+            lines.append(f"  {name}: no feasible design")
+            continue
+        for col in BEST_METRICS:
+            if col not in g or g[col].isna().all():
+                continue
+            r = g.loc[g[col].idxmin()]
+            lines.append(f"  {name:<14}{col:<22}{r[col]:>10.3f}  {r['design_id']}  {r['isolator_part']}×{r['isolator_count']}"
+                         + "".join(f"  {grp}:{r[f'bump_{grp}_material']}×{r[f'bump_{grp}_sheets']}"
+                                   for grp in ("x", "y", "top", "bottom") if r[f"bump_{grp}_material"]))
+    return "\n".join(lines)
