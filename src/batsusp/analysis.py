@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from .errors import BatsuspError
-from .kernel import srs_filter_step
+from .kernel import _srs_axis
 
 # --------------------------------------------------------------------------- SRS
 
@@ -47,26 +47,28 @@ def srs_coefficients(freqs_hz, sample_rate_hz: float, q: float = 10.0):
 
 
 @njit(cache=True)
-def _srs_maximax(x, b, a, n_pad, out):
-    """max |y| of each filter (rows of b, a) over each column of x followed by n_pad zeros."""
+def _srs_maximax(x, coef, n_pad, out):
+    """max |y| of every filter over each column of x followed by n_pad zeros (kernel._srs_axis)."""
     n, ncol = x.shape
-    for j in range(b.shape[0]):
-        for c in range(ncol):
-            x1 = 0.0
-            x2 = 0.0
-            y1 = 0.0
-            y2 = 0.0
-            peak = 0.0
-            for i in range(n + n_pad):
-                x0 = x[i, c] if i < n else 0.0
-                y0 = srs_filter_step(b, a, j, x0, x1, x2, y1, y2)
-                if abs(y0) > peak:
-                    peak = abs(y0)
-                x2 = x1
-                x1 = x0
-                y2 = y1
-                y1 = y0
-            out[j, c] = peak
+    nf = coef.shape[1]
+    for c in range(ncol):
+        y1 = np.zeros(nf)
+        y2 = np.zeros(nf)
+        peak = np.zeros(nf)
+        x1 = 0.0
+        x2 = 0.0
+        for i in range(n + n_pad):
+            x0 = x[i, c] if i < n else 0.0
+            _srs_axis(x0, x1, x2, coef[0], coef[1], coef[2], coef[3], coef[4], y1, y2, peak)
+            x2 = x1
+            x1 = x0
+        out[:, c] = peak
+
+
+def srs_filter_bank(freqs_hz, sample_rate_hz: float, q: float = 10.0) -> np.ndarray:
+    """The coefficients of :func:`srs_coefficients` as one (5, nf) array: b0, b1, b2, a1, a2."""
+    b, a = srs_coefficients(freqs_hz, sample_rate_hz, q)
+    return np.ascontiguousarray(np.vstack([b.T, a[:, 1:].T]))
 
 
 def srs(accel, sample_rate_hz: float, freqs_hz, q: float = 10.0, upsample: bool = True) -> np.ndarray:
@@ -118,9 +120,8 @@ def srs(accel, sample_rate_hz: float, freqs_hz, q: float = 10.0, upsample: bool 
         factor = int(np.ceil(10 * freqs.max() / sr))
         x = resample_poly(x, factor, 1, axis=0)
         sr *= factor
-    b, a = srs_coefficients(freqs, sr, q)
     out = np.empty((freqs.size, x.shape[1]))
-    _srs_maximax(np.ascontiguousarray(x), b, a, int(np.ceil(sr / freqs.min())), out)
+    _srs_maximax(np.ascontiguousarray(x), srs_filter_bank(freqs, sr, q), int(np.ceil(sr / freqs.min())), out)
     return out[:, 0] if one_d else out
 
 

@@ -62,7 +62,7 @@ def body_moment(rot, px, py, pz, gx, gy, gz):
     return py * bz - pz * by, pz * bx - px * bz, px * by - py * bx
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
     """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
 
@@ -192,7 +192,7 @@ def update_probes(x, probe_pos, probe_as, probe_max):
             probe_max[j] = v
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rk4_step(x, u0, u1, h, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
              k1, k2, k3, k4, tmp, um, fscratch, probe_pos, probe_as, probe_max):
     """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps.
@@ -297,14 +297,9 @@ N_SCALARS = 14
 
 
 @njit(cache=True, inline="always")
-def srs_filter_step(b, a, j, x0, x1, x2, y1, y2):
-    """One sample of the ramp-invariant SRS recursion for natural frequency j."""
-    return b[j, 0] * x0 + b[j, 1] * x1 + b[j, 2] * x2 - a[j, 1] * y1 - a[j, 2] * y2
-
-
-@njit(cache=True, inline="always")
 def _srs_axis(x0, x1, x2, b0, b1, b2, a1, a2, y1, y2, peak):
-    """One sample of every SRS filter of one axis; a plain loop over frequencies so LLVM vectorises it."""
+    """One sample of the ramp-invariant SRS recursion ``y0 = b0 x0 + b1 x1 + b2 x2 - a1 y1 - a2 y2``
+    for every natural frequency of one axis, tracking max |y|; a plain loop over frequencies."""
     for j in range(b0.shape[0]):
         y0 = b0[j] * x0 + b1[j] * x1 + b2[j] * x2 - a1[j] * y1[j] - a2[j] * y2[j]
         y2[j] = y1[j]
@@ -312,11 +307,11 @@ def _srs_axis(x0, x1, x2, b0, b1, b2, a1, a2, y1, y2, peak):
         peak[j] = max(peak[j], abs(y0))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _srs_sample(g, coef, xs, ys, peak):
     """Advance the SRS filters of the three axes by one sample of ``g`` (3,), tracking peaks.
 
-    ``coef`` (5, nf) holds b0, b1, b2, a1, a2 (the same recursion as :func:`srs_filter_step`);
+    ``coef`` (5, nf) holds b0, b1, b2, a1, a2 (:func:`batsusp.analysis.srs_coefficients`);
     ``xs`` (3, 2) the last two inputs per axis, ``ys`` (3, 2, nf) the last two outputs.
     """
     for c in range(3):
@@ -325,7 +320,7 @@ def _srs_sample(g, coef, xs, ys, peak):
         xs[c, 0] = g[c]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sample_metrics(x, force, params, iso_pos, bump_pos, bump_props, corners, scalars, pen_max, g):
     """Fold the outputs at one sample into the running metrics (the same formulas as simulate)."""
     rot = rotation(x[3], x[4], x[5])
@@ -369,7 +364,7 @@ def _sample_metrics(x, force, params, iso_pos, bump_pos, bump_props, corners, sc
 
 @njit(cache=True)
 def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_props, corners,
-               srs_b, srs_a, n_pad, probe_pos, probe_as,
+               srs_coef, n_pad, probe_pos, probe_as,
                scalars, srs_peak, pen_max, probe_max, hist):
     """Integrate one design over the whole input, folding every metric in as it goes.
 
@@ -387,14 +382,7 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     fs = np.empty(3)
     g = np.empty(3)
     xs = np.zeros((3, 2))
-    ys = np.zeros((3, 2, srs_b.shape[0]))
-    coef = np.empty((5, srs_b.shape[0]))
-    for j in range(srs_b.shape[0]):
-        coef[0, j] = srs_b[j, 0]
-        coef[1, j] = srs_b[j, 1]
-        coef[2, j] = srs_b[j, 2]
-        coef[3, j] = srs_a[j, 1]
-        coef[4, j] = srs_a[j, 2]
+    ys = np.zeros((3, 2, srs_coef.shape[1]))
     for c in range(scalars.shape[0]):
         scalars[c] = 0.0
     for c in range(3):
@@ -409,7 +397,7 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     for k in range(n):
         rhs(x, u[k], params, iso_pos, iso_props, bump_pos, bump_props, k1, f)
         _sample_metrics(x, f, params, iso_pos, bump_pos, bump_props, corners, scalars, pen_max, g)
-        _srs_sample(g, coef, xs, ys, srs_peak)
+        _srs_sample(g, srs_coef, xs, ys, srs_peak)
         if keep:
             hist[k, 0] = g[0]
             hist[k, 1] = g[1]
@@ -422,12 +410,12 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     g[1] = 0.0
     g[2] = 0.0
     for k in range(n_pad):  # residual SRS: zeros after the record (analysis.srs, "total")
-        _srs_sample(g, coef, xs, ys, srs_peak)
+        _srs_sample(g, srs_coef, xs, ys, srs_peak)
 
 
 @njit(cache=True, parallel=True)
 def sweep_batch(u, dt, substeps, x0, params, iso_pos, n_iso, iso_props, bump_pos, n_bump, bump_props, corners,
-                srs_b, srs_a, n_pad, probe_pos, n_probe, probe_as,
+                srs_coef, n_pad, probe_pos, n_probe, probe_as,
                 scalars, srs_peak, pen_max, probe_max, hist):
     """:func:`run_design` for every design of a padded batch, designs spread over threads.
 
@@ -439,5 +427,5 @@ def sweep_batch(u, dt, substeps, x0, params, iso_pos, n_iso, iso_props, bump_pos
     for d in prange(x0.shape[0]):
         run_design(u, dt, substeps, x0[d], params[d], iso_pos[d, :n_iso[d]], iso_props[d],
                    bump_pos[d, :n_bump[d]], bump_props[d, :n_bump[d]], corners[d],
-                   srs_b, srs_a, n_pad, probe_pos[d, :n_probe[d]], probe_as[d, :n_probe[d]],
+                   srs_coef, n_pad, probe_pos[d, :n_probe[d]], probe_as[d, :n_probe[d]],
                    scalars[d], srs_peak[d], pen_max[d, :n_bump[d]], probe_max[d, :n_probe[d]], hist[d])

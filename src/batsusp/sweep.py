@@ -113,20 +113,19 @@ def srs_setup(sample_rate_hz: float):
     if freqs.max() > sample_rate_hz / 10 * (1 + 1e-12):
         raise BatsuspError(f"sweep: the SRS reaches {freqs.max():g} Hz, above a tenth of the input's "
                            f"{sample_rate_hz:g} Hz sample rate; resample the input to ≥ {10 * freqs.max():g} Hz")
-    b, a = analysis.srs_coefficients(freqs, sample_rate_hz, SRS_Q)
-    return freqs, b, a, int(np.ceil(sample_rate_hz / freqs.min()))
+    return freqs, analysis.srs_filter_bank(freqs, sample_rate_hz, SRS_Q), int(np.ceil(sample_rate_hz / freqs.min()))
 
 
 def run_batch(batch: Batch, inp: TrayInput, substeps: int, keep_history: bool = False) -> BatchResult:
     """Integrate a batch under one input with every metric fused (:func:`kernel.sweep_batch`)."""
-    freqs, b, a, n_pad = srs_setup(inp.sample_rate_hz)
+    freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
     n = batch.x0.shape[0]
     out = BatchResult(scalars=np.zeros((n, kernel.N_SCALARS)), srs=np.zeros((n, 3, freqs.size)),
                       pen_max=np.zeros(batch.bump_props.shape[:2]), probe_max=np.zeros(batch.probe_pos.shape[:2]),
                       hist=np.zeros((n, inp.n if keep_history else 0, 3)))
     kernel.sweep_batch(inp.accel_m_s2, inp.dt_s, substeps, batch.x0, batch.params, batch.iso_pos, batch.n_iso,
                        batch.iso_props, batch.bump_pos, batch.n_bump, batch.bump_props, batch.corners,
-                       b, a, n_pad, batch.probe_pos, batch.n_probe, batch.probe_as,
+                       coef, n_pad, batch.probe_pos, batch.n_probe, batch.probe_as,
                        out.scalars, out.srs, out.pen_max, out.probe_max, out.hist)
     return out
 
