@@ -1,6 +1,6 @@
 # Stacked battery, Design E (Table 7-1: 10 × M6-140-10 under the stack) with the silicone bump
-# stops of Table 7-2. The thesis leaves the bottom stops' points blank; points 6, 10, 21, 25
-# (free of isolators, near the corners) are our choice. Area per point 12 in² (Fig D-8).
+# stops of Table 7-2. The thesis leaves the bottom stops' points blank; we read it as "as above"
+# (the top's corner points 1, 5, 26, 30). Area per point 12 in² (Fig D-8).
 name: stacked-E
 assembly: stacked
 battery: {mass_kg: 724, size_m: [0.989, 0.456, 0.536]}
@@ -15,5 +15,5 @@ bump_stops:
   x: {material: HT-1250, sheets: 4, sheet_thickness_in: 0.125, area_in2: 12, points: [5, 10, 15], engage_frac: 0.5}
   y: {material: BF-1000, sheets: 1, sheet_thickness_in: 0.5, area_in2: 12, points: [1, 26], engage_frac: 0.5}
   top: {material: HT-1250, sheets: 3, sheet_thickness_in: 0.125, area_in2: 12, points: [1, 5, 26, 30], engage_frac: 0.5}
-  bottom: {material: HT-1250, sheets: 4, sheet_thickness_in: 0.125, area_in2: 12, points: [6, 10, 21, 25], engage_frac: 0.5}
+  bottom: {material: HT-1250, sheets: 4, sheet_thickness_in: 0.125, area_in2: 12, points: [1, 5, 26, 30], engage_frac: 0.5}
 inputs: [severe_shock, typical_shock, vibration]

@@ -36,9 +36,13 @@ What each one is built from:
 - **severe_shock** (seed 20133): an event of 30 g X / 12 g Y / 62 g Z in the first second,
   0.5 s of zero acceleration, then 25 g X / 10 g Y / 55 g Z.
 
-A shock event is a 1–2 ms half-sine impact, a longer rebound pulse that returns the tray's
-velocity to zero, decaying tray ringing near 45 and 110 Hz, a smaller secondary impact, and a
-little road noise, tapered to zero at the event's ends and scaled to the peaks above.
+A shock event is a 1–2 ms half-sine impact, a 150–300 ms rebound pulse that returns the
+tray's velocity to zero, decaying tray ringing near 45 and 110 Hz, a smaller secondary
+impact, and a little road noise; it is high-passed at 5 Hz (2nd-order Butterworth, zero
+phase), tapered to zero at the event's ends and scaled to the peaks above. The high-pass sets
+how hard the events drive the suspension's 5–15 Hz band: at 5 Hz the thesis' isolator designs
+bottom out under the severe shock without bump stops and can be kept within travel with them,
+as chapter 7 found with the real records.
 """
 
 if __name__ == "__main__":

@@ -155,13 +155,14 @@ class Isolation:
 
 
 def isolation_at(freq_hz: float, input, response, sample_rate_hz: float, band_octave: float = 1 / 3,
-                 resolution_hz: float = 0.5) -> Isolation:
+                 resolution_hz: float = 0.5, input_psd=None) -> Isolation:
     """Vibration isolation at ``freq_hz`` (section 7.2): response PSD over input PSD per column.
 
     Both PSDs (Welch, :func:`psd`) are averaged over the band ``freq · 2^(±band_octave/2)`` before
-    the ratio is taken, so one noisy bin does not decide a design.
+    the ratio is taken, so one noisy bin does not decide a design. ``input_psd`` may pass the
+    input's ``psd(input, sample_rate_hz, resolution_hz)`` when many responses share one input.
     """
-    f, p_in = psd(input, sample_rate_hz, resolution_hz)
+    f, p_in = input_psd if input_psd is not None else psd(input, sample_rate_hz, resolution_hz)
     _, p_out = psd(response, sample_rate_hz, resolution_hz)
     lo, hi = freq_hz * 2 ** (-band_octave / 2), freq_hz * 2 ** (band_octave / 2)
     band = (f >= lo) & (f <= hi)

@@ -357,6 +357,9 @@ def neo_hookean_pressure_pa(strain_frac, modulus_pa: float):
 
 
 SOLID_FIT_MAX_STRAIN = 0.40  # the fit range 0–40 % of MODEL_NOTES §11
+#: rated compression of the solid pads (no source gives one): the strain the thesis' own
+#: Table 7-2/7-4 stacks reach when the isolators use their rated travel is 55–75 %; 60 % is taken
+SOLID_RATED_STRAIN = 0.60
 
 
 @functools.lru_cache(maxsize=None)
@@ -384,8 +387,8 @@ def _silicones_cached(root: str) -> dict[str, Silicone]:
                 p_psi = neo_hookean_pressure_pa(eps, gent_modulus_pa(shore)) / PSI_PA
                 coef = fit_cubic_psi(eps * 100.0, p_psi)
                 sources["c_psi"] = f"estimate:neo-hookean-gent(Shore A {shore:g} from the part name)"
-                max_strain = SOLID_FIT_MAX_STRAIN
-                sources["max_strain_frac"] = "estimate:neo-hookean-fit-range"
+                max_strain = SOLID_RATED_STRAIN
+                sources["max_strain_frac"] = "estimate:solid-rated-compression"
             sources["zeta"] = "thesis"
             out[name] = Silicone(name=name, kind=row["kind"], c_psi=coef, max_strain_frac=max_strain,
                                  default_sheet_thickness_in=float(row["default_sheet_thickness_in"]),

@@ -80,6 +80,8 @@ def _set_path(data: dict, path: str, value):
     keys = path.split(".")
     node = data
     for i, k in enumerate(keys[:-1]):
+        if isinstance(node, dict) and node.get(k) is None and not (i == 1 and keys[0] == "bump_stops"):
+            node[k] = {}  # a section with defaults (damping, bump_stops) may be absent from the base
         if not isinstance(node, dict) or k not in node or node[k] is None:
             where = ".".join(keys[: i + 1])
             raise ConfigError(f"sweep.{path}: the base config has no {where}; give it there first "

@@ -231,50 +231,79 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
     return rows
 
 
-def _isolation(hist, inp):
-    return analysis.isolation_at(ISOLATION_HZ, inp.accel_g, hist, inp.sample_rate_hz).db
+def _group_key(design: Design, group: str) -> str:
+    p = design_params(design)
+    return json.dumps({k: v for k, v in p.items() if k.startswith(f"bump_{group}_")}, sort_keys=True, default=str)
 
 
 def _vibration(designs, sets, inp, substeps, reuse):
-    """Vibration metrics, once per isolator/damping design where the stops stay untouched."""
+    """Vibration metrics with as few 60-s runs as the physics allows (exact).
+
+    Bump stops exert no force until engaged, so a design's run equals a run with only the stop
+    groups that engage, as long as probes prove the others never reach their engage distance
+    over every state the integrator evaluates. Variants start with no active groups and share
+    one run per (isolator design, active groups); a variant whose probes show another group
+    engaging adds it and runs again with its new peers. Without ``reuse`` every design is
+    simulated with all its stops.
+    """
+    import dataclasses
+
     n = len(designs)
     results = [None] * n
-    todo = list(range(n))
-    if reuse:
+    f_in, p_in = analysis.psd(inp.accel_g, inp.sample_rate_hz)
+    iso_key = [_isolator_key(d) for d in designs]
+    active = [set() if reuse else set(d.bumps) for d in designs]
+    pending = list(range(n))
+    while pending:
         groups: dict = {}
-        for i, d in enumerate(designs):
-            groups.setdefault(_isolator_key(d), []).append(i)
-        reps = [members[0] for members in groups.values()]
-        # one stops-free run per isolator design, probing every stop element of its variants
-        for start in range(0, len(reps), VIB_BATCH):
-            chunk = reps[start:start + VIB_BATCH]
-            member_lists = [groups[_isolator_key(designs[i])] for i in chunk]
-            probes = []
-            for members in member_lists:
-                pts = [_probe_points(designs[m]) for m in members]
-                probes.append((np.vstack([p[0] for p in pts]).reshape(-1, 3),
-                               np.vstack([p[1] for p in pts]).reshape(-1, 2)))
-            batch = make_batch([designs[i] for i in chunk], [sets[i] for i in chunk], probes=probes, strip_bumps=True)
-            r = run_batch(batch, inp, substeps, keep_history=True)
-            for k, members in enumerate(member_lists):
-                iso_db = _isolation(r.hist[k], inp)
-                offset = 0
+        for i in pending:
+            key = (iso_key[i], tuple((g, _group_key(designs[i], g)) for g in sorted(active[i])))
+            groups.setdefault(key, []).append(i)
+        runs = list(groups.values())
+        still = []
+        for start in range(0, len(runs), VIB_BATCH):
+            part = runs[start:start + VIB_BATCH]
+            reps, probes, maps = [], [], []
+            for members in part:
+                d0 = designs[members[0]]
+                reps.append(dataclasses.replace(d0, bumps={g: b for g, b in d0.bumps.items() if g in active[members[0]]}))
+                index: dict = {}
+                rows_pos, rows_as, member_map = [], [], []
                 for m in members:
+                    idle = dataclasses.replace(designs[m], bumps={g: b for g, b in designs[m].bumps.items()
+                                                                  if g not in active[m]})
+                    pos, axs = _probe_points(idle)
+                    eng = compile_design(idle, sets[m]).bump_props[:, kernel.B_ENGAGE]
+                    groups_of = [g for g, b in idle.bumps.items() for face in geometry.GROUP_FACES[g] for _ in b.points]
+                    idx = []
+                    for r, a in zip(pos, axs):
+                        k = (*r.tolist(), *a.tolist())
+                        if k not in index:
+                            index[k] = len(rows_pos)
+                            rows_pos.append(r)
+                            rows_as.append(a)
+                        idx.append(index[k])
+                    member_map.append((np.array(idx, dtype=int), eng, groups_of))
+                probes.append((np.array(rows_pos).reshape(-1, 3), np.array(rows_as).reshape(-1, 2)))
+                maps.append(member_map)
+            batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes)
+            r = run_batch(batch, inp, substeps, keep_history=True)
+            for k, members in enumerate(part):
+                iso_db = analysis.isolation_at(ISOLATION_HZ, inp.accel_g, r.hist[k], inp.sample_rate_hz,
+                                               input_psd=(f_in, p_in)).db
+                rep_pen = dict(zip(batch.arrays[k].bump_labels, r.pen_max[k, : batch.n_bump[k]]))
+                for m, (idx, eng, groups_of) in zip(members, maps[k]):
+                    reach = r.probe_max[k, idx] if idx.size else np.zeros(0)
+                    newly = {g for g, hit in zip(groups_of, reach > eng) if hit}
+                    if newly:
+                        active[m] |= newly
+                        still.append(m)
+                        continue
                     arr = compile_design(designs[m], sets[m])
-                    nb = arr.bump_pos.shape[0]
-                    reach = r.probe_max[k, offset: offset + nb]
-                    engage = arr.bump_props[:, kernel.B_ENGAGE]
-                    offset += nb
-                    if nb == 0 or np.all(reach <= engage):
-                        results[m] = (arr, r.scalars[k], r.srs[k], np.zeros(nb), iso_db, nb > 0)
-        todo = [i for i in range(n) if results[i] is None]
-    for start in range(0, len(todo), VIB_BATCH):
-        chunk = todo[start:start + VIB_BATCH]
-        batch = make_batch([designs[i] for i in chunk], [sets[i] for i in chunk])
-        r = run_batch(batch, inp, substeps, keep_history=True)
-        for k, i in enumerate(chunk):
-            results[i] = (batch.arrays[k], r.scalars[k], r.srs[k], r.pen_max[k, : batch.n_bump[k]],
-                          _isolation(r.hist[k], inp), False)
+                    pen = np.array([rep_pen.get(label, 0.0) for label in arr.bump_labels])
+                    shared = len(members) > 1 or active[m] != set(designs[m].bumps)
+                    results[m] = (arr, r.scalars[k], r.srs[k], pen, iso_db, shared)
+        pending = still
     return results
 
 

@@ -60,7 +60,7 @@ def _event(t, t_impact, peak_g, rng, ring_hz=(45.0, 110.0), pulse_ms=(1.0, 2.0))
     tau = t - t_impact
     t1 = rng.uniform(*pulse_ms) * 1e-3
     pulse = np.where((tau >= 0) & (tau <= t1), np.sin(np.pi * np.clip(tau, 0, t1) / t1), 0.0)
-    gap, t2 = rng.uniform(0.02, 0.05), rng.uniform(0.03, 0.06)
+    gap, t2 = rng.uniform(0.02, 0.05), rng.uniform(0.15, 0.3)
     tr = tau - t1 - gap
     rebound = np.where((tr >= 0) & (tr <= t2), np.sin(np.pi * np.clip(tr, 0, t2) / t2), 0.0) * (t1 / t2)
     sign = rng.choice([-1.0, 1.0])
@@ -74,6 +74,18 @@ def _event(t, t_impact, peak_g, rng, ring_hz=(45.0, 110.0), pulse_ms=(1.0, 2.0))
     tau3 = t - t3
     x += np.where((tau3 >= 0) & (tau3 <= t1), -0.3 * sign * np.sin(np.pi * np.clip(tau3, 0, t1) / t1), 0.0)
     return x / np.abs(x).max() * peak_g
+
+
+HIGHPASS_HZ = 5.0
+
+
+def _highpass(x, fs):
+    """Zero-phase 2nd-order Butterworth high-pass: the impacts carry their energy above the
+    suspension's band, as the ringing of a stiff tray does (the design is then bump-stop-limited,
+    not isolator-limited, under the severe shock; see inputs/README.md)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    return sosfiltfilt(butter(2, HIGHPASS_HZ, "highpass", fs=fs, output="sos"), x)
 
 
 def _taper(t, start, end, ramp=0.1):
@@ -97,7 +109,7 @@ def _shock(name, description, seed, length_s, events, fs=SAMPLE_RATE_HZ) -> Tray
     for start, end, t_imp, peaks in events:
         w = _taper(t, start, end, ramp=0.3)
         for axis, peak in enumerate(peaks):
-            x = _event(t, t_imp + rng.uniform(0, 0.01), 1.0, rng) * w
+            x = _highpass(_event(t, t_imp + rng.uniform(0, 0.01), 1.0, rng), fs) * w
             x += 0.02 * w * rng.standard_normal(n)  # road noise under the event
             acc[:, axis] += x / np.abs(x).max() * peak
     return TrayInput(name, acc * G_M_S2, fs, "shock", provenance="synthetic", description=description,
