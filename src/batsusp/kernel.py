@@ -24,13 +24,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+#: let LLVM fuse multiply-adds (and nothing else): the same code runs simulate and the sweep,
+#: so both give the same numbers; results move by rounding only (~1e-16 relative per operation)
+FAST = {"contract"}
+
 P_MASS, P_JX, P_JY, P_JZ, P_DSTATIC, P_BREAK = range(6)
 I_K, I_CLO, I_CHI, I_TRAVEL = range(4)
 B_AXIS, B_SIGMA, B_ENGAGE, B_A1, B_A2, B_A3, B_C, B_THICK = range(8)
 N_PARAMS, N_ISO_PROPS, N_BUMP_PROPS = 6, 4, 8
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def rotation(phi, th, psi):
     """Small-angle 3-2-1 rotation body→tray, Eq 5-12, as its nine entries (row major)."""
     return (1.0, phi * th - psi, th + phi * psi,
@@ -38,7 +42,7 @@ def rotation(phi, th, psi):
             -th, phi, 1.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def rotation_rate(phi, th, psi, dphi, dth, dpsi):
     """Time derivative of Eq 5-12, Eq 5-18, row major."""
     return (0.0, phi * dth + th * dphi - dpsi, dth + phi * dpsi + psi * dphi,
@@ -46,13 +50,13 @@ def rotation_rate(phi, th, psi, dphi, dth, dpsi):
             -dth, dphi, 0.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def euler_rates(phi, th, p, q, r):
     """Eq 5-21..5-23 (small-angle Euler kinematics)."""
     return p + q * phi * th + r * th, q - r * phi, q * phi + r
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def body_moment(rot, px, py, pz, gx, gy, gz):
     """Moment r × (Rᵀ·F) of a tray-axis force F at body point r (Eq 5-47)."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
@@ -62,7 +66,7 @@ def body_moment(rot, px, py, pz, gx, gy, gz):
     return py * bz - pz * by, pz * bx - px * bz, px * by - py * bx
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
     """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
 
@@ -164,7 +168,7 @@ def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
     force[2] = fz
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def deflection_along(x, rot, px, py, pz, axis):
     """Component ``axis`` of δ = D + (R − I)·r at body point r."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
@@ -175,7 +179,7 @@ def deflection_along(x, rot, px, py, pz, axis):
     return x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def update_probes(x, probe_pos, probe_as, probe_max):
     """Track max σ·δ_axis of probe points over every state the integrator evaluates.
 
@@ -192,7 +196,7 @@ def update_probes(x, probe_pos, probe_as, probe_max):
             probe_max[j] = v
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def rk4_step(x, u0, u1, h, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
              k1, k2, k3, k4, tmp, um, fscratch, probe_pos, probe_as, probe_max):
     """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps.
@@ -230,7 +234,7 @@ def rk4_step(x, u0, u1, h, substeps, params, iso_pos, iso_props, bump_pos, bump_
             x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, states, forces):
     """Integrate over every sample of ``u`` (n, 3); fills ``states`` (n, 12) and ``forces`` (n, 3).
 
@@ -260,7 +264,7 @@ def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_pr
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def point_deflections(states, pts, out):
     """Deflection δ = D + (R − I)·r (tray axes) of body points ``pts`` (p, 3) for every state.
 
@@ -275,7 +279,7 @@ def point_deflections(states, pts, out):
             out[k, i, 2] = states[k, 2] + r20 * px + r21 * py + (r22 - 1.0) * pz
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def body_accel(states, accel_tray, out):
     """Battery acceleration in body axes, Rᵀ·a (MODEL_NOTES §5, Eq 5-49 with Rᵀ)."""
     for k in range(states.shape[0]):
@@ -296,7 +300,7 @@ G_M_S2 = 9.81  # the same g as batsusp.units, for outputs in g
 N_SCALARS = 14
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def _srs_axis(x0, x1, x2, b0, b1, b2, a1, a2, y1, y2, peak):
     """One sample of the ramp-invariant SRS recursion ``y0 = b0 x0 + b1 x1 + b2 x2 - a1 y1 - a2 y2``
     for every natural frequency of one axis, tracking max |y|; a plain loop over frequencies."""
@@ -307,7 +311,7 @@ def _srs_axis(x0, x1, x2, b0, b1, b2, a1, a2, y1, y2, peak):
         peak[j] = max(peak[j], abs(y0))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def _srs_sample(g, coef, xs, ys, peak):
     """Advance the SRS filters of the three axes by one sample of ``g`` (3,), tracking peaks.
 
@@ -320,7 +324,7 @@ def _srs_sample(g, coef, xs, ys, peak):
         xs[c, 0] = g[c]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath=FAST)
 def _sample_metrics(x, force, params, iso_pos, bump_pos, bump_props, corners, scalars, pen_max, g):
     """Fold the outputs at one sample into the running metrics (the same formulas as simulate)."""
     rot = rotation(x[3], x[4], x[5])
@@ -362,7 +366,7 @@ def _sample_metrics(x, force, params, iso_pos, bump_pos, bump_props, corners, sc
         scalars[M_CONTACT] += 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_props, corners,
                srs_coef, n_pad, probe_pos, probe_as,
                scalars, srs_peak, pen_max, probe_max, hist):
@@ -413,7 +417,7 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
         _srs_sample(g, srs_coef, xs, ys, srs_peak)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, fastmath=FAST)
 def sweep_batch(u, dt, substeps, x0, params, iso_pos, n_iso, iso_props, bump_pos, n_bump, bump_props, corners,
                 srs_coef, n_pad, probe_pos, n_probe, probe_as,
                 scalars, srs_peak, pen_max, probe_max, hist):
