@@ -203,3 +203,15 @@ def test_dry_run_prints_count_and_estimate():
     res = CliRunner().invoke(main, ["sweep", str(SMALL), "--dry-run"])
     assert res.exit_code == 0, res.output
     assert "after static pruning" in res.output and "estimated run time" in res.output
+
+
+def test_sweeping_a_whole_group_with_null_removes_it(tmp_path):
+    cfg = yaml.safe_load(SMALL.read_text())
+    cfg["sweep"] = {"bump_stops.y": [None, {"material": "linear", "stiffness_n_m": 1.0e6, "points": [1, 26],
+                                            "engage_frac": 0.6}]}
+    path = tmp_path / "g.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    plan = plan_sweep(path)
+    assert len(plan.space) == 2
+    ys = [plan.space.design(i).bumps.get("y") for i in range(2)]
+    assert ys[0] is None and ys[1].stiffness_n_m == 1.0e6 and ys[1].engage_frac == 0.6

@@ -22,6 +22,8 @@ Corners are numbered 1..8: 1 front-right-top, 2 front-left-top, 3 front-left-bot
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 FACES = ("front", "back", "right", "left", "top", "bottom")
@@ -57,6 +59,11 @@ def face_points(face: str, size_m) -> np.ndarray:
 
     Row ``k-1`` is attachment point ``k``.
     """
+    return _face_points(face, tuple(float(s) for s in size_m)).copy()
+
+
+@functools.lru_cache(maxsize=256)
+def _face_points(face: str, size_m: tuple) -> np.ndarray:
     if face not in FACE_NORMAL:
         raise ValueError(f"unknown face {face!r}; allowed: {', '.join(FACES)}")
     lx, ly, lz = size_m
@@ -86,7 +93,7 @@ def face_points(face: str, size_m) -> np.ndarray:
 
 def point_coords(face: str, points, size_m) -> np.ndarray:
     """Coordinates (m) of the given 1-based attachment points of a face, shape (len(points), 3)."""
-    allp = face_points(face, size_m)
+    allp = _face_points(face, tuple(float(s) for s in size_m))
     idx = np.asarray(points, dtype=int)
     n = face_point_count(face)
     if idx.size and (idx.min() < 1 or idx.max() > n):

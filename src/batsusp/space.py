@@ -77,6 +77,7 @@ class Axis:
 
 
 def _set_path(data: dict, path: str, value):
+    """Set a dotted key in ``data``, copying each mapping on the way (the base stays shared and untouched)."""
     keys = path.split(".")
     node = data
     for i, k in enumerate(keys[:-1]):
@@ -86,6 +87,7 @@ def _set_path(data: dict, path: str, value):
             where = ".".join(keys[: i + 1])
             raise ConfigError(f"sweep.{path}: the base config has no {where}; give it there first "
                               f"(or sweep {where} with whole mappings)")
+        node[k] = dict(node[k])
         node = node[k]
     if value is None and len(keys) >= 2 and keys[0] == "bump_stops" and len(keys) == 2:
         node.pop(keys[-1], None)  # sweeping a whole group: null = no stop in that direction
@@ -227,7 +229,7 @@ class Space:
         return int(self.kept.shape[0])
 
     def config_dict(self, i: int) -> dict:
-        data = copy.deepcopy(self.base)
+        data = dict(self.base)
         data.pop("sweep", None)
         for axis, vi in zip(self.axes, self.kept[i]):
             _apply(data, axis, axis.values[int(vi)])
@@ -269,7 +271,7 @@ def build_space(cfg: DesignConfig, base: dict) -> Space:
     iso_verdict = {}
     cache: dict = {}
     for combo in itertools.product(*[range(s) for s in sizes]) if sizes else [()]:
-        data = copy.deepcopy(base)
+        data = dict(base)
         data.pop("sweep", None)
         for axis, vi in zip(axes, combo):
             _apply(data, axis, axis.values[vi])

@@ -132,7 +132,8 @@ def run_batch(batch: Batch, inp: TrayInput, substeps: int, keep_history: bool = 
 
 # --------------------------------------------------------------------------- metrics → rows
 
-def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_max, isolation_db=None) -> dict:
+def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_max, isolation_db=None,
+               peak_input_g=None) -> dict:
     """The sweep metrics of one design under one input (the same definitions as simulate.summarize)."""
     travel = design.travel_m()
     modes = {design.axis_mode(0): scalars[kernel.M_ISO_X] / travel[0],
@@ -159,7 +160,8 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     static_ok = load_ok(design.isolator, design.mass_kg, design.n_iso)
     if not static_ok:
         reasons.append("static load outside the rated range")
-    g_in = inp.accel_g
+    if peak_input_g is None:
+        peak_input_g = np.abs(inp.accel_g).max(axis=0)
     row = {
         "input": inp.name, "input_kind": inp.kind, "stiffness_set": arrays.stiffness_set,
         "d_static_in": design.d_static_m / IN_M,
@@ -167,7 +169,7 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     for c, ax in enumerate("xyz"):
         row[f"peak_accel_{ax}_g"] = float(scalars[kernel.M_PEAK_X + c])
     for c, ax in enumerate("xyz"):
-        row[f"peak_input_{ax}_g"] = float(np.abs(g_in[:, c]).max())
+        row[f"peak_input_{ax}_g"] = float(peak_input_g[c])
     for c, ax in enumerate("xyz"):
         row[f"srs_max_{ax}_g"] = float(srs_peak[c].max())
     for c, ax in enumerate("xyz"):
@@ -192,17 +194,12 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     return row
 
 
-def _probe_points(design: Design):
-    """Every stop element of a design as a probe: positions and (axis, sigma)."""
-    from .design import bump_elements
-
-    pos, props, _ = bump_elements(design)
-    return pos, props[:, [kernel.B_AXIS, kernel.B_SIGMA]].copy()
-
-
-def _isolator_key(design: Design) -> str:
-    p = design_params(design)
-    return json.dumps({k: v for k, v in p.items() if not k.startswith("bump_")}, sort_keys=True, default=str)
+def _param_keys(params: dict) -> tuple[str, dict]:
+    """(isolator/damping key, per-group keys) of a design's flat parameters."""
+    iso = json.dumps({k: v for k, v in params.items() if not k.startswith("bump_")}, sort_keys=True, default=str)
+    groups = {g: json.dumps({k: v for k, v in params.items() if k.startswith(f"bump_{g}_")}, sort_keys=True,
+                            default=str) for g in geometry.GROUPS}
+    return iso, groups
 
 
 def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibration: bool = True) -> list[dict]:
@@ -210,14 +207,16 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
     rows = []
     params = [design_params(d) for d in designs]
     ids = [design_id(p) for p in params]
+    keys = [_param_keys(p) for p in params]
     substeps = {d.substeps for d in designs}
     if len(substeps) != 1:
         raise ConfigError("sweep: substeps must be the same for every design of a sweep")
     substeps = substeps.pop()
     for inp in inputs:
         sets = [stiffness_set_for(d, inp.kind) for d in designs]
+        peak_in = np.abs(inp.accel_g).max(axis=0)
         if inp.kind == "vibration":
-            results = _vibration(designs, sets, inp, substeps, reuse_vibration)
+            results = _vibration(designs, sets, inp, substeps, reuse_vibration, keys)
         else:
             batch = make_batch(designs, sets)
             r = run_batch(batch, inp, substeps)
@@ -225,18 +224,13 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
                        for i in range(len(designs))]
         for d, p, did, (arr, sc, srs_peak, pen, iso_db, reused) in zip(designs, params, ids, results):
             row = {"design_id": did, **p}
-            row.update(metric_row(d, arr, inp, sc, srs_peak, pen, iso_db))
+            row.update(metric_row(d, arr, inp, sc, srs_peak, pen, iso_db, peak_in))
             row["vibration_reused"] = reused
             rows.append(row)
     return rows
 
 
-def _group_key(design: Design, group: str) -> str:
-    p = design_params(design)
-    return json.dumps({k: v for k, v in p.items() if k.startswith(f"bump_{group}_")}, sort_keys=True, default=str)
-
-
-def _vibration(designs, sets, inp, substeps, reuse):
+def _vibration(designs, sets, inp, substeps, reuse, keys):
     """Vibration metrics with as few 60-s runs as the physics allows (exact).
 
     Bump stops exert no force until engaged, so a design's run equals a run with only the stop
@@ -251,13 +245,13 @@ def _vibration(designs, sets, inp, substeps, reuse):
     n = len(designs)
     results = [None] * n
     f_in, p_in = analysis.psd(inp.accel_g, inp.sample_rate_hz)
-    iso_key = [_isolator_key(d) for d in designs]
+    full = [compile_design(d, s) for d, s in zip(designs, sets)]
     active = [set() if reuse else set(d.bumps) for d in designs]
     pending = list(range(n))
     while pending:
         groups: dict = {}
         for i in pending:
-            key = (iso_key[i], tuple((g, _group_key(designs[i], g)) for g in sorted(active[i])))
+            key = (keys[i][0], tuple((g, keys[i][1][g]) for g in sorted(active[i])))
             groups.setdefault(key, []).append(i)
         runs = list(groups.values())
         still = []
@@ -270,20 +264,19 @@ def _vibration(designs, sets, inp, substeps, reuse):
                 index: dict = {}
                 rows_pos, rows_as, member_map = [], [], []
                 for m in members:
-                    idle = dataclasses.replace(designs[m], bumps={g: b for g, b in designs[m].bumps.items()
-                                                                  if g not in active[m]})
-                    pos, axs = _probe_points(idle)
-                    eng = compile_design(idle, sets[m]).bump_props[:, kernel.B_ENGAGE]
-                    groups_of = [g for g, b in idle.bumps.items() for face in geometry.GROUP_FACES[g] for _ in b.points]
+                    arr = full[m]
+                    idle = [j for j, (face, _) in enumerate(arr.bump_labels) if _group_of(face) not in active[m]]
                     idx = []
-                    for r, a in zip(pos, axs):
+                    for j in idle:
+                        r, a = arr.bump_pos[j], arr.bump_props[j, [kernel.B_AXIS, kernel.B_SIGMA]]
                         k = (*r.tolist(), *a.tolist())
                         if k not in index:
                             index[k] = len(rows_pos)
                             rows_pos.append(r)
                             rows_as.append(a)
                         idx.append(index[k])
-                    member_map.append((np.array(idx, dtype=int), eng, groups_of))
+                    member_map.append((np.array(idx, dtype=int), arr.bump_props[idle, kernel.B_ENGAGE],
+                                       [_group_of(arr.bump_labels[j][0]) for j in idle]))
                 probes.append((np.array(rows_pos).reshape(-1, 3), np.array(rows_as).reshape(-1, 2)))
                 maps.append(member_map)
             batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes)
@@ -299,12 +292,18 @@ def _vibration(designs, sets, inp, substeps, reuse):
                         active[m] |= newly
                         still.append(m)
                         continue
-                    arr = compile_design(designs[m], sets[m])
-                    pen = np.array([rep_pen.get(label, 0.0) for label in arr.bump_labels])
+                    pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
                     shared = len(members) > 1 or active[m] != set(designs[m].bumps)
-                    results[m] = (arr, r.scalars[k], r.srs[k], pen, iso_db, shared)
+                    results[m] = (full[m], r.scalars[k], r.srs[k], pen, iso_db, shared)
         pending = still
     return results
+
+
+_FACE_GROUP = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
+
+
+def _group_of(face: str) -> str:
+    return _FACE_GROUP[face]
 
 
 # --------------------------------------------------------------------------- dataset on disk
@@ -360,6 +359,8 @@ class SweepPlan:
     chunk_size: int
     config_hash: str
     srs_freqs_hz: list
+    catalog_hashes: dict
+    input_hashes: dict
 
     @property
     def n_chunks(self) -> int:
@@ -386,13 +387,14 @@ def plan_sweep(config_path, chunk_size: int = DEFAULT_CHUNK) -> SweepPlan:
         raise ConfigError(f"inputs: names repeat ({names}); give each input a distinct name")
     freqs = [float(f) for f in analysis.srs_freqs(SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE)]
     ident = json.dumps({"config": cfg.model_dump(mode="json"), "chunk_size": chunk_size}, sort_keys=True)
-    return SweepPlan(cfg, raw, space, inputs, chunk_size, hashlib.sha256(ident.encode()).hexdigest(), freqs)
+    return SweepPlan(cfg, raw, space, inputs, chunk_size, hashlib.sha256(ident.encode()).hexdigest(), freqs,
+                     _catalog_hashes(), _input_hashes(inputs))
 
 
 def _manifest(plan: SweepPlan, done: dict) -> dict:
     return {
         "config": plan.raw, "config_hash": plan.config_hash, "package_version": __version__,
-        "catalog_hashes": _catalog_hashes(), "input_hashes": _input_hashes(plan.inputs),
+        "catalog_hashes": plan.catalog_hashes, "input_hashes": plan.input_hashes,
         "inputs": [i.name for i in plan.inputs], "srs_freqs_hz": plan.srs_freqs_hz, "srs_q": SRS_Q,
         "n_designs_total": plan.space.total, "n_designs": len(plan.space), "pruned": plan.space.pruned,
         "chunk_size": plan.chunk_size, "n_chunks": plan.n_chunks,

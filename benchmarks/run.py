@@ -1,0 +1,257 @@
+"""Sweep engine benchmarks: ``python benchmarks/run.py`` (writes benchmarks/README.md).
+
+Measured in one process, so ratios compare like with like on a shared, noisy machine:
+
+1. kernel throughput (ns per design-step, designs/s) on stacked Design E with its silicone
+   stops under the severe shock, sweep metrics on (SRS 1/12 octave 1–200 Hz, 3 axes), for
+   batches of 1, 64 and 4096 designs on 1 and 2 threads;
+2. the baseline an engineer would otherwise write: ``scipy.integrate.solve_ivp`` over a
+   vectorised numpy right-hand side of the same model, on a few designs, and the ratio;
+3. ``batsusp sweep configs/stacked.yaml`` end to end: designs/s and the share of time in the kernel;
+4. peak memory of planning (enumerating and pruning) 10k- and 100k-design spaces, each in a
+   fresh process.
+
+Compile time is excluded (every kernel is called once before it is timed).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+
+from batsusp import __version__, kernel, sweep  # noqa: E402
+from batsusp.config import load_config  # noqa: E402
+from batsusp.design import compile_design, design_from_config  # noqa: E402
+from batsusp.inputs import load_input  # noqa: E402
+
+
+def machine() -> str:
+    cpu = "unknown CPU"
+    try:
+        cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return (f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}, "
+            f"numba {numba.__version__}, batsusp {__version__}, {time.strftime('%Y-%m-%d')}")
+
+
+# --------------------------------------------------------------------------- 1. kernel
+
+def kernel_throughput(design, inp, batches=(1, 64, 4096), threads=(1, 2), repeats=3):
+    rows = []
+    for nd in batches:
+        batch = sweep.make_batch([design] * nd, ["shock"] * nd)
+        sweep.run_batch(batch, inp, 1)  # compile or load the cache
+        for th in threads:
+            numba.set_num_threads(th)
+            best = min(_timed(lambda: sweep.run_batch(batch, inp, 1)) for _ in range(repeats if nd < 4096 else 1))
+            rows.append({"designs": nd, "threads": th, "seconds": best,
+                         "ns_per_design_step": best * 1e9 / (nd * inp.n), "designs_per_s": nd / best})
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    return rows
+
+
+def _timed(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
+# --------------------------------------------------------------------------- 2. baseline
+
+def numpy_rhs_factory(arrays, u, dt):
+    """The model's right-hand side as an engineer writes it in numpy: vectorised over elements."""
+    m, jx, jy, jz, dstat, brk = arrays.params
+    ip, props = arrays.iso_pos, arrays.iso_props
+    bp, bprops = arrays.bump_pos, arrays.bump_props
+    axis = bprops[:, kernel.B_AXIS].astype(int)
+    sigma, engage = bprops[:, kernel.B_SIGMA], bprops[:, kernel.B_ENGAGE]
+    a1, a2, a3, cb = bprops[:, kernel.B_A1], bprops[:, kernel.B_A2], bprops[:, kernel.B_A3], bprops[:, kernel.B_C]
+    t_grid = np.arange(len(u)) * dt
+    J = np.array([jx, jy, jz])
+
+    def rhs(t, x):
+        ut = np.array([np.interp(t, t_grid, u[:, i]) for i in range(3)])
+        phi, th, psi = x[3:6]
+        p, q, r = x[9:12]
+        de = np.array([p + q * phi * th + r * th, q - r * phi, q * phi + r])
+        R = np.array([[1, phi * th - psi, th + phi * psi], [psi, phi * th * psi + 1, th * psi - phi], [-th, phi, 1]])
+        dphi, dth, dpsi = de
+        Rd = np.array([[0, phi * dth + th * dphi - dpsi, dth + phi * dpsi + psi * dphi],
+                       [dpsi, phi * psi * dth + phi * th * dpsi + th * psi * dphi, th * dpsi + psi * dth - dphi],
+                       [-dth, dphi, 0]])
+        d = x[0:3] + ip @ (R - np.eye(3)).T
+        v = x[6:9] + ip @ Rd.T
+        f = np.empty_like(d)
+        for a in (0, 1):
+            c = np.where(np.abs(d[:, a]) < brk * props[a, 3], props[a, 1], props[a, 2])
+            f[:, a] = -props[a, 0] * d[:, a] - c * v[:, a]
+        s = d[:, 2] + dstat
+        cc = np.where(s < brk * props[2, 3], props[2, 1], props[2, 2])
+        ct = np.where(-s < brk * props[3, 3], props[3, 1], props[3, 2])
+        f[:, 2] = np.where(s >= 0, -props[2, 0] * d[:, 2] - cc * v[:, 2],
+                           -props[3, 0] * s + props[2, 0] * dstat - ct * v[:, 2])
+        F = f.sum(axis=0)
+        tau = np.cross(ip, f @ R).sum(axis=0)
+        if len(bp):
+            db = x[0:3] + bp @ (R - np.eye(3)).T
+            vb = x[6:9] + bp @ Rd.T
+            idx = np.arange(len(bp))
+            e = sigma * db[idx, axis] - engage
+            mag = e * (a1 + e * (a2 + e * a3)) + cb * sigma * vb[idx, axis]
+            mag = np.where((e > 0) & (mag > 0), mag, 0.0)
+            fb = np.zeros_like(db)
+            fb[idx, axis] = -sigma * mag
+            F = F + fb.sum(axis=0)
+            tau = tau + np.cross(bp, fb @ R).sum(axis=0)
+        xd = np.empty(12)
+        xd[0:3] = x[6:9]
+        xd[3:6] = de
+        xd[6:9] = F / m - ut
+        xd[9] = ((jy - jz) * q * r + tau[0]) / jx
+        xd[10] = ((jz - jx) * p * r + tau[1]) / jy
+        xd[11] = ((jx - jy) * p * q + tau[2]) / jz
+        return xd
+
+    return rhs
+
+
+def baseline(design, inp, n_designs=2):
+    from scipy.integrate import solve_ivp
+
+    arrays = compile_design(design, "shock")
+    rhs = numpy_rhs_factory(arrays, inp.accel_m_s2, inp.dt_s)
+    times = []
+    for _ in range(n_designs):
+        t0 = time.perf_counter()
+        sol = solve_ivp(rhs, (0, inp.t_s[-1]), np.zeros(12), method="RK45", t_eval=inp.t_s, rtol=1e-6,
+                        atol=1e-9, max_step=inp.dt_s)
+        times.append(time.perf_counter() - t0)
+    # the baseline then needs the outputs the sweep computes; the SRS alone (3 axes, 93 freqs):
+    from batsusp import analysis
+
+    acc = np.array([rhs(t, x)[6:9] + np.array([np.interp(t, inp.t_s, inp.accel_m_s2[:, i]) for i in range(3)])
+                    for t, x in zip(sol.t, sol.y.T)])
+    t0 = time.perf_counter()
+    analysis.srs(acc / 9.81, inp.sample_rate_hz, analysis.srs_freqs(1, 200, 12))
+    srs_s = time.perf_counter() - t0
+    return {"seconds_per_design": float(np.mean(times)), "nfev": int(sol.nfev), "srs_seconds": srs_s}
+
+
+# --------------------------------------------------------------------------- 3. end to end
+
+def end_to_end(config):
+    spent = {"kernel": 0.0}
+    real = kernel.sweep_batch
+
+    def timed_kernel(*args):
+        t0 = time.perf_counter()
+        real(*args)
+        spent["kernel"] += time.perf_counter() - t0
+
+    sweep.kernel.sweep_batch = timed_kernel
+    try:
+        with tempfile.TemporaryDirectory() as out:
+            t0 = time.perf_counter()
+            manifest = sweep.run_sweep(config, out)
+            total = time.perf_counter() - t0
+    finally:
+        sweep.kernel.sweep_batch = real
+    return {"designs": manifest["n_designs"], "seconds": total, "designs_per_s": manifest["n_designs"] / total,
+            "kernel_share": spent["kernel"] / total}
+
+
+# --------------------------------------------------------------------------- 4. memory
+
+PLAN_SNIPPET = """
+import resource, sys, time, yaml
+from batsusp.sweep import plan_sweep
+t0 = time.perf_counter()
+plan = plan_sweep(sys.argv[1])
+print(len(plan.space), plan.space.total, time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+"""
+
+
+def plan_memory(n_extra_values: int):
+    """Peak RSS of planning the stacked space widened by one more sweep axis."""
+    import yaml
+
+    cfg = yaml.safe_load((ROOT / "configs" / "stacked.yaml").read_text())
+    cfg["sweep"]["damping.extra_zeta"] = [round(0.001 * i, 6) for i in range(n_extra_values)]
+    cfg["sweep"].pop("isolator.count", None)
+    cfg["sweep"]["isolator.count"] = "auto"
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as fh:
+        yaml.safe_dump(cfg, fh)
+    out = subprocess.run([sys.executable, "-c", PLAN_SNIPPET, fh.name], capture_output=True, text=True, check=True)
+    kept, total, secs, rss = out.stdout.split()
+    return {"designs": int(total), "kept": int(kept), "seconds": float(secs), "peak_rss_mb": float(rss)}
+
+
+def main():
+    cfg = load_config(ROOT / "configs" / "stacked_E.yaml")
+    design = design_from_config(cfg)
+    inp = load_input("severe_shock")
+    res = {"machine": machine(), "steps": inp.n}
+    print("kernel throughput …", flush=True)
+    res["kernel"] = kernel_throughput(design, inp)
+    print("solve_ivp baseline …", flush=True)
+    res["baseline"] = baseline(design, inp)
+    print("end to end …", flush=True)
+    res["end_to_end"] = end_to_end(ROOT / "configs" / "stacked.yaml")
+    print("planning memory …", flush=True)
+    res["memory"] = [plan_memory(2), plan_memory(17)]
+    (ROOT / "benchmarks" / "results.json").write_text(json.dumps(res, indent=1))
+    write_readme(res)
+    print((ROOT / "benchmarks" / "README.md").read_text())
+
+
+def write_readme(res):
+    k2 = min((r for r in res["kernel"] if r["threads"] == 2), key=lambda r: r["ns_per_design_step"])
+    per_design_kernel = k2["seconds"] / k2["designs"]
+    ratio = res["baseline"]["seconds_per_design"] / per_design_kernel
+    e = res["end_to_end"]
+    lines = [
+        "# Benchmarks", "",
+        "`python benchmarks/run.py` rebuilds this page (and `results.json`). Compile time excluded.", "",
+        f"Machine: {res['machine']}.", "",
+        f"## Kernel throughput: stacked Design E, silicone stops, severe shock ({res['steps']} steps), sweep metrics on", "",
+        "| designs | threads | ns per design-step | designs/s | wall [s] |", "|---:|---:|---:|---:|---:|",
+    ]
+    for r in res["kernel"]:
+        lines.append(f"| {r['designs']} | {r['threads']} | {r['ns_per_design_step']:.0f} | {r['designs_per_s']:.1f} | {r['seconds']:.3f} |")
+    b = res["baseline"]
+    lines += ["", "## Against the baseline an engineer would write", "",
+              "`scipy.integrate.solve_ivp` (RK45, rtol 1e-6, max_step = the 0.5 ms sample interval so it sees "
+              "the input) over a vectorised numpy right-hand side of the same model, same design and input, "
+              "same process:", "",
+              "| | seconds per design |", "|---|---:|",
+              f"| solve_ivp + numpy ({b['nfev']} RHS calls) | {b['seconds_per_design']:.2f} |",
+              f"| batsusp kernel, best 2-thread batch ({k2['designs']} designs) | {per_design_kernel * 1e3:.3f} ms |",
+              f"| **ratio** | **{ratio:,.0f}×** |", "",
+              f"(The baseline's time excludes its SRS, which alone takes another {b['srs_seconds']:.3f} s per design.)", "",
+              "## End to end: `batsusp sweep configs/stacked.yaml`", "",
+              f"{e['designs']} designs × 3 inputs (severe, typical shock, 60-s vibration) in {e['seconds']:.1f} s: "
+              f"**{e['designs_per_s']:.0f} designs/s**; {100 * e['kernel_share']:.0f} % of the wall time is in the kernel.", "",
+              "## Peak memory of planning a sweep (enumeration + static pruning, fresh process)", "",
+              "| designs in the space | after pruning | seconds | peak RSS [MB] |", "|---:|---:|---:|---:|"]
+    for m in res["memory"]:
+        lines.append(f"| {m['designs']} | {m['kept']} | {m['seconds']:.1f} | {m['peak_rss_mb']:.0f} |")
+    lines += ["", "Targets (issue): ≤ 250 ns per design-step on 2 cores, ≥ 3000× the solve_ivp baseline, end to end "
+              "≥ 80 % of kernel throughput, memory flat in the number of designs (< 2 GB).", ""]
+    (ROOT / "benchmarks" / "README.md").write_text("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
