@@ -389,9 +389,9 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     ys = np.zeros((3, 2, srs_coef.shape[1]))
     for c in range(scalars.shape[0]):
         scalars[c] = 0.0
+    scalars[M_ISO_COMP] = -np.inf
+    scalars[M_ISO_TENS] = -np.inf
     for c in range(3):
-        scalars[M_ISO_COMP] = -np.inf
-        scalars[M_ISO_TENS] = -np.inf
         scalars[M_CX_MAX + 2 * c] = -np.inf
         scalars[M_CX_MIN + 2 * c] = np.inf
     srs_peak[:, :] = 0.0

@@ -149,48 +149,41 @@ def plot_fft(res, axis: int):
     return fig
 
 
-def plot_srs(freqs_hz, srs_input, srs_response, title: str, labels=("input", "response")):
-    """SRS of input and response per axis, log-log (as Fig 7-6). Arrays (len(freqs), 3) in g;
-    ``srs_response`` may be a dict label → array to overlay several designs (Fig 7-11)."""
+def _spectra(x, spec_input, spec_response, title, labels, xlabel, ylabel, vline_hz=None):
+    """Input and response spectra per axis on log-log axes; responses may be a dict label → array."""
     fig, axes = plt.subplots(1, 3, figsize=(12, 4), squeeze=False)
     axes = axes[0]
     fig.suptitle(title)
-    responses = srs_response if isinstance(srs_response, dict) else {labels[1]: srs_response}
+    responses = spec_response if isinstance(spec_response, dict) else {labels[1]: spec_response}
+    sel = x > 0
     for a, ax in enumerate(axes):
-        if srs_input is not None:
-            ax.loglog(freqs_hz, srs_input[:, a], "k--", lw=1, label=labels[0])
+        if spec_input is not None:
+            ax.loglog(x[sel], spec_input[sel, a], "k--", lw=1, label=labels[0])
         for name, s in responses.items():
-            ax.loglog(freqs_hz, s[:, a], lw=1, label=name)
+            ax.loglog(x[sel], s[sel, a], lw=1, label=name)
+        if vline_hz is not None:
+            ax.axvline(vline_hz, color="r", ls=":", lw=1.2, label=f"{vline_hz:g} Hz")
         ax.set_title(f"{AXES[a]} axis")
-        ax.set_xlabel("natural frequency [Hz]")
+        ax.set_xlabel(xlabel)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("peak absolute acceleration [g] (Q = 10)")
+    axes[0].set_ylabel(ylabel)
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     return fig
+
+
+def plot_srs(freqs_hz, srs_input, srs_response, title: str, labels=("input", "response")):
+    """SRS of input and response per axis, log-log (as Fig 7-6). Arrays (len(freqs), 3) in g;
+    ``srs_response`` may be a dict label → array to overlay several designs (Fig 7-11)."""
+    return _spectra(np.asarray(freqs_hz), srs_input, srs_response, title, labels, "natural frequency [Hz]",
+                    "peak absolute acceleration [g] (Q = 10)")
 
 
 def plot_psd(freq_hz, psd_input, psd_response, title: str, labels=("input", "response")):
     """PSD of input and response per axis with the 35 Hz line (as Fig 7-10); ``psd_response``
     may be a dict label → array to overlay designs (Figs 7-15..7-17)."""
-    fig, axes = plt.subplots(1, 3, figsize=(12, 4), squeeze=False)
-    axes = axes[0]
-    fig.suptitle(title)
-    responses = psd_response if isinstance(psd_response, dict) else {labels[1]: psd_response}
-    sel = freq_hz > 0
-    for a, ax in enumerate(axes):
-        if psd_input is not None:
-            ax.loglog(freq_hz[sel], psd_input[sel, a], "k--", lw=1, label=labels[0])
-        for name, p in responses.items():
-            ax.loglog(freq_hz[sel], p[sel, a], lw=1, label=name)
-        ax.axvline(ISOLATION_HZ, color="r", ls=":", lw=1.2, label="35 Hz")
-        ax.set_title(f"{AXES[a]} axis")
-        ax.set_xlabel("frequency [Hz]")
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("PSD [g²/Hz]")
-    axes[0].legend(fontsize=7)
-    fig.tight_layout()
-    return fig
+    return _spectra(np.asarray(freq_hz), psd_input, psd_response, title, labels, "frequency [Hz]", "PSD [g²/Hz]",
+                    vline_hz=ISOLATION_HZ)
 
 
 def modes_by_direction(m) -> np.ndarray:
