@@ -248,8 +248,19 @@ def write_readme(res):
               "| designs in the space | after pruning | seconds | peak RSS [MB] |", "|---:|---:|---:|---:|"]
     for m in res["memory"]:
         lines.append(f"| {m['designs']} | {m['kept']} | {m['seconds']:.1f} | {m['peak_rss_mb']:.0f} |")
-    lines += ["", "Targets (issue): ≤ 250 ns per design-step on 2 cores, ≥ 3000× the solve_ivp baseline, end to end "
-              "≥ 80 % of kernel throughput, memory flat in the number of designs (< 2 GB).", ""]
+    mem = res["memory"]
+    flat = mem[-1]["peak_rss_mb"] <= 1.1 * mem[0]["peak_rss_mb"] and mem[-1]["peak_rss_mb"] < 2048
+    ok = lambda c: "met" if c else "**not met**"  # noqa: E731
+    lines += ["", "## Against the targets of the sweep issue", "",
+              "| target | measured | |", "|---|---:|---|",
+              f"| ≤ 250 ns per design-step on 2 cores | {k2['ns_per_design_step']:.0f} ns | {ok(k2['ns_per_design_step'] <= 250)} |",
+              f"| ≥ 3000× faster per design than solve_ivp | {ratio:,.0f}× | {ok(ratio >= 3000)} |",
+              f"| end to end ≥ 80 % of kernel throughput | {100 * e['kernel_share']:.0f} % | {ok(e['kernel_share'] >= 0.8)} |",
+              f"| planning memory flat in designs, < 2 GB | {mem[0]['peak_rss_mb']:.0f} → {mem[-1]['peak_rss_mb']:.0f} MB | {ok(flat)} |",
+              "", "The kernel integrates one design per thread (scalar code, ~130 ns per right-hand side of "
+              "10 isolators and 18 stop elements, 4 per step) and spends ~25 % of each step in the 279 SRS "
+              "filters. A designs-in-SIMD-lanes kernel was tried and was slower under numba (its lane loops "
+              "did not vectorise); that is the open route to the 250 ns target.", ""]
     (ROOT / "benchmarks" / "README.md").write_text("\n".join(lines))
 
 
