@@ -245,6 +245,141 @@ def sweep(config, out_dir, dry_run, chunk_size, workers, executor, scheduler, ov
     click.echo(summary_table(df))
 
 
+# --------------------------------------------------------------------------- bump stop design
+
+def _engage_option(text: str | None, defaults: dict) -> dict:
+    out = dict(defaults)
+    if not text:
+        return out
+    for part in text.split(","):
+        key, _, value = part.partition("=")
+        key = key.strip()
+        if key not in out:
+            raise BatsuspError(f"--engage: direction {key!r}; allowed: x, y, top, bottom (e.g. x=0.5,top=0.75)")
+        try:
+            out[key] = float(value)
+        except ValueError:
+            raise BatsuspError(f"--engage: {part!r} needs a number, e.g. {key}=0.5") from None
+        if not 0 <= out[key] <= 1:
+            raise BatsuspError(f"--engage: {key}={out[key]} must lie in 0..1 (fraction of rated travel)")
+    return out
+
+
+def _scaled(inp, scale):
+    from .inputs import TrayInput
+
+    if scale == 1.0:
+        return inp
+    return TrayInput(f"{inp.name}×{scale:g}", inp.accel_m_s2 * scale, inp.sample_rate_hz, inp.kind,
+                     inp.provenance, inp.description)
+
+
+def _write_config(path: Path, data: dict):
+    import yaml
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+
+
+@main.command("tune-linear")
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True)
+@click.option("--engage", default=None, help="Engage fractions, e.g. x=0.5,y=0.5,top=0.5,bottom=0.5 [default: the config's, else 0.5].")
+@click.option("--input", "input_name", default="severe_shock", show_default=True, help="The shock to tune against.")
+@click.option("--input-scale", type=float, default=1.0, show_default=True, help="Multiply that input (a stress case).")
+@user_errors
+def tune_linear_cmd(config, out_dir, engage, input_name, input_scale):
+    """Linear stop stiffness per direction so that the isolators use exactly their rated travel (section 7.1)."""
+    from .config import load_config, load_yaml
+    from .design import design_from_config
+    from .inputs import load_input
+    from .optimize import DIRECTIONS, design_to_config, mode_of, tune_linear
+
+    cfg = load_config(config)
+    design = design_from_config(cfg)
+    defaults = {g: (design.bumps[g].engage_frac if g in design.bumps else 0.5) for g in DIRECTIONS}
+    inp = _scaled(load_input(input_name, base_dir=Path(config).resolve().parent), input_scale)
+    res = tune_linear(design, inp, _engage_option(engage, defaults))
+    click.echo(f"Linear bump stops tuned for {design.name} under {inp.name} ({res.simulations} simulations, batched)")
+    click.echo(f"{'direction':<10}{'mode':<9}{'engage':>7}{'stiffness [N/m]':>17}{'travel used':>13}")
+    for g in DIRECTIONS:
+        k = res.stiffness_n_m[g]
+        b = res.design.bumps.get(g)
+        click.echo(f"{g:<10}{mode_of(design, g):<9}{(b.engage_frac if b else 0):>7.0%}"
+                   f"{('no stop needed' if k is None else f'{k:.4g}'):>17}{100 * res.travel_frac[g]:>12.1f}%")
+    out = Path(out_dir)
+    _write_config(out / "tuned.yaml", design_to_config(res.design, {**load_yaml(config), "name": f"{cfg.name}-tuned"}))
+    click.echo(f"wrote {out / 'tuned.yaml'}")
+
+
+@main.command("optimize-bumpstop")
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True)
+@click.option("--engage", default=None, help="Engage fractions, e.g. x=0.5,y=0.5,top=0.5,bottom=0.5 [default 0.5 each].")
+@click.option("--exhaustive", is_flag=True, help="Also search the whole discrete stop space and report its Pareto front.")
+@click.option("--materials", default=None, help="Comma-separated materials to consider [default: the whole catalogue].")
+@click.option("--areas-in2", default="6,12,18", show_default=True, help="Areas per attachment point to consider.")
+@user_errors
+def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_in2):
+    """The silicone bump stop design of Fig 7-1 for the config's isolator design (Tables 7-2/7-4)."""
+    from . import catalog
+    from .config import load_config, load_yaml
+    from .design import design_from_config
+    from .inputs import load_input
+    from .optimize import DIRECTIONS, design_to_config, flow_chart, materials_soft_to_hard, table_rows, with_bumps
+
+    cfg = load_config(config)
+    design = with_bumps(design_from_config(cfg), {})
+    eng = _engage_option(engage, {g: 0.5 for g in DIRECTIONS})
+    mats = materials_soft_to_hard()
+    if materials:
+        names = [m.strip() for m in materials.split(",")]
+        mats = [m for m in mats if m.name in names]
+        for n in names:
+            catalog.silicone(n)
+    try:
+        areas = tuple(float(a) for a in areas_in2.split(","))
+    except ValueError:
+        raise BatsuspError("--areas-in2: a comma-separated list of numbers, e.g. 6,12,18") from None
+    inputs = [load_input(n) for n in ("severe_shock", "typical_shock", "vibration")]
+    res = flow_chart(design, inputs, eng, mats, areas)
+    out = Path(out_dir)
+    if res.design is None:
+        raise click.ClickException(f"no feasible bump stop design after {res.evaluations} simulations: {res.reason}")
+    click.echo(f"Bump stop design for {cfg.name} by the flow chart of Fig 7-1 ({res.evaluations} simulations)")
+    click.echo(f"{'Direction':<10}{'Engage':>7}  {'Material':<9}{'Thickness [in]':>15}{'# Sheets':>9}{'Area/pt [in²]':>14}  Attachment Locations")
+    for r in table_rows(res.design):
+        click.echo(f"{r['direction']:<10}{r['engage']:>7}  {r['material']:<9}{r['thickness_in']:>15}{r['sheets']:>9}"
+                   f"{(r.get('area_in2') or '-'):>14}  {r['points']}")
+    for name, row in res.rows.items():
+        peak = max(row[f"peak_accel_{a}_g"] for a in "xyz")
+        click.echo(f"  {name:<14} feasible: {'yes' if row['feasible'] else 'no'}   peak {peak:.2f} g"
+                   + ("" if row["feasible"] else f"   ({row['reasons']})"))
+    _write_config(out / "optimized.yaml", design_to_config(res.design, {**load_yaml(config), "name": f"{cfg.name}-optimized"}))
+    click.echo(f"wrote {out / 'optimized.yaml'}")
+    if exhaustive:
+        from .optimize import OBJECTIVES, exhaustive as search
+        from .plots import plot_pareto, save
+        from .space import design_id, design_params
+
+        needed = {g: None for g in DIRECTIONS if g not in res.design.bumps}
+        front = search(design, inputs, eng, mats, areas, skip=set(needed))
+        feas = front[front["feasible_all"]]
+        click.echo(f"exhaustive: {len(front)} designs over {', '.join(g for g in DIRECTIONS if g not in needed)}, "
+                   f"{len(feas)} feasible, {int(front['pareto'].sum())} on the Pareto front of "
+                   + ", ".join(OBJECTIVES))
+        if len(feas):
+            best = feas.loc[feas["silicone_area_in2"].idxmin()]
+            click.echo(f"  minimum-area feasible: {best['silicone_area_in2']:.0f} in², severe {best['severe_peak_g']:.1f} g, "
+                       f"typical {best['typical_peak_g']:.2f} g  ({best['design_id']})")
+        pick = design_id(design_params(res.design))
+        on = bool(front.loc[front["design_id"] == pick, "pareto"].any())
+        click.echo(f"  the flow chart's pick is {'on' if on else 'not on'} the front")
+        front.to_parquet(out / "exhaustive.parquet")
+        path = save(plot_pareto(front, pick, f"Bump stop trade-off — {cfg.name}"), out / "pareto.png")
+        click.echo(f"wrote {out / 'exhaustive.parquet'} and {path}")
+
+
 # --------------------------------------------------------------------------- analyses
 
 def _figure_path(out, file, name):

@@ -253,3 +253,25 @@ def write_simulation_figures(res, out_dir: Path) -> list[Path]:
     return [save(fig, Path(out_dir) / f"{name}.png") for name, fig in simulation_figures(res).items()]
 
 
+
+
+def plot_pareto(table, pick_id: str | None = None, title: str = "Bump stop trade-off"):
+    """Severe against typical shock peak acceleration of every feasible design, coloured by silicone
+    area; the Pareto front ringed and the flow chart's pick starred."""
+    feas = table[table["feasible_all"]]
+    fig, ax = plt.subplots(figsize=(7, 5))
+    sc = ax.scatter(feas["typical_peak_g"], feas["severe_peak_g"], c=feas["silicone_area_in2"], s=12, cmap="viridis")
+    front = feas[feas["pareto"]]
+    ax.scatter(front["typical_peak_g"], front["severe_peak_g"], s=60, facecolors="none", edgecolors="r",
+               label="Pareto front")
+    if pick_id is not None and (table["design_id"] == pick_id).any():
+        p = table[table["design_id"] == pick_id].iloc[0]
+        ax.scatter([p["typical_peak_g"]], [p["severe_peak_g"]], marker="*", s=200, c="k", label="flow chart pick")
+    fig.colorbar(sc, ax=ax, label="silicone area [in²]")
+    ax.set_xlabel("typical shock peak acceleration [g]")
+    ax.set_ylabel("severe shock peak acceleration [g]")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig

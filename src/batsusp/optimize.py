@@ -1,0 +1,370 @@
+"""Bump stop design (section 7.1, Fig 7-1): linear stop tuning, the flow chart, and the
+exhaustive search with its Pareto front.
+
+All simulations go through the sweep engine's batched kernel (:func:`batsusp.sweep.evaluate_designs`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import catalog, geometry
+from .design import GROUP_MODE_AXIS, BumpGroup, Design
+from .errors import BatsuspError
+from .inputs import TrayInput
+from .sweep import evaluate_designs
+from .units import IN2_M2, IN_M
+
+DIRECTIONS = ("x", "y", "top", "bottom")
+#: the walls each direction's stops guard
+WALLS = {"x": ("front", "back"), "y": ("right", "left"), "top": ("top",), "bottom": ("bottom",)}
+#: symmetric attachment point sets, fewest first (the front/back faces have 15 points)
+POINT_SETS = {
+    "x": [[3, 13], [5, 10, 15], [1, 5, 11, 15], [1, 3, 5, 11, 13, 15]],
+    "y": [[1, 26], [1, 5, 26, 30], [1, 3, 5, 26, 28, 30], [1, 5, 6, 10, 21, 25, 26, 30]],
+    "top": [[1, 5, 26, 30], [1, 3, 5, 26, 28, 30], [1, 5, 6, 10, 21, 25, 26, 30]],
+    "bottom": [[1, 5, 26, 30], [1, 3, 5, 26, 28, 30], [1, 5, 6, 10, 21, 25, 26, 30]],
+}
+AREAS_IN2 = (6.0, 12.0, 18.0)
+DEFAULT_LINEAR_POINTS = {"x": [1, 5, 11, 15], "y": [1, 5, 26, 30], "top": [1, 5, 26, 30], "bottom": [1, 5, 26, 30]}
+
+
+def mode_of(design: Design, direction: str) -> str:
+    """The isolator mode a direction's stops protect (MODEL_NOTES §4)."""
+    return design.axis_mode(GROUP_MODE_AXIS[direction])
+
+
+def with_bumps(design: Design, bumps: dict) -> Design:
+    return dataclasses.replace(design, bumps={g: b for g, b in bumps.items() if b is not None})
+
+
+# --------------------------------------------------------------------------- linear tuning
+
+@dataclass
+class TuneResult:
+    stiffness_n_m: dict  # direction -> k (None: needs no stop)
+    travel_frac: dict  # direction -> peak travel fraction of its mode with the tuned stops
+    simulations: int
+    design: Design
+    notes: list = field(default_factory=list)
+
+
+def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = None, tol: float = 0.01,
+                k_min: float = 1e3, k_max: float = 1e10, candidates: int = 8, passes: int = 6) -> TuneResult:
+    """Linear stop stiffness per direction so that the isolators use exactly their rated travel
+    in the mode each direction loads (section 7.1), within ``tol``.
+
+    Bracketing on log k with the batched kernel: each call evaluates ``candidates`` stiffnesses
+    across the current bracket, which then shrinks to the sign change of (travel − 1). The
+    directions are tuned in turn and the passes repeat until all hold at once (the stops
+    couple through rotation). A direction whose isolator stays within its travel with no stop
+    needs none and gets none.
+    """
+    engage = {g: (engage_frac or {}).get(g, design.bumps[g].engage_frac if g in design.bumps else 0.5)
+              for g in DIRECTIONS}
+    points = {g: design.bumps[g].points if g in design.bumps else DEFAULT_LINEAR_POINTS[g] for g in DIRECTIONS}
+    ks: dict = {g: None for g in DIRECTIONS}
+    sims = 0
+
+    def build(kmap):
+        return with_bumps(design, {g: (None if k is None else BumpGroup(g, points[g], engage[g], stiffness_n_m=k))
+                                   for g, k in kmap.items()})
+
+    def fracs(kmaps):
+        nonlocal sims
+        rows = evaluate_designs([build(km) for km in kmaps], [severe])
+        sims += len(kmaps)
+        return [{g: r[f"max_iso_{mode_of(design, g)}_frac"] for g in DIRECTIONS} for r in rows]
+
+    for _ in range(passes):
+        base = fracs([ks])[0]
+        if all((ks[g] is None and base[g] <= 1.0) or (ks[g] is not None and abs(base[g] - 1.0) <= tol)
+               for g in DIRECTIONS):
+            break
+        for g in DIRECTIONS:
+            free = fracs([{**ks, g: None}])[0][g]
+            if free <= 1.0:
+                ks[g] = None  # the isolator never reaches its travel: no stop needed
+                continue
+            # RK4 is stable for ω·h below about 2.8: keep each element's ω = √(k/m_bump) under 2/h
+            h = severe.dt_s / design.substeps
+            k_top = min(k_max, design.mass_kg / len(points[g]) * (2.0 / h) ** 2)
+            lo, hi = np.log(k_min), np.log(k_top)
+            best = None
+            for _ in range(12):
+                grid = np.exp(np.linspace(lo, hi, candidates))
+                f = np.array([r[g] for r in fracs([{**ks, g: float(k)} for k in grid])])
+                i = int(np.argmin(np.abs(f - 1.0)))
+                best = (float(grid[i]), float(f[i]))
+                if abs(f[i] - 1.0) <= tol / 4:
+                    break
+                above = np.nonzero(f > 1.0)[0]
+                below = np.nonzero(f <= 1.0)[0]
+                if above.size == 0:  # even the softest candidate holds: bracket lies below
+                    hi, lo = np.log(grid[0]), max(np.log(k_min), np.log(grid[0]) - 4.0)
+                    continue
+                if below.size == 0:  # even the stiffest lets it through
+                    raise BatsuspError(f"tune-linear: a {k_top:.2e} N/m stop on {g} (the stiffest RK4 integrates "
+                                       f"stably at this step) cannot keep the isolators "
+                                       f"within their {mode_of(design, g)} travel ({f[-1]:.2f} of rated)")
+                j = above.max()
+                lo, hi = np.log(grid[j]), np.log(grid[min(j + 1, len(grid) - 1)])
+            ks[g] = best[0]
+    final = fracs([ks])[0]
+    notes = [f"{g}: needs no stop ({mode_of(design, g)} peaks at {100 * final[g]:.0f} % of rated without one)"
+             for g in DIRECTIONS if ks[g] is None]
+    return TuneResult(ks, final, sims, build(ks), notes)
+
+
+# --------------------------------------------------------------------------- flow chart
+
+def materials_soft_to_hard() -> list:
+    """Catalogue silicones ordered by pressure at 40 % compression (softest first)."""
+    return sorted(catalog.silicones().values(), key=lambda m: float(m.pressure_pa(0.40)))
+
+
+def fewest_sheets(design: Design, direction: str, material, engage_frac: float) -> tuple[int, float] | None:
+    """(sheets, sheet thickness m) for a direction's stack.
+
+    The fewest sheets whose rated compression absorbs the isolator travel left after engage,
+    with stack + engage gap inside the wall's clearance; where the clearance is too tight for
+    that, the most sheets that fit (the simulation then decides); None if not one sheet fits.
+    """
+    travel = design.travel_m()[GROUP_MODE_AXIS[direction]]
+    engage = engage_frac * travel
+    remaining = travel - engage
+    t = material.default_sheet_thickness_in * IN_M
+    fit = int(np.floor((design.clearance_m[direction] - engage) / t + 1e-9))
+    if fit < 1:
+        return None
+    need = int(np.ceil(remaining / (t * material.max_strain_frac) - 1e-9))
+    return max(1, min(need, fit)), t
+
+
+def direction_options(design: Design, direction: str, engage_frac: float, materials=None, areas_in2=AREAS_IN2,
+                      point_sets=None) -> list:
+    """The flow chart's candidates for one direction, in its order: fewest points and least area
+    first, within each area level every material from softest to hardest."""
+    face = geometry.GROUP_FACES[direction][0]
+    amax = geometry.max_area_per_point_m2(face, design.size_m) / IN2_M2
+    levels = sorted(((len(p), a, p) for p in (point_sets or POINT_SETS[direction]) for a in areas_in2 if a <= amax),
+                    key=lambda t: (t[0] * t[1], t[0]))
+    out = [None]  # first: no stop at all (Table 7-4 has none in Y)
+    for _, area, pts in levels:
+        for mat in materials or materials_soft_to_hard():
+            fit = fewest_sheets(design, direction, mat, engage_frac)
+            if fit is None:
+                continue
+            n, t = fit
+            out.append(BumpGroup(direction, list(pts), engage_frac, material=mat, sheets=n, sheet_thickness_m=t,
+                                 area_m2=area * IN2_M2, zeta=mat.zeta))
+    return out
+
+
+def failing_directions(row: dict) -> set:
+    """Directions whose constraint a severe-shock row breaks: its mode bottoms out, its wall is
+    hit, or its stop is over-compressed."""
+    bad = set()
+    for g in DIRECTIONS:
+        mode = {"x": None, "y": None, "top": "tension", "bottom": "comp"}[g]
+        if mode is None:
+            mode = row["_modes"][g]
+        if row[f"max_iso_{mode}_frac"] >= 1.0 or row[f"min_clearance_{g}_in"] <= 0.0:
+            bad.add(g)
+        if g in row["_limits"] and row[f"max_bump_strain_{g}"] > row["_limits"][g]:
+            bad.add(g)
+    return bad
+
+
+def closest_failure(row: dict) -> str:
+    """The constraint a design misses by the least, in words."""
+    margins = []
+    for mode in ("shear", "roll", "comp", "tension"):
+        margins.append((row[f"max_iso_{mode}_frac"] - 1.0, f"isolator {mode} travel at {100 * row[f'max_iso_{mode}_frac']:.0f} % of rated"))
+    for g in DIRECTIONS:
+        c = row[f"min_clearance_{g}_in"]
+        margins.append((-c / 0.75, f"{g} wall clearance {c:+.3f} in"))
+    bad = [m for m in margins if m[0] >= 0]
+    pick = min(bad) if bad else max(margins)
+    return pick[1]
+
+
+@dataclass
+class FlowResult:
+    design: Design | None
+    rows: dict  # input name -> metric row of the chosen design
+    evaluations: int
+    trail: list  # (options index per direction, feasible) per round
+    reason: str = ""
+
+
+def _area_in2(b) -> float:
+    return 0.0 if b is None else b.area_m2 / IN2_M2 * len(b.points) * len(geometry.GROUP_FACES[b.group])
+
+
+def _flow_key(combo, rank) -> tuple:
+    """Flow chart order of a joint candidate: least silicone, fewest points, softest materials."""
+    area = sum(_area_in2(b) for b in combo)
+    points = sum(0 if b is None else len(b.points) for b in combo)
+    ranks = [0 if b is None else rank[b.material.name] + 1 for b in combo]
+    return (round(area, 9), points, max(ranks), sum(ranks))
+
+
+def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, materials=None,
+               areas_in2=AREAS_IN2, max_rounds: int = 200, batch: int = 128) -> FlowResult:
+    """The bump stop flow chart of Fig 7-1.
+
+    1. Which directions need a stop: every direction starts with none; after each severe-shock
+       simulation every direction whose constraint failed (its mode bottomed out, its wall was
+       hit, its stop over-compressed) moves to its next option (fewest points, least area,
+       softest material first). Directions that never fail get no stop (as Y in Table 7-4).
+    2. The design: the joint options of the directions that need a stop, in the flow chart's
+       order (least total silicone area, then fewest points, then softest materials), are
+       simulated in batches until the first dynamically feasible one; so no feasible design of
+       those options uses less silicone. It is then simulated under the other inputs too.
+    """
+    severe = inputs[0]
+    options = {g: direction_options(design, g, engage_frac[g], materials, areas_in2) for g in DIRECTIONS}
+    idx = {g: 0 for g in DIRECTIONS}
+    trail = []
+    last = None
+    found = None
+    for _ in range(max_rounds):
+        cand = with_bumps(design, {g: options[g][idx[g]] for g in DIRECTIONS})
+        row = _severe_row(cand, severe)
+        trail.append((dict(idx), row["feasible"]))
+        last = row
+        if row["feasible"]:
+            found = cand
+            break
+        bad = failing_directions(row)
+        if not bad:
+            return FlowResult(None, {severe.name: row}, len(trail), trail, reason=row["reasons"])
+        exhausted = [g for g in bad if idx[g] + 1 >= len(options[g])]
+        if exhausted:
+            return FlowResult(None, {severe.name: row}, len(trail), trail,
+                              reason=f"no option left for {', '.join(sorted(exhausted))}; closest constraint: "
+                                     f"{closest_failure(row)}")
+        for g in bad:
+            idx[g] += 1
+    if found is None:
+        return FlowResult(None, {severe.name: last}, len(trail), trail, reason="round limit reached")
+    needed = [g for g in DIRECTIONS if g in found.bumps]
+    rank = {m.name: i for i, m in enumerate(materials or materials_soft_to_hard())}
+    combos = sorted(itertools.product(*[options[g] for g in needed]), key=lambda c: _flow_key(c, rank))
+    n_eval = len(trail)
+    pick = None
+    for start in range(0, len(combos), batch):
+        designs = [with_bumps(design, dict(zip(needed, c))) for c in combos[start:start + batch]]
+        rows = evaluate_designs(designs, [severe])
+        n_eval += len(designs)
+        hit = next((k for k, r in enumerate(rows) if r["feasible"]), None)
+        if hit is not None:
+            pick, prow = designs[hit], rows[hit]
+            break
+    if pick is None:  # cannot happen: the design of step 1 is among the combinations
+        pick, prow = found, last
+    out = {severe.name: prow}
+    for r in evaluate_designs([pick], inputs[1:]):
+        out[r["input"]] = r
+    return FlowResult(pick, out, n_eval + len(inputs) - 1, trail)
+
+
+def _severe_row(cand: Design, severe: TrayInput) -> dict:
+    row = evaluate_designs([cand], [severe])[0]
+    row["_modes"] = {"x": cand.axis_mode(0), "y": cand.axis_mode(1)}
+    row["_limits"] = {g: b.material.max_strain_frac for g, b in cand.bumps.items()}
+    return row
+
+
+# --------------------------------------------------------------------------- exhaustive + Pareto
+
+OBJECTIVES = ("severe_peak_g", "typical_peak_g", "silicone_area_in2")
+
+
+def pareto_mask(values: np.ndarray) -> np.ndarray:
+    """Rows of ``values`` (n, k) not dominated by any other row (all objectives minimised)."""
+    n = values.shape[0]
+    keep = np.ones(n, dtype=bool)
+    for i in range(n):
+        if not keep[i]:
+            continue
+        dominated_by = np.all(values <= values[i], axis=1) & np.any(values < values[i], axis=1)
+        if dominated_by.any():
+            keep[i] = False
+    return keep
+
+
+def exhaustive(design: Design, inputs: list[TrayInput], engage_frac: dict, materials=None, areas_in2=AREAS_IN2,
+               point_sets=None, skip=(), chunk: int = 512):
+    """Every combination of the per-direction options (no stop, or materials × point sets ×
+    areas; the directions in ``skip`` get none), simulated under the severe and typical shocks.
+
+    Returns a DataFrame, one row per design, with the objectives and ``pareto``: feasible under
+    both shocks and on the front of severe peak, typical peak and silicone area."""
+    import pandas as pd
+
+    opts = {g: ([None] if g in skip else direction_options(design, g, engage_frac[g], materials, areas_in2,
+                                                            (point_sets or {}).get(g))) for g in DIRECTIONS}
+    combos = list(itertools.product(*[range(len(opts[g])) for g in DIRECTIONS]))
+    frames = []
+    shocks = [i for i in inputs if i.kind == "shock"][:2]
+    for start in range(0, len(combos), chunk):
+        designs = [with_bumps(design, {g: opts[g][c[k]] for k, g in enumerate(DIRECTIONS)})
+                   for c in combos[start:start + chunk]]
+        rows = evaluate_designs(designs, shocks)
+        frames.append(pd.DataFrame(rows))
+    df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    if df.empty:
+        return df
+    peak = df[["peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g"]].max(axis=1)
+    df["peak_g"] = peak
+    sev = df[df["input"] == shocks[0].name].set_index("design_id")
+    typ = df[df["input"] == shocks[-1].name].set_index("design_id")
+    out = sev.copy()
+    out["severe_peak_g"] = sev["peak_g"]
+    out["typical_peak_g"] = typ["peak_g"].reindex(sev.index)
+    out["feasible_all"] = sev["feasible"] & typ["feasible"].reindex(sev.index)
+    out["pareto"] = False
+    feas = out[out["feasible_all"]]
+    if len(feas):
+        mask = pareto_mask(feas[list(OBJECTIVES)].to_numpy())
+        out.loc[feas.index[mask], "pareto"] = True
+    return out.reset_index()
+
+
+def table_rows(design: Design) -> list[dict]:
+    """The chosen design in the form of Tables 7-2/7-4."""
+    rows = []
+    for g in DIRECTIONS:
+        b = design.bumps.get(g)
+        if b is None:
+            rows.append({"direction": g, "engage": "-", "material": "-", "thickness_in": "-", "sheets": 0, "points": "-"})
+            continue
+        rows.append({"direction": g, "engage": f"{b.engage_frac:.0%}",
+                     "material": "linear" if b.is_linear else b.material.name,
+                     "thickness_in": "-" if b.is_linear else f"{b.sheet_thickness_m / IN_M:.3g}",
+                     "sheets": 0 if b.is_linear else b.sheets, "points": ", ".join(map(str, b.points)),
+                     "area_in2": None if b.is_linear else round(b.area_m2 / IN2_M2, 3)})
+    return rows
+
+
+def design_to_config(design: Design, base: dict) -> dict:
+    """A config for ``batsusp simulate``: the base config with the design's stops."""
+    out = {k: v for k, v in base.items() if k != "sweep"}
+    bumps = {}
+    for g, b in design.bumps.items():
+        if b.is_linear:
+            bumps[g] = {"material": "linear", "stiffness_n_m": float(b.stiffness_n_m), "zeta": float(b.zeta),
+                        "points": [int(p) for p in b.points], "engage_frac": float(b.engage_frac)}
+        else:
+            bumps[g] = {"material": b.material.name, "sheets": int(b.sheets),
+                        "sheet_thickness_in": float(round(b.sheet_thickness_m / IN_M, 6)),
+                        "area_in2": float(round(b.area_m2 / IN2_M2, 6)), "points": [int(p) for p in b.points],
+                        "engage_frac": float(b.engage_frac)}
+    out["bump_stops"] = bumps
+    return out

@@ -1,0 +1,106 @@
+"""Bump stop design: linear tuning, the flow chart, the exhaustive search and its Pareto front."""
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from batsusp import optimize
+from batsusp.cli import main
+from batsusp.config import load_config
+from batsusp.design import design_from_config
+from batsusp.inputs import TrayInput, load_input
+from batsusp.simulate import simulate, summarize
+from batsusp.space import design_id, design_params
+
+from conftest import CONFIGS
+
+MATS = "HT-1250,HT-1260"
+AREAS = "12,18"
+
+
+def test_tune_linear_single_F_uses_exactly_the_rated_travel(tmp_path):
+    """Under the shipped severe shock Design F's isolators stay inside their travel without stops
+    (our estimated M10-215 travel is generous), so the tuning case is the severe shock × 1.3."""
+    out = CliRunner().invoke(main, ["tune-linear", str(CONFIGS / "single_F.yaml"), "--out", str(tmp_path),
+                                    "--input-scale", "1.3", "--engage", "x=0.5,y=0.5,top=0.5,bottom=0.5"])
+    assert out.exit_code == 0, out.output
+    assert "simulations" in out.output and "no stop needed" in out.output
+    tuned = load_config(tmp_path / "tuned.yaml")
+    design = design_from_config(tuned)
+    assert {g for g, b in design.bumps.items()} == {"top", "bottom"}
+    assert all(b.is_linear for b in design.bumps.values())
+    sv = load_input("severe_shock")
+    s = summarize(simulate(design, TrayInput("severe×1.3", sv.accel_m_s2 * 1.3, sv.sample_rate_hz, "shock")))
+    for g in design.bumps:
+        mode = optimize.mode_of(design, g)
+        assert s["max_iso_frac"][mode] == pytest.approx(1.0, abs=0.01), (g, mode, s["max_iso_frac"])
+
+
+@pytest.fixture(scope="module", params=["stacked_E.yaml", "single_F.yaml"])
+def optimized(request, tmp_path_factory):
+    out = tmp_path_factory.mktemp("opt")
+    res = CliRunner().invoke(main, ["optimize-bumpstop", str(CONFIGS / request.param), "--out", str(out),
+                                    "--materials", MATS, "--areas-in2", AREAS, "--exhaustive"])
+    assert res.exit_code == 0, res.output
+    return request.param, out, res.output
+
+
+def test_flow_chart_design_is_feasible_under_the_severe_shock(optimized):
+    _, out, text = optimized
+    assert "Attachment Locations" in text and "Pareto front" in text
+    design = design_from_config(load_config(out / "optimized.yaml"))
+    s = summarize(simulate(design, load_input("severe_shock")))
+    assert s["feasible"], s["reasons"]
+
+
+def test_flow_chart_respects_its_order(optimized):
+    """No feasible design of the exhaustive search with the same material and fewer points in a
+    direction uses less silicone than the flow chart's pick."""
+    _, out, _ = optimized
+    pick = design_from_config(load_config(out / "optimized.yaml"))
+    pick_area = design_params(pick)
+    from batsusp.space import silicone_area_in2
+
+    area = silicone_area_in2(pick)
+    table = pd.read_parquet(out / "exhaustive.parquet")
+    feas = table[table["feasible_all"]]
+    assert len(feas) > 0
+    for g, b in pick.bumps.items():
+        same = feas[(feas[f"bump_{g}_material"] == b.material.name)
+                    & (feas[f"bump_{g}_points"].apply(len) < len(b.points))]
+        assert (same["silicone_area_in2"] >= area - 1e-9).all(), (g, same["silicone_area_in2"].min(), area)
+    assert pick_area["isolator_part"] == table["isolator_part"].iloc[0]
+
+
+def test_pareto_front_is_exactly_the_non_dominated_set(optimized):
+    _, out, _ = optimized
+    table = pd.read_parquet(out / "exhaustive.parquet")
+    feas = table[table["feasible_all"]].reset_index(drop=True)
+    vals = feas[list(optimize.OBJECTIVES)].to_numpy()
+    brute = np.array([not any(np.all(vals[j] <= vals[i]) and np.any(vals[j] < vals[i]) for j in range(len(vals)))
+                      for i in range(len(vals))])
+    assert (feas["pareto"].to_numpy() == brute).all()
+    assert not table.loc[~table["feasible_all"], "pareto"].any()
+
+
+def test_pareto_mask_on_random_points():
+    rng = np.random.default_rng(5)
+    vals = rng.integers(0, 6, size=(300, 3)).astype(float)  # many ties and duplicates
+    mask = optimize.pareto_mask(vals)
+    for i in range(len(vals)):
+        dominated = any(np.all(vals[j] <= vals[i]) and np.any(vals[j] < vals[i]) for j in range(len(vals)))
+        assert mask[i] == (not dominated)
+
+
+def test_too_tight_clearances_fail_with_the_named_constraint(tmp_path):
+    cfg = yaml.safe_load((CONFIGS / "stacked_E.yaml").read_text())
+    cfg["clearance_in"] = {"x": 0.3, "y": 0.3, "top": 0.3, "bottom": 0.3}
+    path = tmp_path / "tight.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    res = CliRunner().invoke(main, ["optimize-bumpstop", str(path), "--out", str(tmp_path / "o"), "--materials", MATS,
+                                    "--areas-in2", "12"])
+    assert res.exit_code != 0
+    assert "no feasible bump stop design" in res.output
+    assert "closest constraint" in res.output or "clearance" in res.output
