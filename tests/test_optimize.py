@@ -104,3 +104,29 @@ def test_too_tight_clearances_fail_with_the_named_constraint(tmp_path):
     assert res.exit_code != 0
     assert "no feasible bump stop design" in res.output
     assert "closest constraint" in res.output or "clearance" in res.output
+
+
+def test_report_writes_markdown_and_figures_and_keeps_the_dataset_readable(tmp_path):
+    from batsusp.sweep import run_sweep
+
+    from test_sweep import SMALL
+
+    run_sweep(SMALL, tmp_path, chunk_size=50)
+    res = CliRunner().invoke(main, ["report", str(tmp_path), "--top", "3"])
+    assert res.exit_code == 0, res.output
+    rep = tmp_path / "_report"
+    text = (rep / "report.md").read_text()
+    assert "feasible" in text and "Top designs" in text and "srs_pulse.png" in text and "psd_rv.png" in text
+    for png in ("srs_pulse.png", "psd_rv.png"):
+        assert (rep / png).stat().st_size > 5000
+    assert len(pd.read_parquet(tmp_path)) == len(pd.read_parquet(tmp_path / "part-00000.parquet"))
+    res = CliRunner().invoke(main, ["report", str(tmp_path / "nowhere")])
+    assert res.exit_code == 2 and "no sweep" in res.output
+
+
+@pytest.mark.parametrize("name,count", [("trade_thickness.yaml", 3), ("trade_damping.yaml", 4), ("trade_clearance.yaml", 4)])
+def test_trade_study_configs_plan(name, count):
+    from batsusp.sweep import plan_sweep
+
+    plan = plan_sweep(CONFIGS / name)
+    assert len(plan.space) == count

@@ -380,6 +380,18 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
         click.echo(f"wrote {out / 'exhaustive.parquet'} and {path}")
 
 
+@main.command()
+@click.argument("out_dir", type=click.Path(file_okay=False))
+@click.option("--top", type=int, default=5, show_default=True, help="How many top designs to overlay.")
+@user_errors
+def report(out_dir, top):
+    """A Markdown report of a sweep's dataset: feasible counts, best designs, trade-off, SRS/PSD overlays."""
+    from .report import write_report
+
+    path = write_report(out_dir, top)
+    click.echo(f"wrote {path}")
+
+
 # --------------------------------------------------------------------------- analyses
 
 def _figure_path(out, file, name):

@@ -67,7 +67,7 @@ def static_space(cfg: DesignConfig) -> list:
 
 # --------------------------------------------------------------------------- sweep axes
 
-ISOLATOR_AXIS = "isolator"  # the composite (part, count, points) axis
+ISOLATOR_AXIS = "isolator.part×count"  # the composite (part, count, points) axis
 
 
 @dataclass
@@ -110,7 +110,7 @@ def _check_path(path: str):
         ann = fields[k].annotation
         if k == "bump_stops":
             if i + 1 >= len(keys):
-                raise ConfigError("sweep.bump_stops: sweep one group (bump_stops.x, …) or one of its keys")
+                return  # whole bump stop designs: each value maps groups to stops (paired variants)
             group = keys[i + 1]
             if group not in geometry.GROUPS:
                 raise ConfigError(f"sweep.{path}: group {group!r}; allowed: {', '.join(geometry.GROUPS)}")

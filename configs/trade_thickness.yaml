@@ -1,0 +1,66 @@
+# Trade study of section 7.5.1 (Figs 7-35..7-37): bump stop effective thickness. Single-battery
+# Design F with linear top and bottom stops at three engage distances (effective thickness
+# = the travel left after engage: 90 %, 55 %, 25 %; engage past 0.8 of the
+# estimated 0.94 in travel would not fit the 0.75 in clearance), each tuned by `batsusp tune-linear` so the
+# isolators use their full travel under the severe shock × 1.3 (the shipped severe shock alone
+# does not drive Design F's estimated M10-215 travel). `batsusp sweep configs/trade_thickness.yaml`
+# then `batsusp report results/trade-thickness` overlays the severe and typical shock SRS.
+name: trade-thickness
+assembly: single
+battery:
+  mass_kg: 412
+  size_m: [1.162, 0.498, 0.313]
+clearance_in: {x: 3.25, y: 0.75, top: 0.75, bottom: 0.75}
+isolator:
+  part: M10-215-08
+  points: [3, 13]
+bump_stops:
+  top:
+    material: linear
+    stiffness_n_m: 1.0e5
+    points: [1, 5, 26, 30]
+    engage_frac: 0.5
+  bottom:
+    material: linear
+    stiffness_n_m: 1.0e6
+    points: [1, 5, 26, 30]
+    engage_frac: 0.5
+inputs: [severe_shock, typical_shock]
+sweep:
+  bump_stops:
+  - top:
+      material: linear
+      stiffness_n_m: 46507.0
+      zeta: 0.05
+      points: [1, 5, 26, 30]
+      engage_frac: 0.1
+    bottom:
+      material: linear
+      stiffness_n_m: 86976.0
+      zeta: 0.05
+      points: [1, 5, 26, 30]
+      engage_frac: 0.1
+  - top:
+      material: linear
+      stiffness_n_m: 29386.0
+      zeta: 0.05
+      points: [1, 5, 26, 30]
+      engage_frac: 0.45
+    bottom:
+      material: linear
+      stiffness_n_m: 227130.0
+      zeta: 0.05
+      points: [1, 5, 26, 30]
+      engage_frac: 0.45
+  - top:
+      material: linear
+      stiffness_n_m: 192210.0
+      zeta: 0.05
+      points: [1, 5, 26, 30]
+      engage_frac: 0.75
+    bottom:
+      material: linear
+      stiffness_n_m: 3020300.0
+      zeta: 0.05
+      points: [1, 5, 26, 30]
+      engage_frac: 0.75

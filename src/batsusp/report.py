@@ -1,0 +1,167 @@
+"""``batsusp report OUT``: a Markdown report of a sweep's dataset, with its figures.
+
+Feasible counts per input, the best feasible designs per metric, the trade-off of severe
+against typical shock peak acceleration (Pareto front of the two and the silicone area), and
+SRS overlays of the top designs from the stored spectra; PSD overlays re-simulate the top
+designs under the vibration input (the sweep keeps no time history).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from .errors import BatsuspError
+
+TOP = 5
+
+
+def _label(row) -> str:
+    parts = [f"{row['isolator_part']}×{row['isolator_count']}"]
+    for g in ("x", "y", "top", "bottom"):
+        m = row.get(f"bump_{g}_material")
+        if m:
+            parts.append(f"{g}:{m}" + (f"×{row[f'bump_{g}_sheets']}" if m != "linear" else
+                                        f" {row[f'bump_{g}_stiffness_n_m']:.2g}N/m") + f"@{row[f'bump_{g}_engage_frac']:.0%}")
+    if row.get("damping_extra_zeta"):
+        parts.append(f"+ζ {row['damping_extra_zeta']:.2f}")
+    if row.get("clearance_x_in") is not None:
+        parts.append(f"clr {row['clearance_x_in']:g}/{row['clearance_bottom_in']:g} in")
+    return " ".join(parts)
+
+
+def top_designs(df, n: int = TOP) -> list[str]:
+    """All designs when there are few (a trade study); else the n feasible ones with the lowest
+    severe (else first shock) peak acceleration."""
+    ids = list(dict.fromkeys(df["design_id"]))
+    if len(ids) <= 8:
+        return ids
+    shocks = df[df["input_kind"] == "shock"]
+    if shocks.empty:
+        return ids[:n]
+    first = shocks["input"].iloc[0]
+    sev = df[(df["input"] == ("severe_shock" if "severe_shock" in set(df["input"]) else first)) & df["feasible"]].copy()
+    if sev.empty:
+        sev = df[df["input"] == first].copy()
+    sev["peak"] = sev[["peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g"]].max(axis=1)
+    return list(sev.sort_values("peak")["design_id"].head(n))
+
+
+REPORT_DIR = "_report"  # the leading underscore keeps pandas.read_parquet(OUT) reading only the dataset
+
+
+def write_report(out_dir, top: int = TOP) -> Path:
+    """Write ``OUT/_report/report.md`` and its PNG figures; returns the report's path."""
+    import pandas as pd
+
+    from . import plots
+    from .sweep import MANIFEST, summary_table
+
+    out = Path(out_dir)
+    man_path = out / MANIFEST
+    if not man_path.exists():
+        raise BatsuspError(f"{out} holds no sweep (no {MANIFEST}); run `batsusp sweep CONFIG --out {out}` first")
+    manifest = json.loads(man_path.read_text())
+    if not manifest["n_designs"]:
+        raise BatsuspError(f"{out}: the sweep has no designs left after static pruning "
+                           f"({', '.join(f'{v} by {k}' for k, v in manifest['pruned'].items())}); nothing to report")
+    df = pd.read_parquet(out)
+    rep = out / REPORT_DIR
+    rep.mkdir(exist_ok=True)
+    freqs = np.array(manifest["srs_freqs_hz"])
+    name = manifest["config"].get("name", out.name)
+    picks = top_designs(df, top)
+    lines = [f"# Sweep report: {name}", "",
+             f"{manifest['n_designs_total']} designs in the space, {manifest['n_designs']} after static pruning "
+             f"({', '.join(f'{v} by {k}' for k, v in manifest['pruned'].items()) or 'none pruned'}), "
+             f"inputs {', '.join(manifest['inputs'])}.", "", "```", summary_table(df), "```", ""]
+    figures = []
+    inputs = list(dict.fromkeys(df["input"]))
+    shock_inputs = [i for i in inputs if (df["input"] == i).any() and df.loc[df["input"] == i, "input_kind"].iloc[0] == "shock"]
+    if len(shock_inputs) >= 2:
+        sev, typ = shock_inputs[0], shock_inputs[-1]
+        a = df[df["input"] == sev].set_index("design_id")
+        b = df[df["input"] == typ].set_index("design_id")
+        t = pd.DataFrame({"design_id": a.index,
+                          "severe_peak_g": a[["peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g"]].max(axis=1).values,
+                          "typical_peak_g": b[["peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g"]].max(axis=1)
+                          .reindex(a.index).values,
+                          "silicone_area_in2": a["silicone_area_in2"].values,
+                          "feasible_all": (a["feasible"] & b["feasible"].reindex(a.index)).values})
+        from .optimize import OBJECTIVES, pareto_mask
+
+        t["pareto"] = False
+        feas = t[t["feasible_all"]]
+        if len(feas):
+            t.loc[feas.index[pareto_mask(feas[list(OBJECTIVES)].to_numpy())], "pareto"] = True
+        path = plots.save(plots.plot_pareto(t, None, f"{name}: {sev} vs {typ} peak acceleration"), rep / "pareto.png")
+        figures.append(path)
+        lines += ["## Trade-off", "", f"{int(t['feasible_all'].sum())} designs are feasible under both shocks, "
+                  f"{int(t['pareto'].sum())} of them on the Pareto front of {sev} peak, {typ} peak and silicone area.",
+                  "", f"![trade-off]({path.name})", ""]
+    lines += ["## Top designs", ""]
+    for i, did in enumerate(picks):
+        row = df[df["design_id"] == did].iloc[0]
+        lines.append(f"{i + 1}. `{did}` {_label(row)}")
+    lines.append("")
+    for inp in shock_inputs:
+        sub = df[df["input"] == inp].set_index("design_id")
+        curves = {f"{i + 1}: {_label(sub.loc[d])}"[:60]: np.column_stack([np.asarray(sub.loc[d, f"srs_{a}_g"]) for a in "xyz"])
+                  for i, d in enumerate(picks)}
+        path = plots.save(plots.plot_srs(freqs, None, curves, f"{name}: SRS under {inp}"), rep / f"srs_{inp}.png")
+        figures.append(path)
+        lines += [f"![SRS under {inp}]({path.name})", ""]
+    vib = [i for i in inputs if i not in shock_inputs]
+    if vib:
+        path = _psd_overlay(manifest, picks, df, vib[0], rep / f"psd_{vib[0]}.png", name)
+        if path is not None:
+            figures.append(path)
+            iso = df[(df["input"] == vib[0]) & df["design_id"].isin(picks)]
+            lines += [f"![PSD under {vib[0]}]({path.name})", "",
+                      "| design | isolation at 35 Hz x / y / z [dB] |", "|---|---|"]
+            for i, d in enumerate(picks):
+                r = iso[iso["design_id"] == d].iloc[0]
+                lines.append(f"| {i + 1} | {r['isolation_35hz_x_db']:.1f} / {r['isolation_35hz_y_db']:.1f} / "
+                             f"{r['isolation_35hz_z_db']:.1f} |")
+            lines.append("")
+    path = rep / "report.md"
+    path.write_text("\n".join(lines))
+    return path
+
+
+def _psd_overlay(manifest, picks, df, input_name, path, name):
+    """Re-simulate the picked designs under the vibration input and overlay their PSDs."""
+    import tempfile
+
+    import yaml
+
+    from . import analysis, plots
+    from .simulate import simulate
+    from .space import design_id, design_params
+    from .sweep import plan_sweep
+
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as fh:
+        yaml.safe_dump(manifest["config"], fh)
+    plan = plan_sweep(fh.name, manifest["chunk_size"])
+    inp = next((i for i in plan.inputs if i.name == input_name), None)
+    if inp is None:
+        return None
+    wanted = set(picks)
+    found = {}
+    for i in range(len(plan.space)):
+        d = plan.space.design(i)
+        did = design_id(design_params(d))
+        if did in wanted:
+            found[did] = d
+        if len(found) == len(wanted):
+            break
+    f, p_in = analysis.psd(inp.accel_g, inp.sample_rate_hz)
+    curves = {}
+    sub = df[df["input"] == input_name].set_index("design_id")
+    for k, did in enumerate(picks):
+        if did in found:
+            res = simulate(found[did], inp)
+            curves[f"{k + 1}: {_label(sub.loc[did])}"[:60]] = analysis.psd(res.accel_body_m_s2 / 9.81, inp.sample_rate_hz)[1]
+    return plots.save(plots.plot_psd(f, p_in, curves, f"{name}: PSD under {input_name}"), path)
