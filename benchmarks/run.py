@@ -80,7 +80,6 @@ def numpy_rhs_factory(arrays, u, dt):
     sigma, engage = bprops[:, kernel.B_SIGMA], bprops[:, kernel.B_ENGAGE]
     a1, a2, a3, cb = bprops[:, kernel.B_A1], bprops[:, kernel.B_A2], bprops[:, kernel.B_A3], bprops[:, kernel.B_C]
     t_grid = np.arange(len(u)) * dt
-    J = np.array([jx, jy, jz])
 
     def rhs(t, x):
         ut = np.array([np.interp(t, t_grid, u[:, i]) for i in range(3)])

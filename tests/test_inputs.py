@@ -9,7 +9,6 @@ from batsusp import synthetic
 from batsusp.errors import BatsuspError
 from batsusp.inputs import half_sine, load_input, random_from_psd, read_record, sawtooth, swept_sine, write_parquet, zero
 
-from conftest import ROOT
 
 
 def test_shipped_files_are_what_the_committed_generators_make():

@@ -12,7 +12,7 @@ from batsusp.config import load_config
 from batsusp.design import design_from_config
 from batsusp.inputs import TrayInput, load_input
 from batsusp.simulate import simulate, summarize
-from batsusp.space import design_id, design_params
+from batsusp.space import design_params
 
 from conftest import CONFIGS
 

@@ -1,7 +1,6 @@
 """The sweep engine: agreement with simulate, enumeration, resume after a kill, invariance, Dask."""
 
 import json
-import os
 import signal
 import subprocess
 import sys

@@ -234,6 +234,13 @@ def rk4_step(x, u0, u1, h, substeps, params, iso_pos, iso_props, bump_pos, bump_
             x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
+@njit(cache=True, inline="always")
+def _rk4_scratch():
+    """k1..k4, the stage state, the interpolated input and two force vectors."""
+    return (np.empty(12), np.empty(12), np.empty(12), np.empty(12), np.empty(12), np.empty(3), np.empty(3),
+            np.empty(3))
+
+
 @njit(cache=True, fastmath=FAST)
 def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, states, forces):
     """Integrate over every sample of ``u`` (n, 3); fills ``states`` (n, 12) and ``forces`` (n, 3).
@@ -243,14 +250,7 @@ def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_pr
     """
     n = u.shape[0]
     x = x0.copy()
-    k1 = np.empty(12)
-    k2 = np.empty(12)
-    k3 = np.empty(12)
-    k4 = np.empty(12)
-    tmp = np.empty(12)
-    um = np.empty(3)
-    f = np.empty(3)
-    fs = np.empty(3)
+    k1, k2, k3, k4, tmp, um, f, fs = _rk4_scratch()
     no_pos = np.zeros((0, 3))
     no_as = np.zeros((0, 2))
     no_max = np.zeros(0)
@@ -376,14 +376,7 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     """
     n = u.shape[0]
     x = x0.copy()
-    k1 = np.empty(12)
-    k2 = np.empty(12)
-    k3 = np.empty(12)
-    k4 = np.empty(12)
-    tmp = np.empty(12)
-    um = np.empty(3)
-    f = np.empty(3)
-    fs = np.empty(3)
+    k1, k2, k3, k4, tmp, um, f, fs = _rk4_scratch()
     g = np.empty(3)
     xs = np.zeros((3, 2))
     ys = np.zeros((3, 2, srs_coef.shape[1]))
