@@ -368,6 +368,12 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
         click.echo(f"exhaustive: {len(front)} designs over {', '.join(g for g in DIRECTIONS if g not in needed)}, "
                    f"{len(feas)} feasible, {int(front['pareto'].sum())} on the Pareto front of "
                    + ", ".join(OBJECTIVES))
+        front_rows = feas[feas["pareto"]].sort_values("silicone_area_in2")
+        for _, r in front_rows.head(12).iterrows():
+            parts = [f"{g}:{r[f'bump_{g}_material']}×{r[f'bump_{g}_sheets']} {r[f'bump_{g}_area_in2']:g}in²@"
+                     f"{len(r[f'bump_{g}_points'])}pt" for g in DIRECTIONS if r[f"bump_{g}_material"]]
+            click.echo(f"  front: {r['silicone_area_in2']:6.0f} in²  severe {r['severe_peak_g']:6.1f} g  typical "
+                       f"{r['typical_peak_g']:5.2f} g  {' '.join(parts)}")
         if len(feas):
             best = feas.loc[feas["silicone_area_in2"].idxmin()]
             click.echo(f"  minimum-area feasible: {best['silicone_area_in2']:.0f} in², severe {best['severe_peak_g']:.1f} g, "
