@@ -488,13 +488,16 @@ def run_sweep(config_path, out_dir=None, *, chunk_size: int = DEFAULT_CHUNK, wor
 
 
 def estimate_seconds(plan: SweepPlan, sample_designs: int = 8) -> float:
-    """Run-time estimate from a short timed run of a few designs (compile time excluded)."""
+    """Run-time estimate from a short timed run of a few designs (compile time excluded).
+
+    Shock inputs cost every design its full record; a vibration input costs about two runs
+    per distinct isolator/damping design (the stops' variants share them, see :func:`_vibration`).
+    """
     n = len(plan.space)
     if n == 0:
         return 0.0
     pick = np.linspace(0, n - 1, min(sample_designs, n)).astype(int)
     designs = [plan.space.design(int(i)) for i in pick]
-    steps_total = 0.0
     per_step = []
     for inp in plan.inputs:
         m = min(inp.n, 400)
@@ -504,8 +507,9 @@ def estimate_seconds(plan: SweepPlan, sample_designs: int = 8) -> float:
         t0 = time.perf_counter()
         run_batch(batch, short, designs[0].substeps)
         per_step.append((time.perf_counter() - t0) / (len(designs) * m))
-        steps_total += inp.n * (1 if inp.kind == "shock" else 0.2)  # vibration: mostly reused
-    return float(np.mean(per_step) * steps_total * n)
+    iso_variants = int(np.prod([len(a.values) for a in plan.space.axes if not a.path.startswith("bump_stops")] or [1]))
+    steps = sum(inp.n * (n if inp.kind == "shock" else min(n, 2 * iso_variants)) for inp in plan.inputs)
+    return float(np.mean(per_step) * steps)
 
 
 def read_results(out_dir):
