@@ -45,14 +45,22 @@ def main():
 # --------------------------------------------------------------------------- simulate
 
 def _progress_runner(label: str):
-    """A progress callback that shows a bar only once the run is seen to take over a second."""
-    state = {"bar": None, "t0": time.perf_counter(), "last": 0}
+    """A progress callback that shows a bar only once the run is seen to take over a second.
+
+    The rate is measured from the first block on, so loading the compiled kernel does not count.
+    """
+    state = {"bar": None, "t0": None, "first": 0, "last": 0}
 
     def cb(done, total):
+        if state["t0"] is None:
+            state["t0"], state["first"] = time.perf_counter(), done
+            return
         elapsed = time.perf_counter() - state["t0"]
-        if state["bar"] is None and done < total and elapsed / max(done, 1) * total > 1.0:
+        rate = elapsed / max(done - state["first"], 1)
+        if state["bar"] is None and done < total and rate * (total - done) > 1.0:
             state["bar"] = click.progressbar(length=total, label=label, file=sys.stderr, show_eta=True)
             state["bar"].__enter__()
+            state["bar"].update(state["last"])
         if state["bar"] is not None:
             state["bar"].update(done - state["last"])
             state["last"] = done
