@@ -65,12 +65,12 @@ class Batch:
     arrays: list  # DesignArrays per design
 
 
-def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None, strip_bumps=False) -> Batch:
+def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None) -> Batch:
     """Pad the compiled arrays of ``designs`` into one batch; ``probes[d]`` = (pos, axis-sign) arrays."""
     arrays = [compile_design(d, s) for d, s in zip(designs, stiffness_sets)]
     n = len(designs)
     ni = max(a.iso_pos.shape[0] for a in arrays)
-    nb = 0 if strip_bumps else max([a.bump_pos.shape[0] for a in arrays] + [0])
+    nb = max([a.bump_pos.shape[0] for a in arrays] + [0])
     npr = max([p[0].shape[0] for p in probes] + [0]) if probes else 0
     b = Batch(x0=np.zeros((n, 12)), params=np.zeros((n, kernel.N_PARAMS)), iso_pos=np.zeros((n, ni, 3)),
               n_iso=np.zeros(n, dtype=np.int64), iso_props=np.zeros((n, 4, kernel.N_ISO_PROPS)),
@@ -85,11 +85,10 @@ def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None, st
         b.iso_pos[i, : a.iso_pos.shape[0]] = a.iso_pos
         b.n_iso[i] = a.iso_pos.shape[0]
         b.iso_props[i] = a.iso_props
-        if not strip_bumps:
-            k = a.bump_pos.shape[0]
-            b.bump_pos[i, :k] = a.bump_pos
-            b.bump_props[i, :k] = a.bump_props
-            b.n_bump[i] = k
+        k = a.bump_pos.shape[0]
+        b.bump_pos[i, :k] = a.bump_pos
+        b.bump_props[i, :k] = a.bump_props
+        b.n_bump[i] = k
         b.corners[i] = geometry.corners(d.size_m)
         if probes:
             pos, axs = probes[i]
