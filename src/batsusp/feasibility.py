@@ -105,6 +105,42 @@ def static_designs(assembly: str, parts: list[Isolator], mass_kg: float, bay_m: 
 
 # --------------------------------------------------------------------------- dynamic
 
+WALL_GROUP = {"front": "x", "back": "x", "right": "y", "left": "y", "top": "top", "bottom": "bottom"}
+
+
+def verdict(design, iso_extremes, corner_extremes, strain_by_group: dict) -> dict:
+    """Travel fractions, clearance margins, strains and the feasibility verdict of one run.
+
+    ``iso_extremes`` = max |δx|, max |δy|, max s, max −s over the isolators (m);
+    ``corner_extremes`` = max δx, min δx, max δy, min δy, max δz, min δz over the corners (m);
+    ``strain_by_group`` = max silicone strain per stop group (None for a linear stop). Shared by
+    ``simulate`` (from histories) and the sweep (from the kernel's running extremes).
+    """
+    travel = design.travel_m()
+    ix, iy, icomp, itens = iso_extremes
+    modes = {design.axis_mode(0): float(ix / travel[0]), design.axis_mode(1): float(iy / travel[1]),
+             "comp": float(max(icomp, 0.0) / travel[2]), "tension": float(max(itens, 0.0) / travel[3])}
+    cxmax, cxmin, cymax, cymin, czmax, czmin = corner_extremes
+    cl = design.clearance_m
+    by_wall = {w: float(m / IN_M) for w, m in (
+        ("front", cl["x"] - cxmax), ("back", cl["x"] + cxmin), ("right", cl["y"] - cymax), ("left", cl["y"] + cymin),
+        ("bottom", cl["bottom"] - czmax), ("top", cl["top"] + czmin))}
+    by_group: dict = {}
+    for w, g in WALL_GROUP.items():
+        by_group[g] = min(by_group.get(g, float("inf")), by_wall[w])
+    limits = {g: b.material.max_strain_frac for g, b in design.bumps.items() if not b.is_linear}
+    out = {"max_iso_frac": modes, "min_clearance_in_by_wall": by_wall, "min_clearance_in": by_group,
+           "max_bump_strain": dict(strain_by_group), "bump_strain_limit": limits,
+           "static_load_ok": load_ok(design.isolator, design.mass_kg, design.n_iso)}
+    reasons = dynamic_reasons(out)
+    if not out["static_load_ok"]:
+        per = weight_n(design.mass_kg) / design.n_iso
+        reasons.append(f"static load {per / LBF_N:.1f} lbf per isolator outside the rated range")
+    out.update(collision=any(m <= 0 for m in by_wall.values()), bottom_out=any(f >= 1.0 for f in modes.values()),
+               feasible=not reasons, reasons=reasons)
+    return out
+
+
 def dynamic_reasons(summary: dict) -> list[str]:
     """The reasons a simulated design is dynamically infeasible (§7.2, MODEL_NOTES §8)."""
     reasons = []

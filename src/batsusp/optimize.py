@@ -20,8 +20,6 @@ from .sweep import evaluate_designs
 from .units import IN2_M2, IN_M
 
 DIRECTIONS = ("x", "y", "top", "bottom")
-#: the walls each direction's stops guard
-WALLS = {"x": ("front", "back"), "y": ("right", "left"), "top": ("top",), "bottom": ("bottom",)}
 #: symmetric attachment point sets, fewest first (the front/back faces have 15 points)
 POINT_SETS = {
     "x": [[3, 13], [5, 10, 15], [1, 5, 11, 15], [1, 3, 5, 11, 13, 15]],

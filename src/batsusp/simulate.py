@@ -11,12 +11,10 @@ import numpy as np
 
 from . import geometry, kernel
 from .design import Design, DesignArrays, ISO_FACES, compile_design, stiffness_set_for
-from .feasibility import dynamic_reasons, load_ok, weight_n
+from .feasibility import verdict, weight_n
 from .inputs import TrayInput
 from .units import G_M_S2, IN_M, LBF_N
 
-WALLS = ("front", "back", "right", "left", "top", "bottom")
-WALL_GROUP = {"front": "x", "back": "x", "right": "y", "left": "y", "top": "top", "bottom": "bottom"}
 
 
 @dataclass
@@ -126,37 +124,19 @@ def timeseries_frame(res: SimResult):
 def summarize(res: SimResult) -> dict:
     """Peaks, travel fractions, clearance margins, bump strains and the feasibility verdict."""
     d = res.design
-    travel = d.travel_m()
     iso = res.iso_defl_m
-    modes = {}
-    modes[d.axis_mode(0)] = float(np.abs(iso[:, :, 0]).max() / travel[0])
-    modes[d.axis_mode(1)] = float(np.abs(iso[:, :, 1]).max() / travel[1])
-    modes["comp"] = float(max(iso[:, :, 2].max(), 0.0) / travel[2])
-    modes["tension"] = float(max((-iso[:, :, 2]).max(), 0.0) / travel[3])
     c = res.corner_defl_m
-    cl = d.clearance_m
-    margin_m = {
-        "front": cl["x"] - c[:, :, 0].max(), "back": cl["x"] + c[:, :, 0].min(),
-        "right": cl["y"] - c[:, :, 1].max(), "left": cl["y"] + c[:, :, 1].min(),
-        "bottom": cl["bottom"] - c[:, :, 2].max(), "top": cl["top"] + c[:, :, 2].min(),
-    }
-    by_wall = {w: float(m / IN_M) for w, m in margin_m.items()}
-    by_group = {}
-    for w, g in WALL_GROUP.items():
-        by_group[g] = min(by_group.get(g, np.inf), by_wall[w])
     strain = bump_strain(res)
-    max_strain, limits, contact = {}, {}, np.zeros(res.input.n, dtype=bool)
+    max_strain, contact = {}, np.zeros(res.input.n, dtype=bool)
     for g, b in d.bumps.items():
         idx = [i for i, (f, _) in enumerate(res.arrays.bump_labels) if f in geometry.GROUP_FACES[g]]
-        if b.is_linear:
-            max_strain[g] = None
-        else:
-            max_strain[g] = float(np.nanmax(strain[:, idx])) if idx else 0.0
-            limits[g] = b.material.max_strain_frac
+        max_strain[g] = None if b.is_linear else (float(np.nanmax(strain[:, idx])) if idx else 0.0)
         contact |= (res.bump_pen_m[:, idx] > 0).any(axis=1)
+    v = verdict(d, (np.abs(iso[:, :, 0]).max(), np.abs(iso[:, :, 1]).max(), iso[:, :, 2].max(), (-iso[:, :, 2]).max()),
+                (c[:, :, 0].max(), c[:, :, 0].min(), c[:, :, 1].max(), c[:, :, 1].min(), c[:, :, 2].max(),
+                 c[:, :, 2].min()), max_strain)
     g_in = res.input.accel_g
     g_out = res.accel_body_m_s2 / G_M_S2
-    mg_per = weight_n(d.mass_kg) / d.n_iso
     summary = {
         "design": d.name, "input": res.input.name, "input_kind": res.input.kind,
         "stiffness_set": res.arrays.stiffness_set, "duration_s": res.input.duration_s,
@@ -164,24 +144,12 @@ def summarize(res: SimResult) -> dict:
         "d_static_in": d.d_static_m / IN_M,
         "peak_input_g": {ax: float(np.abs(g_in[:, i]).max()) for i, ax in enumerate("xyz")},
         "peak_accel_g": {ax: float(np.abs(g_out[:, i]).max()) for i, ax in enumerate("xyz")},
-        "max_iso_frac": modes,
-        "min_clearance_in_by_wall": by_wall,
-        "min_clearance_in": by_group,
-        "max_bump_strain": max_strain,
-        "bump_strain_limit": limits,
+        **v,
         "bump_contact_frac": float(contact.mean()) if d.bumps else 0.0,
-        "static_load_per_isolator_lbf": mg_per / LBF_N,
-        "static_load_ok": load_ok(d.isolator, d.mass_kg, d.n_iso),
+        "static_load_per_isolator_lbf": weight_n(d.mass_kg) / d.n_iso / LBF_N,
         "uses_estimates": d.uses_estimates(res.arrays.stiffness_set),
         "elapsed_s": res.elapsed_s,
     }
-    reasons = dynamic_reasons(summary)
-    if not summary["static_load_ok"]:
-        reasons.append(f"static load {mg_per / LBF_N:.1f} lbf per isolator outside the rated range")
-    summary["collision"] = any(m <= 0 for m in by_wall.values())
-    summary["bottom_out"] = any(f >= 1.0 for f in modes.values())
-    summary["feasible"] = not reasons
-    summary["reasons"] = reasons
     return summary
 
 

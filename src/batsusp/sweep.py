@@ -28,7 +28,7 @@ from . import __version__, analysis, geometry, kernel
 from .config import DesignConfig, load_yaml, parse_config
 from .design import Design, compile_design, stiffness_set_for
 from .errors import BatsuspError, ConfigError
-from .feasibility import dynamic_reasons, load_ok
+from .feasibility import verdict
 from .inputs import TrayInput, load_input
 from .paths import catalog_dir
 from .space import Space, build_space, design_id, design_params, silicone_area_in2
@@ -134,37 +134,18 @@ def run_batch(batch: Batch, inp: TrayInput, substeps: int, keep_history: bool = 
 def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_max, isolation_db=None,
                peak_input_g=None) -> dict:
     """The sweep metrics of one design under one input (the same definitions as simulate.summarize)."""
-    travel = design.travel_m()
-    modes = {design.axis_mode(0): scalars[kernel.M_ISO_X] / travel[0],
-             design.axis_mode(1): scalars[kernel.M_ISO_Y] / travel[1],
-             "comp": max(scalars[kernel.M_ISO_COMP], 0.0) / travel[2],
-             "tension": max(scalars[kernel.M_ISO_TENS], 0.0) / travel[3]}
-    cl = design.clearance_m
-    by_wall = {"front": (cl["x"] - scalars[kernel.M_CX_MAX]) / IN_M, "back": (cl["x"] + scalars[kernel.M_CX_MIN]) / IN_M,
-               "right": (cl["y"] - scalars[kernel.M_CY_MAX]) / IN_M, "left": (cl["y"] + scalars[kernel.M_CY_MIN]) / IN_M,
-               "bottom": (cl["bottom"] - scalars[kernel.M_CZ_MAX]) / IN_M, "top": (cl["top"] + scalars[kernel.M_CZ_MIN]) / IN_M}
-    strain, limits = {}, {}
-    labels = arrays.bump_labels
     thick = arrays.bump_props[:, kernel.B_THICK]
+    strain = {}
     for g, b in design.bumps.items():
-        idx = [i for i, (f, _) in enumerate(labels) if f in geometry.GROUP_FACES[g]]
-        if b.is_linear:
-            strain[g] = None
-        else:
-            strain[g] = float(max(pen_max[i] / thick[i] for i in idx))
-            limits[g] = b.material.max_strain_frac
-    summary = {"max_iso_frac": modes, "min_clearance_in_by_wall": by_wall, "max_bump_strain": strain,
-               "bump_strain_limit": limits}
-    reasons = dynamic_reasons(summary)
-    static_ok = load_ok(design.isolator, design.mass_kg, design.n_iso)
-    if not static_ok:
-        reasons.append("static load outside the rated range")
+        idx = [i for i, (f, _) in enumerate(arrays.bump_labels) if f in geometry.GROUP_FACES[g]]
+        strain[g] = None if b.is_linear else float(max(pen_max[i] / thick[i] for i in idx))
+    v = verdict(design, scalars[[kernel.M_ISO_X, kernel.M_ISO_Y, kernel.M_ISO_COMP, kernel.M_ISO_TENS]],
+                scalars[[kernel.M_CX_MAX, kernel.M_CX_MIN, kernel.M_CY_MAX, kernel.M_CY_MIN, kernel.M_CZ_MAX,
+                         kernel.M_CZ_MIN]], strain)
     if peak_input_g is None:
         peak_input_g = np.abs(inp.accel_g).max(axis=0)
-    row = {
-        "input": inp.name, "input_kind": inp.kind, "stiffness_set": arrays.stiffness_set,
-        "d_static_in": design.d_static_m / IN_M,
-    }
+    row = {"input": inp.name, "input_kind": inp.kind, "stiffness_set": arrays.stiffness_set,
+           "d_static_in": design.d_static_m / IN_M}
     for c, ax in enumerate("xyz"):
         row[f"peak_accel_{ax}_g"] = float(scalars[kernel.M_PEAK_X + c])
     for c, ax in enumerate("xyz"):
@@ -174,22 +155,18 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     for c, ax in enumerate("xyz"):
         row[f"srs_{ax}_g"] = srs_peak[c].astype(float).tolist()
     for mode in ("shear", "roll", "comp", "tension"):
-        row[f"max_iso_{mode}_frac"] = float(modes[mode])
-    for g in ("x", "y", "top", "bottom"):
-        walls = [w for w, gg in (("front", "x"), ("back", "x"), ("right", "y"), ("left", "y"), ("top", "top"), ("bottom", "bottom")) if gg == g]
-        row[f"min_clearance_{g}_in"] = float(min(by_wall[w] for w in walls))
-    for g in ("x", "y", "top", "bottom"):
-        v = strain.get(g)
-        row[f"max_bump_strain_{g}"] = np.nan if v is None else v
+        row[f"max_iso_{mode}_frac"] = v["max_iso_frac"][mode]
+    for g in geometry.GROUPS:
+        row[f"min_clearance_{g}_in"] = v["min_clearance_in"][g]
+    for g in geometry.GROUPS:
+        s = strain.get(g)
+        row[f"max_bump_strain_{g}"] = np.nan if s is None else s
     row["bump_contact_frac"] = float(scalars[kernel.M_CONTACT] / inp.n) if design.bumps else 0.0
     for c, ax in enumerate("xyz"):
         row[f"isolation_35hz_{ax}_db"] = np.nan if isolation_db is None else float(isolation_db[c])
-    row["collision"] = any(m <= 0 for m in by_wall.values())
-    row["bottom_out"] = any(f >= 1.0 for f in modes.values())
-    row["feasible"] = not reasons
-    row["reasons"] = "; ".join(reasons)
-    row["silicone_area_in2"] = silicone_area_in2(design)
-    row["uses_estimates"] = design.uses_estimates(arrays.stiffness_set)
+    row.update(collision=v["collision"], bottom_out=v["bottom_out"], feasible=v["feasible"],
+               reasons="; ".join(v["reasons"]), silicone_area_in2=silicone_area_in2(design),
+               uses_estimates=design.uses_estimates(arrays.stiffness_set))
     return row
 
 
