@@ -163,29 +163,27 @@ def direction_options(design: Design, direction: str, engage_frac: float, materi
     return out
 
 
-def failing_directions(row: dict) -> set:
-    """Directions whose constraint a severe-shock row breaks: its mode bottoms out, its wall is
-    hit, or its stop is over-compressed."""
+def failing_directions(row: dict, design: Design) -> set:
+    """Directions whose constraint a severe-shock row of ``design`` breaks: its mode bottoms out,
+    its wall is hit, or its stop is over-compressed."""
     bad = set()
     for g in DIRECTIONS:
-        mode = {"x": None, "y": None, "top": "tension", "bottom": "comp"}[g]
-        if mode is None:
-            mode = row["_modes"][g]
-        if row[f"max_iso_{mode}_frac"] >= 1.0 or row[f"min_clearance_{g}_in"] <= 0.0:
+        if row[f"max_iso_{mode_of(design, g)}_frac"] >= 1.0 or row[f"min_clearance_{g}_in"] <= 0.0:
             bad.add(g)
-        if g in row["_limits"] and row[f"max_bump_strain_{g}"] > row["_limits"][g]:
+        b = design.bumps.get(g)
+        if b is not None and not b.is_linear and row[f"max_bump_strain_{g}"] > b.material.max_strain_frac:
             bad.add(g)
     return bad
 
 
 def closest_failure(row: dict) -> str:
-    """The constraint a design misses by the least, in words."""
+    """The constraint a design misses by the least, in words (wall margins relative to the clearance)."""
     margins = []
     for mode in ("shear", "roll", "comp", "tension"):
         margins.append((row[f"max_iso_{mode}_frac"] - 1.0, f"isolator {mode} travel at {100 * row[f'max_iso_{mode}_frac']:.0f} % of rated"))
     for g in DIRECTIONS:
         c = row[f"min_clearance_{g}_in"]
-        margins.append((-c / 0.75, f"{g} wall clearance {c:+.3f} in"))
+        margins.append((-c / row[f"clearance_{g}_in"], f"{g} wall clearance {c:+.3f} in"))
     bad = [m for m in margins if m[0] >= 0]
     pick = min(bad) if bad else max(margins)
     return pick[1]
@@ -204,12 +202,36 @@ def _area_in2(b) -> float:
     return 0.0 if b is None else b.area_m2 / IN2_M2 * len(b.points) * len(geometry.GROUP_FACES[b.group])
 
 
-def _flow_key(combo, rank) -> tuple:
-    """Flow chart order of a joint candidate: least silicone, fewest points, softest materials."""
-    area = sum(_area_in2(b) for b in combo)
-    points = sum(0 if b is None else len(b.points) for b in combo)
-    ranks = [0 if b is None else rank[b.material.name] + 1 for b in combo]
-    return (round(area, 9), points, max(ranks), sum(ranks))
+def _option_key(b, rank) -> tuple:
+    """Flow chart order of one direction's option: least silicone, fewest points, softest material."""
+    if b is None:
+        return (0.0, 0, 0)
+    return (round(_area_in2(b), 9), len(b.points), rank[b.material.name] + 1)
+
+
+def in_flow_order(option_lists: list, rank) -> "itertools.Iterator":
+    """Joint options (one per direction) in order of the summed keys of :func:`_option_key`
+    (total area, then total points, then summed softness rank), generated lazily best-first,
+    so the product of the lists is never built."""
+    import heapq
+
+    lists = [sorted(opts, key=lambda b: _option_key(b, rank)) for opts in option_lists]
+    keys = [[_option_key(b, rank) for b in opts] for opts in lists]
+
+    def total(idx):
+        return tuple(map(sum, zip(*(keys[d][i] for d, i in enumerate(idx)))))
+
+    start = (0,) * len(lists)
+    heap, seen = [(total(start), start)], {start}
+    while heap:
+        _, idx = heapq.heappop(heap)
+        yield tuple(lists[d][i] for d, i in enumerate(idx))
+        for d in range(len(lists)):
+            if idx[d] + 1 < len(lists[d]):
+                nxt = idx[:d] + (idx[d] + 1,) + idx[d + 1:]
+                if nxt not in seen:
+                    seen.add(nxt)
+                    heapq.heappush(heap, (total(nxt), nxt))
 
 
 def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, materials=None,
@@ -221,7 +243,8 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
        hit, its stop over-compressed) moves to its next option (fewest points, least area,
        softest material first). Directions that never fail get no stop (as Y in Table 7-4).
     2. The design: the joint options of the directions that need a stop, in the flow chart's
-       order (least total silicone area, then fewest points, then softest materials), are
+       order (least total silicone area, then fewest points, then softest materials; generated
+       lazily by :func:`in_flow_order`), are
        simulated in batches until the first dynamically feasible one; so no feasible design of
        those options uses less silicone. It is then simulated under the other inputs too.
     """
@@ -233,13 +256,13 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
     found = None
     for _ in range(max_rounds):
         cand = with_bumps(design, {g: options[g][idx[g]] for g in DIRECTIONS})
-        row = _severe_row(cand, severe)
+        row = evaluate_designs([cand], [severe])[0]
         trail.append((dict(idx), row["feasible"]))
         last = row
         if row["feasible"]:
             found = cand
             break
-        bad = failing_directions(row)
+        bad = failing_directions(row, cand)
         if not bad:
             return FlowResult(None, {severe.name: row}, len(trail), trail, reason=row["reasons"])
         exhausted = [g for g in bad if idx[g] + 1 >= len(options[g])]
@@ -253,11 +276,14 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
         return FlowResult(None, {severe.name: last}, len(trail), trail, reason="round limit reached")
     needed = [g for g in DIRECTIONS if g in found.bumps]
     rank = {m.name: i for i, m in enumerate(materials or materials_soft_to_hard())}
-    combos = sorted(itertools.product(*[options[g] for g in needed]), key=lambda c: _flow_key(c, rank))
+    combos = in_flow_order([options[g] for g in needed], rank)
     n_eval = len(trail)
     pick = None
-    for start in range(0, len(combos), batch):
-        designs = [with_bumps(design, dict(zip(needed, c))) for c in combos[start:start + batch]]
+    while True:
+        part = list(itertools.islice(combos, batch))
+        if not part:
+            break
+        designs = [with_bumps(design, dict(zip(needed, c))) for c in part]
         rows = evaluate_designs(designs, [severe])
         n_eval += len(designs)
         hit = next((k for k, r in enumerate(rows) if r["feasible"]), None)
@@ -270,13 +296,6 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
     for r in evaluate_designs([pick], inputs[1:]):
         out[r["input"]] = r
     return FlowResult(pick, out, n_eval + len(inputs) - 1, trail)
-
-
-def _severe_row(cand: Design, severe: TrayInput) -> dict:
-    row = evaluate_designs([cand], [severe])[0]
-    row["_modes"] = {"x": cand.axis_mode(0), "y": cand.axis_mode(1)}
-    row["_limits"] = {g: b.material.max_strain_frac for g, b in cand.bumps.items()}
-    return row
 
 
 # --------------------------------------------------------------------------- exhaustive + Pareto
