@@ -133,18 +133,12 @@ def write_report(out_dir, top: int = TOP) -> Path:
 
 def _psd_overlay(manifest, picks, df, input_name, path, name):
     """Re-simulate the picked designs under the vibration input and overlay their PSDs."""
-    import tempfile
-
-    import yaml
-
     from . import analysis, plots
     from .simulate import simulate
     from .space import design_id, design_params
-    from .sweep import plan_sweep
+    from .sweep import plan_from_config
 
-    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as fh:
-        yaml.safe_dump(manifest["config"], fh)
-    plan = plan_sweep(fh.name, manifest["chunk_size"])
+    plan = plan_from_config(manifest["config"], Path(manifest.get("config_dir") or "."), manifest["chunk_size"])
     inp = next((i for i in plan.inputs if i.name == input_name), None)
     if inp is None:
         return None

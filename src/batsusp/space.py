@@ -269,37 +269,28 @@ def build_space(cfg: DesignConfig, base: dict) -> Space:
     kept = []
     # the isolator rules depend on the isolator axis alone: decide them once per value
     iso_verdict = {}
-    cache: dict = {}
     for combo in itertools.product(*[range(s) for s in sizes]) if sizes else [()]:
         data = dict(base)
         data.pop("sweep", None)
         for axis, vi in zip(axes, combo):
             _apply(data, axis, axis.values[vi])
-        key = json.dumps(data, sort_keys=True, default=str)
-        if key in cache:
-            rule = cache[key]
+        try:
+            design = design_from_config(DesignConfig.model_validate(data))
+        except (ConfigError, ValidationError) as exc:
+            msg = str(exc) if isinstance(exc, ConfigError) else format_validation_error(exc)
+            rule = f"invalid combination: {msg.split(':')[0]}"
         else:
-            try:
-                design = design_from_config(DesignConfig.model_validate(data))
-                rule = None
-            except (ConfigError, ValidationError) as exc:
-                msg = str(exc) if isinstance(exc, ConfigError) else format_validation_error(exc)
-                rule = f"invalid combination: {msg.split(':')[0]}"
-                design = None
-            if design is not None:
-                ikey = (design.isolator.part, tuple(design.iso_points))
-                if ikey not in iso_verdict:
-                    if not load_ok(design.isolator, design.mass_kg, design.n_iso):
-                        iso_verdict[ikey] = "static load range (Eq 7-2)"
-                    else:
-                        status, _ = geometry_rule(design.assembly, design.isolator, design.isolator_bay_m,
-                                                  design.clearance_m["x"])
-                        iso_verdict[ikey] = "isolator geometry (Eq 7-1 / 7-3)" if status == "fail" else None
-                rule = iso_verdict[ikey]
-                if rule is None:
-                    r = stack_rule(design)
-                    rule = "bump stop stack + engage gap > clearance" if r else None
-            cache[key] = rule
+            ikey = (design.isolator.part, tuple(design.iso_points))
+            if ikey not in iso_verdict:
+                if not load_ok(design.isolator, design.mass_kg, design.n_iso):
+                    iso_verdict[ikey] = "static load range (Eq 7-2)"
+                else:
+                    status, _ = geometry_rule(design.assembly, design.isolator, design.isolator_bay_m,
+                                              design.clearance_m["x"])
+                    iso_verdict[ikey] = "isolator geometry (Eq 7-1 / 7-3)" if status == "fail" else None
+            rule = iso_verdict[ikey]
+            if rule is None and stack_rule(design):
+                rule = "bump stop stack + engage gap > clearance"
         if rule is None:
             kept.append(combo)
         else:

@@ -337,6 +337,7 @@ class SweepPlan:
     srs_freqs_hz: list
     catalog_hashes: dict
     input_hashes: dict
+    config_dir: str = ""
 
     @property
     def n_chunks(self) -> int:
@@ -349,14 +350,19 @@ class SweepPlan:
 
 def plan_sweep(config_path, chunk_size: int = DEFAULT_CHUNK) -> SweepPlan:
     """Read, validate, enumerate and prune a sweep config; load its inputs."""
-    raw = load_yaml(config_path)
-    cfg = parse_config(raw, source=str(config_path))
+    return plan_from_config(load_yaml(config_path), Path(config_path).resolve().parent, chunk_size,
+                            source=str(config_path))
+
+
+def plan_from_config(raw: dict, base_dir: Path, chunk_size: int = DEFAULT_CHUNK, source: str = "config") -> SweepPlan:
+    """:func:`plan_sweep` for a config already read (file inputs resolve against ``base_dir``)."""
+    cfg = parse_config(raw, source=source)
+    base_dir = Path(base_dir)
     if not cfg.sweep:
         raise ConfigError("sweep: the config has no sweep: mapping (key paths → lists of values)")
     if chunk_size < 1:
         raise BatsuspError("--chunk-size must be ≥ 1")
     space = build_space(cfg, raw)
-    base_dir = Path(config_path).resolve().parent
     inputs = [load_input(s, base_dir=base_dir) for s in cfg.inputs]
     names = [i.name for i in inputs]
     if len(set(names)) != len(names):
@@ -364,12 +370,13 @@ def plan_sweep(config_path, chunk_size: int = DEFAULT_CHUNK) -> SweepPlan:
     freqs = [float(f) for f in analysis.srs_freqs(SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE)]
     ident = json.dumps({"config": cfg.model_dump(mode="json"), "chunk_size": chunk_size}, sort_keys=True)
     return SweepPlan(cfg, raw, space, inputs, chunk_size, hashlib.sha256(ident.encode()).hexdigest(), freqs,
-                     _catalog_hashes(), _input_hashes(inputs))
+                     _catalog_hashes(), _input_hashes(inputs), str(base_dir))
 
 
 def _manifest(plan: SweepPlan, done: dict) -> dict:
     return {
-        "config": plan.raw, "config_hash": plan.config_hash, "package_version": __version__,
+        "config": plan.raw, "config_dir": plan.config_dir, "config_hash": plan.config_hash,
+        "package_version": __version__,
         "catalog_hashes": plan.catalog_hashes, "input_hashes": plan.input_hashes,
         "inputs": [i.name for i in plan.inputs], "srs_freqs_hz": plan.srs_freqs_hz, "srs_q": SRS_Q,
         "n_designs_total": plan.space.total, "n_designs": len(plan.space), "pruned": plan.space.pruned,
