@@ -349,10 +349,15 @@ def _sample_metrics(x, force, params, iso_pos, bump_pos, bump_props, corners, sc
         scalars[M_ISO_TENS] = max(scalars[M_ISO_TENS], -s)
     for i in range(8):
         px, py, pz = corners[i, 0], corners[i, 1], corners[i, 2]
-        for c in range(3):
-            v = deflection_along(x, rot, px, py, pz, c)
-            scalars[M_CX_MAX + 2 * c] = max(scalars[M_CX_MAX + 2 * c], v)
-            scalars[M_CX_MIN + 2 * c] = min(scalars[M_CX_MIN + 2 * c], v)
+        dx = x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
+        dy = x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
+        dz = x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz
+        scalars[M_CX_MAX] = max(scalars[M_CX_MAX], dx)
+        scalars[M_CX_MIN] = min(scalars[M_CX_MIN], dx)
+        scalars[M_CY_MAX] = max(scalars[M_CY_MAX], dy)
+        scalars[M_CY_MIN] = min(scalars[M_CY_MIN], dy)
+        scalars[M_CZ_MAX] = max(scalars[M_CZ_MAX], dz)
+        scalars[M_CZ_MIN] = min(scalars[M_CZ_MIN], dz)
     touching = False
     for j in range(bump_pos.shape[0]):
         e = bump_props[j, B_SIGMA] * deflection_along(x, rot, bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2],
