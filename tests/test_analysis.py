@@ -34,6 +34,27 @@ def test_srs_matches_pyyeti(signal):
     assert np.abs(ours / ref - 1).max() < 1e-6
 
 
+@pytest.mark.parametrize("record_s", [0.05, 0.5, 3.0])
+def test_srs_residual_shortcut_equals_filtering_every_padded_zero(record_s):
+    """The residual stops each filter once its free-decay envelope is below its peak; that must
+    give exactly what running every filter through all ceil(sr/f_min) zeros gives (lfilter)."""
+    x = _half_sine_g(length_s=record_s)
+    n_pad = int(np.ceil(SR / FREQS.min()))
+    coef = analysis.srs_filter_bank(FREQS, SR, 10.0)
+    padded = np.concatenate([x, np.zeros(n_pad)])
+    full = np.array([np.abs(lfilter(coef[:3, j], [1.0, coef[3, j], coef[4, j]], padded)).max()
+                     for j in range(FREQS.size)])
+    in_record = np.array([np.abs(lfilter(coef[:3, j], [1.0, coef[3, j], coef[4, j]], x)).max()
+                          for j in range(FREQS.size)])
+    ours = analysis.srs(x, SR, FREQS, q=10.0)
+    assert np.abs(ours / full - 1).max() < 1e-12
+    residual_wins = full > in_record * (1 + 1e-9)
+    if record_s == 0.05:
+        assert residual_wins.sum() > 10  # a short record: the low filters peak after it ends
+    if record_s == 3.0:
+        assert not residual_wins.any()  # rung down: the shortcut skips every filter
+
+
 def _sdof_peak(t, accel_m_s2, fn, q):
     """Peak |absolute acceleration| of a base-excited SDOF, integrated by solve_ivp, incl. residual."""
     wn, zeta = 2 * np.pi * fn, 1 / (2 * q)

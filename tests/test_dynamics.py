@@ -133,6 +133,49 @@ def test_kernel_rhs_equals_independent_numpy_rhs(stiffness_set):
     assert engaged >= 20  # the comparison really exercised the stops
 
 
+def test_rhs_shortcuts_change_nothing():
+    """Near rest every isolator is in its common regime and no stop is near: the kernel skips
+    the per-isolator loop and whole faces of stops on the strength of bounding boxes. The
+    result must equal the independent RHS there, and the bounds must hold for every point."""
+    design = asymmetric_stacked()
+    arrays = compile_design(design, "shock")
+    aux = kernel.design_aux(arrays.params, arrays.iso_pos, arrays.bump_pos, arrays.bump_props)
+    assert aux.shape[0] == 1 + 6  # one row of isolator sums, one per face carrying stops
+    rng = np.random.default_rng(11)
+    eng = design.travel_m()
+    xdot, force = np.empty(12), np.empty(3)
+    skipped = faces_skipped = 0
+    for scale in (0.02, 0.2, 0.6, 1.2):
+        for _ in range(25):
+            x = np.zeros(12)
+            x[0:3] = rng.uniform(-scale, scale, 3) * eng[:3]
+            x[3:6] = rng.uniform(-0.02, 0.02, 3) * scale
+            x[6:12] = rng.uniform(-0.5, 0.5, 6) * scale
+            u = rng.uniform(-300, 300, 3)
+            kernel.rhs(x, u, *arrays.kernel_args(), xdot, force)
+            ref, ref_force = reference_rhs(x, u, design, "shock")
+            assert np.abs(xdot - ref).max() <= 1e-10 * np.abs(ref).max()
+            rot = kernel.rotation(x[3], x[4], x[5])
+            lim_x, lim_y, s_lo, s_hi = kernel.isolator_bounds(x, rot, arrays.params, aux)
+            defl = np.empty((1, arrays.iso_pos.shape[0], 3))
+            kernel.point_deflections(x[None], arrays.iso_pos, defl)
+            s_iso = defl[0, :, 2] + design.d_static_m
+            tol = kernel.BOUND_MARGIN_M  # a bound can be tight (a corner of the box is a point)
+            assert np.abs(defl[0, :, 0]).max() <= lim_x + tol and np.abs(defl[0, :, 1]).max() <= lim_y + tol
+            assert s_lo - tol <= s_iso.min() and s_iso.max() <= s_hi + tol
+            brk = arrays.params[kernel.P_BREAK] * arrays.iso_props[:, kernel.I_TRAVEL]
+            skipped += bool(lim_x < brk[0] and lim_y < brk[1] and 0 <= s_lo and s_hi < brk[2])
+            bd = np.empty((1, arrays.bump_pos.shape[0], 3))
+            kernel.point_deflections(x[None], arrays.bump_pos, bd)
+            axis = arrays.bump_props[:, kernel.B_AXIS].astype(int)
+            pen = arrays.bump_props[:, kernel.B_SIGMA] * bd[0, np.arange(axis.size), axis] - arrays.bump_props[:, kernel.B_ENGAGE]
+            for f in range(1, aux.shape[0]):
+                if kernel.face_clear(x, rot, aux, f):
+                    faces_skipped += 1
+                    assert (pen[int(aux[f, kernel.F_START]):int(aux[f, kernel.F_STOP])] <= 0).all()
+    assert skipped >= 20 and faces_skipped > 100  # both shortcuts were taken
+
+
 def test_trajectory_equals_independent_rk4():
     design = asymmetric_stacked()
     inp = load_input("severe_shock")

@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from .errors import BatsuspError
-from .kernel import _srs_axis
+from .kernel import FAST, SRS_BLOCK, SRS_STATE, srs_push, srs_residual, srs_work
 
 # --------------------------------------------------------------------------- SRS
 
@@ -46,23 +46,18 @@ def srs_coefficients(freqs_hz, sample_rate_hz: float, q: float = 10.0):
     return b, a
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def _srs_maximax(x, coef, n_pad, out):
-    """max |y| of every filter over each column of x followed by n_pad zeros (kernel._srs_axis)."""
-    n, ncol = x.shape
-    nf = coef.shape[1]
-    for c in range(ncol):
-        y1 = np.zeros(nf)
-        y2 = np.zeros(nf)
-        peak = np.zeros(nf)
-        x1 = 0.0
-        x2 = 0.0
-        for i in range(n + n_pad):
-            x0 = x[i, c] if i < n else 0.0
-            _srs_axis(x0, x1, x2, coef[0], coef[1], coef[2], coef[3], coef[4], y1, y2, peak)
-            x2 = x1
-            x1 = x0
-        out[:, c] = peak
+    """max |y| of every filter over each column of x followed by n_pad zeros (the kernel's
+    SRS filters, so the sweep's in-loop SRS and this one are the same arithmetic)."""
+    w = srs_work(coef, x.shape[1])
+    xb = np.zeros((2 + SRS_BLOCK, x.shape[1]))
+    nb = 0
+    for i in range(x.shape[0]):
+        nb = srs_push(w, xb, nb, x[i])
+    srs_residual(w, xb, nb, n_pad)
+    for c in range(x.shape[1]):
+        out[:, c] = w[SRS_STATE + 3 * c + 2]
 
 
 def srs_filter_bank(freqs_hz, sample_rate_hz: float, q: float = 10.0) -> np.ndarray:

@@ -56,116 +56,289 @@ def euler_rates(phi, th, p, q, r):
     return p + q * phi * th + r * th, q - r * phi, q * phi + r
 
 
+#: columns of the per-design ``aux`` array (:func:`design_aux`): row 0 the isolator points'
+#: count, sums and second moments; rows 1.. one per run of bump elements on one face
+#: (start, stop, axis, sigma, smallest engage); every row ends with the box around its points
+A_N, A_SX, A_SY, A_SZ, A_SXX, A_SXY, A_SXZ, A_SYY, A_SYZ, A_SZZ = range(10)
+F_START, F_STOP, F_AXIS, F_SIGMA, F_ENGAGE = range(5)
+A_BOX = 10  # centre x, y, z then half sizes x, y, z
+A_INV_M, A_INV_JX, A_INV_JY, A_INV_JZ = range(16, 20)  # row 0: 1/m, 1/Jx, 1/Jy, 1/Jz (a divide costs ~10 multiplies)
+N_AUX = 20
+#: what a bound must clear by (m) before it may skip exact per-point work: far above rounding
+#: (~1e-18 m on these deflections), far below any physical length
+BOUND_MARGIN_M = 1e-12
+#: the ``travel`` argument of :func:`rhs_core` when the travel maxima are not wanted
+NO_TRAVEL = (np.inf, np.inf, np.inf, np.inf)
+
+
+@njit(cache=True, inline="always")
+def _box(pts, start, stop, row):
+    """Centre and half sizes of the box around ``pts[start:stop]`` into ``row[A_BOX:]``."""
+    for b in range(3):
+        lo = np.inf
+        hi = -np.inf
+        for i in range(start, stop):
+            lo = min(lo, pts[i, b])
+            hi = max(hi, pts[i, b])
+        row[A_BOX + b] = 0.5 * (lo + hi) if stop > start else 0.0
+        row[A_BOX + 3 + b] = 0.5 * (hi - lo) if stop > start else 0.0
+
+
+@njit(cache=True)
+def design_aux(params, iso_pos, bump_pos, bump_props):
+    """What :func:`rhs_core` derives once per design from the points (layout: ``A_*``, ``F_*``).
+
+    The isolator sums let the isolators' summed force and moment in their common regime cost
+    the same for 4 isolators or 40; the boxes bound every point's deflection so that whole
+    groups of points can be skipped when they provably stay in that regime or off their stops.
+    """
+    n_bump = bump_pos.shape[0]
+    n_faces = 0
+    for j in range(n_bump):
+        if j == 0 or bump_props[j, B_AXIS] != bump_props[j - 1, B_AXIS] or \
+                bump_props[j, B_SIGMA] != bump_props[j - 1, B_SIGMA]:
+            n_faces += 1
+    out = np.zeros((1 + n_faces, N_AUX))
+    out[0, A_N] = iso_pos.shape[0]
+    out[0, A_INV_M] = 1.0 / params[P_MASS]
+    out[0, A_INV_JX] = 1.0 / params[P_JX]
+    out[0, A_INV_JY] = 1.0 / params[P_JY]
+    out[0, A_INV_JZ] = 1.0 / params[P_JZ]
+    for i in range(iso_pos.shape[0]):
+        px, py, pz = iso_pos[i, 0], iso_pos[i, 1], iso_pos[i, 2]
+        out[0, A_SX] += px
+        out[0, A_SY] += py
+        out[0, A_SZ] += pz
+        out[0, A_SXX] += px * px
+        out[0, A_SXY] += px * py
+        out[0, A_SXZ] += px * pz
+        out[0, A_SYY] += py * py
+        out[0, A_SYZ] += py * pz
+        out[0, A_SZZ] += pz * pz
+    _box(iso_pos, 0, iso_pos.shape[0], out[0])
+    f = 0
+    start = 0
+    for j in range(1, n_bump + 1):
+        if j == n_bump or bump_props[j, B_AXIS] != bump_props[start, B_AXIS] or \
+                bump_props[j, B_SIGMA] != bump_props[start, B_SIGMA]:
+            row = out[1 + f]
+            row[F_START] = start
+            row[F_STOP] = j
+            row[F_AXIS] = bump_props[start, B_AXIS]
+            row[F_SIGMA] = bump_props[start, B_SIGMA]
+            row[F_ENGAGE] = bump_props[start:j, B_ENGAGE].min()
+            _box(bump_pos, start, j, row)
+            f += 1
+            start = j
+    return out
+
+
 @njit(cache=True, inline="always", fastmath=FAST)
-def body_moment(rot, px, py, pz, gx, gy, gz):
-    """Moment r × (Rᵀ·F) of a tray-axis force F at body point r (Eq 5-47)."""
+def _box_reach(x, rot, aux, row, axis):
+    """(δ_axis at the centre of the box of ``aux[row]``, the most Σ_b |(R − I)_ab|·h_b any point
+    of the box adds). Indexes ``aux`` in place: a row view would cost reference counting."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
-    bx = r00 * gx + r10 * gy + r20 * gz
-    by = r01 * gx + r11 * gy + r21 * gz
-    bz = r02 * gx + r12 * gy + r22 * gz
-    return py * bz - pz * by, pz * bx - px * bz, px * by - py * bx
+    cx, cy, cz = aux[row, A_BOX], aux[row, A_BOX + 1], aux[row, A_BOX + 2]
+    hx, hy, hz = aux[row, A_BOX + 3], aux[row, A_BOX + 4], aux[row, A_BOX + 5]
+    if axis == 0:
+        return x[0] + (r00 - 1.0) * cx + r01 * cy + r02 * cz, abs(r00 - 1.0) * hx + abs(r01) * hy + abs(r02) * hz
+    if axis == 1:
+        return x[1] + r10 * cx + (r11 - 1.0) * cy + r12 * cz, abs(r10) * hx + abs(r11 - 1.0) * hy + abs(r12) * hz
+    return x[2] + r20 * cx + r21 * cy + (r22 - 1.0) * cz, abs(r20) * hx + abs(r21) * hy + abs(r22 - 1.0) * hz
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
+def face_clear(x, rot, aux, f):
+    """True when no bump element of face row ``f`` of ``aux`` (:func:`design_aux`) can touch: the
+    box around its points, moved by the state, stays short of the smallest engage distance."""
+    centre, reach = _box_reach(x, rot, aux, f, int(aux[f, F_AXIS]))
+    return aux[f, F_SIGMA] * centre + reach + BOUND_MARGIN_M < aux[f, F_ENGAGE]
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def isolator_bounds(x, rot, params, aux):
+    """Bounds over every isolator from the box around their points: ``(max |δx|, max |δy|,
+    min s, max s)`` are within these, give or take rounding (well inside ``BOUND_MARGIN_M``)."""
+    ex, rx = _box_reach(x, rot, aux, 0, 0)
+    ey, ry = _box_reach(x, rot, aux, 0, 1)
+    ez, rz = _box_reach(x, rot, aux, 0, 2)
+    sz = ez + params[P_DSTATIC]
+    return abs(ex) + rx, abs(ey) + ry, sz - rz, sz + rz
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel, xdot, force):
     """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
 
     Writes ``xdot`` (12,) and ``force`` (3,): the total suspension force on the battery in tray
     axes, so that ``force / m`` is the battery's absolute acceleration (Eq 5-48).
+
+    ``travel`` holds running maxima of the isolators' ``(|δx|, |δy|, s, −s)`` (the sweep's travel
+    metrics); returned raised to this state's. Pass :data:`NO_TRAVEL` where they are not wanted.
+
+    Every isolator force is linear in its point r_i in the common regime (low damping,
+    compression): g_i = g0 + M·r_i with g0 = −K·D − C·Ḋ and M = −K·(R − I) − C·Ṙ (Eq 5-13..5-29).
+    So Σg_i = n·g0 + M·Σr and the moment Σ r_i × Rᵀg_i (Eq 5-47) = Σ_c W_c × R_c (R_c the c-th
+    row of R) with W_c = Σ_i g_ci r_i = g0_c·Σr + Σ_b M_cb·(Σ r_b r), from :func:`design_aux`.
+    A loop then adds each isolator's difference from that regime (high damping past the
+    breakpoint, tension stiffness), skipped when the box around the isolators proves every one
+    in it; and the bump stops, face by face, skipping faces whose box cannot reach its stops.
     """
-    m = params[P_MASS]
-    jx = params[P_JX]
-    jy = params[P_JY]
-    jz = params[P_JZ]
     dstat = params[P_DSTATIC]
     brk = params[P_BREAK]
     phi, th, psi = x[3], x[4], x[5]
     p, q, r = x[9], x[10], x[11]
     dphi, dth, dpsi = euler_rates(phi, th, p, q, r)
-    rot = rotation(phi, th, psi)
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(phi, th, psi)
+    a00, a11, a22 = r00 - 1.0, r11 - 1.0, r22 - 1.0  # R − I
     d00, d01, d02, d10, d11, d12, d20, d21, d22 = rotation_rate(phi, th, psi, dphi, dth, dpsi)
-    fx = 0.0
-    fy = 0.0
-    fz = 0.0
-    tx = 0.0
-    ty = 0.0
-    tz = 0.0
-    for i in range(iso_pos.shape[0]):
+    kx, ky, kc, kt = iso_props[0, I_K], iso_props[1, I_K], iso_props[2, I_K], iso_props[3, I_K]
+    cx, cy, cc = iso_props[0, I_CLO], iso_props[1, I_CLO], iso_props[2, I_CLO]
+    # the common regime, summed in closed form
+    g0x = -kx * x[0] - cx * x[6]
+    g0y = -ky * x[1] - cy * x[7]
+    g0z = -kc * x[2] - cc * x[8]
+    m00, m01, m02 = -kx * a00 - cx * d00, -kx * r01 - cx * d01, -kx * r02 - cx * d02
+    m10, m11, m12 = -ky * r10 - cy * d10, -ky * a11 - cy * d11, -ky * r12 - cy * d12
+    m20, m21, m22 = -kc * r20 - cc * d20, -kc * r21 - cc * d21, -kc * a22 - cc * d22
+    n, sx, sy, sz = aux[0, A_N], aux[0, A_SX], aux[0, A_SY], aux[0, A_SZ]
+    sxx, sxy, sxz = aux[0, A_SXX], aux[0, A_SXY], aux[0, A_SXZ]
+    syy, syz, szz = aux[0, A_SYY], aux[0, A_SYZ], aux[0, A_SZZ]
+    fx = n * g0x + m00 * sx + m01 * sy + m02 * sz
+    fy = n * g0y + m10 * sx + m11 * sy + m12 * sz
+    fz = n * g0z + m20 * sx + m21 * sy + m22 * sz
+    wxx = g0x * sx + m00 * sxx + m01 * sxy + m02 * sxz  # W_x = Σ g_xi r_i
+    wxy = g0x * sy + m00 * sxy + m01 * syy + m02 * syz
+    wxz = g0x * sz + m00 * sxz + m01 * syz + m02 * szz
+    wyx = g0y * sx + m10 * sxx + m11 * sxy + m12 * sxz
+    wyy = g0y * sy + m10 * sxy + m11 * syy + m12 * syz
+    wyz = g0y * sz + m10 * sxz + m11 * syz + m12 * szz
+    wzx = g0z * sx + m20 * sxx + m21 * sxy + m22 * sxz
+    wzy = g0z * sy + m20 * sxy + m21 * syy + m22 * syz
+    wzz = g0z * sz + m20 * sxz + m21 * syz + m22 * szz
+    # each isolator's departure from it: ζ by |δ| against the mode's rated travel (Fig 4-5);
+    # vertical bilinear about the unloaded point s = δz + D_static (MODEL_NOTES §3)
+    bx = brk * iso_props[0, I_TRAVEL]
+    by = brk * iso_props[1, I_TRAVEL]
+    bc = brk * iso_props[2, I_TRAVEL]
+    bt = brk * iso_props[3, I_TRAVEL]
+    dcx = iso_props[0, I_CHI] - cx
+    dcy = iso_props[1, I_CHI] - cy
+    dcc = iso_props[2, I_CHI] - cc
+    ct_lo, ct_hi = iso_props[3, I_CLO], iso_props[3, I_CHI]
+    rot = (r00, r01, r02, r10, r11, r12, r20, r21, r22)
+    # skip the loop when the isolators' box proves it would add nothing: every isolator in the
+    # common regime, and no travel above the running maxima
+    lim_x, lim_y, s_lo, s_hi = isolator_bounds(x, rot, params, aux)
+    common = ((lim_x + BOUND_MARGIN_M < bx) & (lim_y + BOUND_MARGIN_M < by)
+              & (s_lo - BOUND_MARGIN_M >= 0.0) & (s_hi + BOUND_MARGIN_M < bc))
+    covered = ((lim_x + BOUND_MARGIN_M <= travel[0]) & (lim_y + BOUND_MARGIN_M <= travel[1])
+               & (s_hi + BOUND_MARGIN_M <= travel[2]) & (BOUND_MARGIN_M - s_lo <= travel[3]))
+    n_loop = 0 if common & covered else iso_pos.shape[0]
+    max_dx, max_dy, max_s, max_tens = travel
+    for i in range(n_loop):
         px, py, pz = iso_pos[i, 0], iso_pos[i, 1], iso_pos[i, 2]
-        # δ = D + (R − I)·r_i, δ̇ = Ḋ + Ṙ·r_i  (Eq 5-13..5-20)
-        dx = x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
-        dy = x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
-        dz = x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz
-        vx = x[6] + d00 * px + d01 * py + d02 * pz
-        vy = x[7] + d10 * px + d11 * py + d12 * pz
-        vz = x[8] + d20 * px + d21 * py + d22 * pz
-        # lateral pairs, Eq 5-24/5-25/5-28/5-29; ζ by |δ| against the mode's rated travel (Fig 4-5)
-        c = iso_props[0, I_CLO] if abs(dx) < brk * iso_props[0, I_TRAVEL] else iso_props[0, I_CHI]
-        gx = -iso_props[0, I_K] * dx - c * vx
-        c = iso_props[1, I_CLO] if abs(dy) < brk * iso_props[1, I_TRAVEL] else iso_props[1, I_CHI]
-        gy = -iso_props[1, I_K] * dy - c * vy
-        # vertical: bilinear about the unloaded point, s = δz + D_static (MODEL_NOTES §3)
-        s = dz + dstat
-        if s >= 0.0:
-            c = iso_props[2, I_CLO] if s < brk * iso_props[2, I_TRAVEL] else iso_props[2, I_CHI]
-            gz = -iso_props[2, I_K] * dz - c * vz
-        else:
-            c = iso_props[3, I_CLO] if -s < brk * iso_props[3, I_TRAVEL] else iso_props[3, I_CHI]
-            gz = -iso_props[3, I_K] * s + iso_props[2, I_K] * dstat - c * vz
-        fx += gx
-        fy += gy
-        fz += gz
-        mx, my, mz = body_moment(rot, px, py, pz, gx, gy, gz)
-        tx += mx
-        ty += my
-        tz += mz
-    for j in range(bump_pos.shape[0]):
-        px, py, pz = bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2]
-        axis = int(bump_props[j, B_AXIS])
-        sigma = bump_props[j, B_SIGMA]
-        if axis == 0:
-            da = x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
-            va = x[6] + d00 * px + d01 * py + d02 * pz
-        elif axis == 1:
-            da = x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
-            va = x[7] + d10 * px + d11 * py + d12 * pz
-        else:
-            da = x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz
-            va = x[8] + d20 * px + d21 * py + d22 * pz
-        e = sigma * da - bump_props[j, B_ENGAGE]  # penetration, MODEL_NOTES §4
-        if e <= 0.0:
+        # δ = D + (R − I)·r_i (Eq 5-13..5-17)
+        dx = x[0] + a00 * px + r01 * py + r02 * pz
+        dy = x[1] + r10 * px + a11 * py + r12 * pz
+        s = x[2] + r20 * px + r21 * py + a22 * pz + dstat
+        max_dx = max(max_dx, abs(dx))
+        max_dy = max(max_dy, abs(dy))
+        max_s = max(max_s, s)
+        max_tens = max(max_tens, -s)
+        if abs(dx) >= bx:
+            h = -dcx * (x[6] + d00 * px + d01 * py + d02 * pz)  # δ̇ = Ḋ + Ṙ·r_i (Eq 5-18..5-20)
+            fx += h
+            wxx += h * px
+            wxy += h * py
+            wxz += h * pz
+        if abs(dy) >= by:
+            h = -dcy * (x[7] + d10 * px + d11 * py + d12 * pz)
+            fy += h
+            wyx += h * px
+            wyy += h * py
+            wyz += h * pz
+        if (s >= bc) | (s < 0.0):
+            vz = x[8] + d20 * px + d21 * py + d22 * pz
+            if s >= 0.0:
+                h = -dcc * vz
+            else:  # tension: −k_t·s + k_c·D_static − c_t·δ̇z in place of −k_c·δz − c_c·δ̇z
+                h = (kc - kt) * s - ((ct_lo if -s < bt else ct_hi) - cc) * vz
+            fz += h
+            wzx += h * px
+            wzy += h * py
+            wzz += h * pz
+    for f in range(1, aux.shape[0]):
+        if face_clear(x, rot, aux, f):
             continue
-        mag = e * (bump_props[j, B_A1] + e * (bump_props[j, B_A2] + e * bump_props[j, B_A3]))
-        mag += bump_props[j, B_C] * sigma * va
-        if mag <= 0.0:
-            continue  # a stop pushes, never pulls
-        g = -sigma * mag
-        gx = g if axis == 0 else 0.0
-        gy = g if axis == 1 else 0.0
-        gz = g if axis == 2 else 0.0
-        fx += gx
-        fy += gy
-        fz += gz
-        mx, my, mz = body_moment(rot, px, py, pz, gx, gy, gz)
-        tx += mx
-        ty += my
-        tz += mz
+        for j in range(int(aux[f, F_START]), int(aux[f, F_STOP])):
+            px, py, pz = bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2]
+            axis = int(bump_props[j, B_AXIS])
+            sigma = bump_props[j, B_SIGMA]
+            if axis == 0:
+                da = x[0] + a00 * px + r01 * py + r02 * pz
+            elif axis == 1:
+                da = x[1] + r10 * px + a11 * py + r12 * pz
+            else:
+                da = x[2] + r20 * px + r21 * py + a22 * pz
+            e = sigma * da - bump_props[j, B_ENGAGE]  # penetration, MODEL_NOTES §4
+            if e <= 0.0:
+                continue
+            if axis == 0:
+                va = x[6] + d00 * px + d01 * py + d02 * pz
+            elif axis == 1:
+                va = x[7] + d10 * px + d11 * py + d12 * pz
+            else:
+                va = x[8] + d20 * px + d21 * py + d22 * pz
+            mag = e * (bump_props[j, B_A1] + e * (bump_props[j, B_A2] + e * bump_props[j, B_A3]))
+            mag += bump_props[j, B_C] * sigma * va
+            if mag <= 0.0:
+                continue  # a stop pushes, never pulls
+            g = -sigma * mag
+            if axis == 0:
+                fx += g
+                wxx += g * px
+                wxy += g * py
+                wxz += g * pz
+            elif axis == 1:
+                fy += g
+                wyx += g * px
+                wyy += g * py
+                wyz += g * pz
+            else:
+                fz += g
+                wzx += g * px
+                wzy += g * py
+                wzz += g * pz
+    # Σ_c W_c × R_c  (Eq 5-47 summed)
+    tx = (wxy * r02 - wxz * r01) + (wyy * r12 - wyz * r11) + (wzy * r22 - wzz * r21)
+    ty = (wxz * r00 - wxx * r02) + (wyz * r10 - wyx * r12) + (wzz * r20 - wzx * r22)
+    tz = (wxx * r01 - wxy * r00) + (wyx * r11 - wyy * r10) + (wzx * r21 - wzy * r20)
+    jx, jy, jz = params[P_JX], params[P_JY], params[P_JZ]
     xdot[0] = x[6]
     xdot[1] = x[7]
     xdot[2] = x[8]
     xdot[3] = dphi
     xdot[4] = dth
     xdot[5] = dpsi
-    xdot[6] = fx / m - u[0]  # Eq 5-43 without the printed extra m
-    xdot[7] = fy / m - u[1]
-    xdot[8] = fz / m - u[2]
-    xdot[9] = ((jy - jz) * q * r + tx) / jx  # Eq 5-44..5-46
-    xdot[10] = ((jz - jx) * p * r + ty) / jy
-    xdot[11] = ((jx - jy) * p * q + tz) / jz
+    inv_m = aux[0, A_INV_M]
+    xdot[6] = fx * inv_m - u[0]  # Eq 5-43 without the printed extra m
+    xdot[7] = fy * inv_m - u[1]
+    xdot[8] = fz * inv_m - u[2]
+    xdot[9] = ((jy - jz) * q * r + tx) * aux[0, A_INV_JX]  # Eq 5-44..5-46
+    xdot[10] = ((jz - jx) * p * r + ty) * aux[0, A_INV_JY]
+    xdot[11] = ((jx - jy) * p * q + tz) * aux[0, A_INV_JZ]
     force[0] = fx
     force[1] = fy
     force[2] = fz
+    return max_dx, max_dy, max_s, max_tens
+
+
+@njit(cache=True, fastmath=FAST)
+def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
+    """:func:`rhs_core` for one call (notebooks, tests), deriving its ``aux`` here."""
+    rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, design_aux(params, iso_pos, bump_pos, bump_props),
+             NO_TRAVEL, xdot, force)
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
@@ -197,12 +370,13 @@ def update_probes(x, probe_pos, probe_as, probe_max):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def rk4_step(x, u0, u1, h, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
+def rk4_step(x, u, k, h, substeps, params, iso_pos, iso_props, bump_pos, bump_props, aux,
              k1, k2, k3, k4, tmp, um, fscratch, probe_pos, probe_as, probe_max):
     """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps.
 
-    On entry ``k1`` must hold ``rhs(x, u0)`` (the caller needs that force for its outputs).
-    The input is linearly interpolated between the samples ``u0`` and ``u1`` (MODEL_NOTES §6).
+    On entry ``k1`` must hold ``rhs(x, u[k])`` (the caller needs that force for its outputs).
+    The input is linearly interpolated between the samples ``u[k]`` and ``u[k + 1]`` (MODEL_NOTES
+    §6); indexed in place, since a row view per step would cost reference counting.
     """
     hs = h / substeps
     for s in range(substeps):
@@ -211,25 +385,25 @@ def rk4_step(x, u0, u1, h, substeps, params, iso_pos, iso_props, bump_pos, bump_
         if s > 0:
             a0 = s / substeps
             for i in range(3):
-                um[i] = u0[i] + a0 * (u1[i] - u0[i])
-            rhs(x, um, params, iso_pos, iso_props, bump_pos, bump_props, k1, fscratch)
+                um[i] = u[k, i] + a0 * (u[k + 1, i] - u[k, i])
+            rhs_core(x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k1, fscratch)
         update_probes(x, probe_pos, probe_as, probe_max)
         for i in range(3):
-            um[i] = u0[i] + am * (u1[i] - u0[i])
+            um[i] = u[k, i] + am * (u[k + 1, i] - u[k, i])
         for i in range(12):
             tmp[i] = x[i] + 0.5 * hs * k1[i]
         update_probes(tmp, probe_pos, probe_as, probe_max)
-        rhs(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, k2, fscratch)
+        rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k2, fscratch)
         for i in range(12):
             tmp[i] = x[i] + 0.5 * hs * k2[i]
         update_probes(tmp, probe_pos, probe_as, probe_max)
-        rhs(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, k3, fscratch)
+        rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k3, fscratch)
         for i in range(3):
-            um[i] = u0[i] + a1 * (u1[i] - u0[i])
+            um[i] = u[k, i] + a1 * (u[k + 1, i] - u[k, i])
         for i in range(12):
             tmp[i] = x[i] + hs * k3[i]
         update_probes(tmp, probe_pos, probe_as, probe_max)
-        rhs(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, k4, fscratch)
+        rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k4, fscratch)
         for i in range(12):
             x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
@@ -254,12 +428,15 @@ def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_pr
     no_pos = np.zeros((0, 3))
     no_as = np.zeros((0, 2))
     no_max = np.zeros(0)
+    aux = design_aux(params, iso_pos, bump_pos, bump_props)
     for k in range(n):
-        rhs(x, u[k], params, iso_pos, iso_props, bump_pos, bump_props, k1, f)
+        for i in range(3):
+            um[i] = u[k, i]
+        rhs_core(x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k1, f)
         states[k, :] = x
         forces[k, :] = f
         if k < n - 1:
-            rk4_step(x, u[k], u[k + 1], dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
+            rk4_step(x, u, k, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, aux,
                      k1, k2, k3, k4, tmp, um, fs, no_pos, no_as, no_max)
     return x
 
@@ -300,79 +477,173 @@ G_M_S2 = 9.81  # the same g as batsusp.units, for outputs in g
 N_SCALARS = 14
 
 
-@njit(cache=True, inline="always", fastmath=FAST)
-def _srs_axis(x0, x1, x2, b0, b1, b2, a1, a2, y1, y2, peak):
-    """One sample of the ramp-invariant SRS recursion ``y0 = b0 x0 + b1 x1 + b2 x2 - a1 y1 - a2 y2``
-    for every natural frequency of one axis, tracking max |y|; a plain loop over frequencies."""
-    for j in range(b0.shape[0]):
-        y0 = b0[j] * x0 + b1[j] * x1 + b2[j] * x2 - a1[j] * y1[j] - a2[j] * y2[j]
-        y2[j] = y1[j]
-        y1[j] = y0
-        peak[j] = max(peak[j], abs(y0))
+#: SRS work array (:func:`srs_work`): rows b0, b1, b2, a1, a2, then per axis c the rows
+#: ``SRS_STATE + 3c + (0, 1, 2)`` = last output y1, the one before y2, running max |y|
+SRS_STATE = 5
+#: samples the SRS filters take per pass: four keep each filter's state in registers over the
+#: pass (memory traffic per sample ÷ 4) and still vectorise across filters
+SRS_BLOCK = 4
+
+
+@njit(cache=True)
+def srs_work(coef, n_axes):
+    """The SRS filters' coefficients ``coef`` (5, nf) (:func:`batsusp.analysis.srs_filter_bank`)
+    and, for ``n_axes`` inputs, their states at rest, as one array (one array lets LLVM vectorise
+    the filter loop across frequencies without pointer checks)."""
+    w = np.zeros((SRS_STATE + 3 * n_axes, coef.shape[1]))
+    w[:SRS_STATE] = coef
+    return w
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def _srs_sample(g, coef, xs, ys, peak):
-    """Advance the SRS filters of the three axes by one sample of ``g`` (3,), tracking peaks.
+def _srs_filter(w, c, xs):
+    """Run every filter of axis ``c`` over the inputs ``xs`` (a tuple: the two previous inputs,
+    then the new ones, oldest first), tracking max |y|: the ramp-invariant recursion
+    ``y0 = b0 x0 + b1 x1 + b2 x2 − a1 y1 − a2 y2`` (Smallwood; :func:`batsusp.analysis.srs`)."""
+    r = SRS_STATE + 3 * c
+    for j in range(w.shape[1]):
+        b0, b1, b2, a1, a2 = w[0, j], w[1, j], w[2, j], w[3, j], w[4, j]
+        y1, y2, peak = w[r, j], w[r + 1, j], w[r + 2, j]
+        for t in range(len(xs) - 2):
+            y0 = b0 * xs[t + 2] + b1 * xs[t + 1] + b2 * xs[t] - a1 * y1 - a2 * y2
+            y2 = y1
+            y1 = y0
+            peak = max(peak, abs(y0))
+        w[r, j] = y1
+        w[r + 1, j] = y2
+        w[r + 2, j] = peak
 
-    ``coef`` (5, nf) holds b0, b1, b2, a1, a2 (:func:`batsusp.analysis.srs_coefficients`);
-    ``xs`` (3, 2) the last two inputs per axis, ``ys`` (3, 2, nf) the last two outputs.
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def srs_push(w, xb, nb, g):
+    """Queue one sample ``g`` (n_axes,) for the SRS filters, filtering once a block is full.
+
+    ``xb`` (2 + SRS_BLOCK, n_axes) holds the two inputs before the queue, then the queue; ``nb``
+    is the queue's length. Returns the new length.
     """
-    for c in range(3):
-        _srs_axis(g[c], xs[c, 0], xs[c, 1], coef[0], coef[1], coef[2], coef[3], coef[4], ys[c, 0], ys[c, 1], peak[c])
-        xs[c, 1] = xs[c, 0]
-        xs[c, 0] = g[c]
+    for c in range(xb.shape[1]):
+        xb[2 + nb, c] = g[c]
+    nb += 1
+    if nb == SRS_BLOCK:
+        for c in range(xb.shape[1]):
+            _srs_filter(w, c, (xb[0, c], xb[1, c], xb[2, c], xb[3, c], xb[4, c], xb[5, c]))
+            xb[0, c] = xb[4, c]
+            xb[1, c] = xb[5, c]
+        nb = 0
+    return nb
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def _sample_metrics(x, force, params, iso_pos, bump_pos, bump_props, corners, scalars, pen_max, g):
-    """Fold the outputs at one sample into the running metrics (the same formulas as simulate)."""
+def srs_flush(w, xb, nb):
+    """Filter a part-full queue one sample at a time (the same arithmetic); returns 0."""
+    for t in range(nb):
+        for c in range(xb.shape[1]):
+            _srs_filter(w, c, (xb[t, c], xb[t + 1, c], xb[t + 2, c]))
+    for c in range(xb.shape[1]):
+        xb[0, c] = xb[nb, c]
+        xb[1, c] = xb[nb + 1, c]
+    return 0
+
+
+#: a filter's residual run stops once its free-decay envelope is below its peak by this factor
+#: (rounding moves the envelope and the recursion by ~1e-13 relative over the padding)
+SRS_ENVELOPE_MARGIN = 1e-9
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def srs_residual(w, xb, nb, n_pad):
+    """Fold in the filters' response to ``n_pad`` zeros after the record (the residual SRS,
+    "total" time frame of :func:`batsusp.analysis.srs`); leaves only the peaks meaningful.
+
+    Two zeros in, the input terms vanish and each filter rings freely: y_k = −a1·y_{k−1} −
+    a2·y_{k−2} = ρ^k·(C cos kθ + D sin kθ), ρ² = a2, 2ρ cos θ = −a1, so |y_k| ≤ ρ^k·√(C² + D²).
+    A filter runs on only while that envelope could still beat its peak — usually not at all,
+    since a shock's response has decayed by the record's end — so the result is exactly that of
+    running every filter through every zero, at a fraction of the cost.
+    """
+    zero = np.zeros(xb.shape[1])
+    head = min(n_pad, 2)
+    for _ in range(head):
+        nb = srs_push(w, xb, nb, zero)
+    nb = srs_flush(w, xb, nb)
+    rest = n_pad - head
+    for c in range(xb.shape[1]):
+        r = SRS_STATE + 3 * c
+        for j in range(w.shape[1]):
+            b0, b1, b2, a1, a2 = w[0, j], w[1, j], w[2, j], w[3, j], w[4, j]
+            y1, y2, peak = w[r, j], w[r + 1, j], w[r + 2, j]
+            rho = np.sqrt(a2)
+            cos_t = -a1 / (2.0 * rho)
+            sin_t = np.sqrt(max(1.0 - cos_t * cos_t, 0.0))
+            env = np.inf  # not oscillatory: no envelope, run it through
+            if sin_t > 0.0:
+                d = (y1 * cos_t - rho * y2) / sin_t
+                env = np.sqrt(y1 * y1 + d * d)
+            limit = peak * (1.0 - SRS_ENVELOPE_MARGIN)
+            k = 0
+            while k < rest and env >= limit:
+                y0 = b0 * 0.0 + b1 * 0.0 + b2 * 0.0 - a1 * y1 - a2 * y2  # _srs_filter's arithmetic
+                y2 = y1
+                y1 = y0
+                peak = max(peak, abs(y0))
+                env *= rho
+                k += 1
+            w[r, j] = y1
+            w[r + 1, j] = y2
+            w[r + 2, j] = peak
+    return nb
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _sample_metrics(x, force, travel, params, half_size, bump_pos, bump_props, aux, scalars, pen_max, g):
+    """Fold the outputs at one sample into the running metrics (the same formulas as simulate).
+
+    ``travel`` is what :func:`rhs_core` returned at this state (running maxima). The corners of the box of half
+    sizes ``half_size`` are at (±lx, ±ly, ±lz), so the extreme deflection along axis c over the
+    eight of them is ``D_c ± Σ_b |(R − I)_cb|·l_b``.
+    """
     rot = rotation(x[3], x[4], x[5])
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
-    m = params[P_MASS]
-    ax, ay, az = force[0] / m, force[1] / m, force[2] / m
-    g[0] = (r00 * ax + r10 * ay + r20 * az) / G_M_S2  # body axes, Rᵀ·F/m
-    g[1] = (r01 * ax + r11 * ay + r21 * az) / G_M_S2
-    g[2] = (r02 * ax + r12 * ay + r22 * az) / G_M_S2
+    per_g = aux[0, A_INV_M] / G_M_S2
+    ax, ay, az = force[0] * per_g, force[1] * per_g, force[2] * per_g
+    g[0] = r00 * ax + r10 * ay + r20 * az  # body axes, Rᵀ·F/m, in g
+    g[1] = r01 * ax + r11 * ay + r21 * az
+    g[2] = r02 * ax + r12 * ay + r22 * az
     for c in range(3):
         if abs(g[c]) > scalars[M_PEAK_X + c]:
             scalars[M_PEAK_X + c] = abs(g[c])
-    dstat = params[P_DSTATIC]
-    for i in range(iso_pos.shape[0]):
-        px, py, pz = iso_pos[i, 0], iso_pos[i, 1], iso_pos[i, 2]
-        dx = x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
-        dy = x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
-        s = x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz + dstat
-        scalars[M_ISO_X] = max(scalars[M_ISO_X], abs(dx))
-        scalars[M_ISO_Y] = max(scalars[M_ISO_Y], abs(dy))
-        scalars[M_ISO_COMP] = max(scalars[M_ISO_COMP], s)
-        scalars[M_ISO_TENS] = max(scalars[M_ISO_TENS], -s)
-    for i in range(8):
-        px, py, pz = corners[i, 0], corners[i, 1], corners[i, 2]
-        dx = x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
-        dy = x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
-        dz = x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz
-        scalars[M_CX_MAX] = max(scalars[M_CX_MAX], dx)
-        scalars[M_CX_MIN] = min(scalars[M_CX_MIN], dx)
-        scalars[M_CY_MAX] = max(scalars[M_CY_MAX], dy)
-        scalars[M_CY_MIN] = min(scalars[M_CY_MIN], dy)
-        scalars[M_CZ_MAX] = max(scalars[M_CZ_MAX], dz)
-        scalars[M_CZ_MIN] = min(scalars[M_CZ_MIN], dz)
+    scalars[M_ISO_X] = travel[0]
+    scalars[M_ISO_Y] = travel[1]
+    scalars[M_ISO_COMP] = travel[2]
+    scalars[M_ISO_TENS] = travel[3]
+    lx, ly, lz = half_size[0], half_size[1], half_size[2]
+    reach = abs(r00 - 1.0) * lx + abs(r01) * ly + abs(r02) * lz
+    scalars[M_CX_MAX] = max(scalars[M_CX_MAX], x[0] + reach)
+    scalars[M_CX_MIN] = min(scalars[M_CX_MIN], x[0] - reach)
+    reach = abs(r10) * lx + abs(r11 - 1.0) * ly + abs(r12) * lz
+    scalars[M_CY_MAX] = max(scalars[M_CY_MAX], x[1] + reach)
+    scalars[M_CY_MIN] = min(scalars[M_CY_MIN], x[1] - reach)
+    reach = abs(r20) * lx + abs(r21) * ly + abs(r22 - 1.0) * lz
+    scalars[M_CZ_MAX] = max(scalars[M_CZ_MAX], x[2] + reach)
+    scalars[M_CZ_MIN] = min(scalars[M_CZ_MIN], x[2] - reach)
     touching = False
-    for j in range(bump_pos.shape[0]):
-        e = bump_props[j, B_SIGMA] * deflection_along(x, rot, bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2],
-                                                      int(bump_props[j, B_AXIS])) - bump_props[j, B_ENGAGE]
-        pen = max(e, 0.0)
-        if pen > pen_max[j]:
-            pen_max[j] = pen
-        if pen > 0.0:
-            touching = True
+    for f in range(1, aux.shape[0]):
+        if face_clear(x, rot, aux, f):
+            continue  # penetrations all 0 there: nothing to fold in
+        for j in range(int(aux[f, F_START]), int(aux[f, F_STOP])):
+            e = bump_props[j, B_SIGMA] * deflection_along(x, rot, bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2],
+                                                          int(bump_props[j, B_AXIS])) - bump_props[j, B_ENGAGE]
+            pen = max(e, 0.0)
+            if pen > pen_max[j]:
+                pen_max[j] = pen
+            if pen > 0.0:
+                touching = True
     if touching:
         scalars[M_CONTACT] += 1.0
 
 
 @njit(cache=True, fastmath=FAST)
-def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_props, corners,
+def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_props, half_size,
                srs_coef, n_pad, probe_pos, probe_as,
                scalars, srs_peak, pen_max, probe_max, hist):
     """Integrate one design over the whole input, folding every metric in as it goes.
@@ -383,8 +654,9 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     x = x0.copy()
     k1, k2, k3, k4, tmp, um, f, fs = _rk4_scratch()
     g = np.empty(3)
-    xs = np.zeros((3, 2))
-    ys = np.zeros((3, 2, srs_coef.shape[1]))
+    w = srs_work(srs_coef, 3)
+    xb = np.zeros((2 + SRS_BLOCK, 3))
+    nb = 0
     for c in range(scalars.shape[0]):
         scalars[c] = 0.0
     scalars[M_ISO_COMP] = -np.inf
@@ -392,42 +664,44 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     for c in range(3):
         scalars[M_CX_MAX + 2 * c] = -np.inf
         scalars[M_CX_MIN + 2 * c] = np.inf
-    srs_peak[:, :] = 0.0
     pen_max[:] = 0.0
     probe_max[:] = -np.inf
     keep = hist.shape[0] == n
+    aux = design_aux(params, iso_pos, bump_pos, bump_props)
     for k in range(n):
-        rhs(x, u[k], params, iso_pos, iso_props, bump_pos, bump_props, k1, f)
-        _sample_metrics(x, f, params, iso_pos, bump_pos, bump_props, corners, scalars, pen_max, g)
-        _srs_sample(g, srs_coef, xs, ys, srs_peak)
+        for i in range(3):
+            um[i] = u[k, i]
+        travel = rhs_core(x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux,
+                          (scalars[M_ISO_X], scalars[M_ISO_Y], scalars[M_ISO_COMP], scalars[M_ISO_TENS]), k1, f)
+        _sample_metrics(x, f, travel, params, half_size, bump_pos, bump_props, aux, scalars, pen_max, g)
+        nb = srs_push(w, xb, nb, g)
         if keep:
             hist[k, 0] = g[0]
             hist[k, 1] = g[1]
             hist[k, 2] = g[2]
         if k < n - 1:
-            rk4_step(x, u[k], u[k + 1], dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props,
+            rk4_step(x, u, k, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, aux,
                      k1, k2, k3, k4, tmp, um, fs, probe_pos, probe_as, probe_max)
     update_probes(x, probe_pos, probe_as, probe_max)
-    g[0] = 0.0
-    g[1] = 0.0
-    g[2] = 0.0
-    for k in range(n_pad):  # residual SRS: zeros after the record (analysis.srs, "total")
-        _srs_sample(g, srs_coef, xs, ys, srs_peak)
+    srs_residual(w, xb, nb, n_pad)
+    for c in range(3):
+        srs_peak[c, :] = w[SRS_STATE + 3 * c + 2]
 
 
 @njit(cache=True, parallel=True, fastmath=FAST)
-def sweep_batch(u, dt, substeps, x0, params, iso_pos, n_iso, iso_props, bump_pos, n_bump, bump_props, corners,
+def sweep_batch(u, dt, substeps, x0, params, iso_pos, n_iso, iso_props, bump_pos, n_bump, bump_props, half_size,
                 srs_coef, n_pad, probe_pos, n_probe, probe_as,
                 scalars, srs_peak, pen_max, probe_max, hist):
     """:func:`run_design` for every design of a padded batch, designs spread over threads.
 
     Per design d: ``x0[d]``, ``params[d]``, the first ``n_iso[d]`` rows of ``iso_pos[d]``, the
-    first ``n_bump[d]`` of ``bump_pos[d]``/``bump_props[d]``, ``corners[d]``; outputs
+    first ``n_bump[d]`` of ``bump_pos[d]``/``bump_props[d]``, ``half_size[d]`` (the box's half
+    lengths, m); outputs
     ``scalars[d]`` (see ``M_*``), ``srs_peak[d]`` (3, nf), ``pen_max[d]`` (n_bump), ``probe_max[d]``
     and, when ``hist.shape[1] == len(u)``, ``hist[d]`` (n, 3) body accelerations in g.
     """
     for d in prange(x0.shape[0]):
         run_design(u, dt, substeps, x0[d], params[d], iso_pos[d, :n_iso[d]], iso_props[d],
-                   bump_pos[d, :n_bump[d]], bump_props[d, :n_bump[d]], corners[d],
+                   bump_pos[d, :n_bump[d]], bump_props[d, :n_bump[d]], half_size[d],
                    srs_coef, n_pad, probe_pos[d, :n_probe[d]], probe_as[d, :n_probe[d]],
                    scalars[d], srs_peak[d], pen_max[d, :n_bump[d]], probe_max[d, :n_probe[d]], hist[d])

@@ -58,7 +58,7 @@ class Batch:
     bump_pos: np.ndarray
     n_bump: np.ndarray
     bump_props: np.ndarray
-    corners: np.ndarray
+    half_size: np.ndarray  # (n, 3) the battery box's half lengths (m), for its corners
     probe_pos: np.ndarray
     n_probe: np.ndarray
     probe_as: np.ndarray
@@ -75,7 +75,7 @@ def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None) ->
     b = Batch(x0=np.zeros((n, 12)), params=np.zeros((n, kernel.N_PARAMS)), iso_pos=np.zeros((n, ni, 3)),
               n_iso=np.zeros(n, dtype=np.int64), iso_props=np.zeros((n, 4, kernel.N_ISO_PROPS)),
               bump_pos=np.zeros((n, max(nb, 1), 3)), n_bump=np.zeros(n, dtype=np.int64),
-              bump_props=np.zeros((n, max(nb, 1), kernel.N_BUMP_PROPS)), corners=np.zeros((n, 8, 3)),
+              bump_props=np.zeros((n, max(nb, 1), kernel.N_BUMP_PROPS)), half_size=np.zeros((n, 3)),
               probe_pos=np.zeros((n, max(npr, 1), 3)), n_probe=np.zeros(n, dtype=np.int64),
               probe_as=np.zeros((n, max(npr, 1), 2)), arrays=arrays)
     for i, (d, a) in enumerate(zip(designs, arrays)):
@@ -89,7 +89,7 @@ def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None) ->
         b.bump_pos[i, :k] = a.bump_pos
         b.bump_props[i, :k] = a.bump_props
         b.n_bump[i] = k
-        b.corners[i] = geometry.corners(d.size_m)
+        b.half_size[i] = np.asarray(d.size_m, dtype=float) / 2
         if probes:
             pos, axs = probes[i]
             b.probe_pos[i, : pos.shape[0]] = pos
@@ -123,7 +123,7 @@ def run_batch(batch: Batch, inp: TrayInput, substeps: int, keep_history: bool = 
                       pen_max=np.zeros(batch.bump_props.shape[:2]), probe_max=np.zeros(batch.probe_pos.shape[:2]),
                       hist=np.zeros((n, inp.n if keep_history else 0, 3)))
     kernel.sweep_batch(inp.accel_m_s2, inp.dt_s, substeps, batch.x0, batch.params, batch.iso_pos, batch.n_iso,
-                       batch.iso_props, batch.bump_pos, batch.n_bump, batch.bump_props, batch.corners,
+                       batch.iso_props, batch.bump_pos, batch.n_bump, batch.bump_props, batch.half_size,
                        coef, n_pad, batch.probe_pos, batch.n_probe, batch.probe_as,
                        out.scalars, out.srs, out.pen_max, out.probe_max, out.hist)
     return out
