@@ -152,15 +152,18 @@ def baseline(design, inp, n_designs=2):
 # --------------------------------------------------------------------------- 3. end to end
 
 def end_to_end(config):
-    spent = {"kernel": 0.0}
+    """The sweep's wall time, and the same kernel calls replayed alone (both cores, one call at
+    a time) afterwards: the share of kernel throughput the whole sweep keeps. (The sweep runs a
+    chunk per core with single-threaded kernels so its Python work overlaps the integration, so
+    the time inside its kernel calls is not the kernel's own speed.)"""
+    calls = []
     real = kernel.sweep_batch
 
-    def timed_kernel(*args):
-        t0 = time.perf_counter()
+    def recording_kernel(*args):
+        calls.append(args[:-5] + tuple(a.shape for a in args[-5:]))  # inputs; outputs re-made on replay
         real(*args)
-        spent["kernel"] += time.perf_counter() - t0
 
-    sweep.kernel.sweep_batch = timed_kernel
+    sweep.kernel.sweep_batch = recording_kernel
     try:
         with tempfile.TemporaryDirectory() as out:
             t0 = time.perf_counter()
@@ -168,8 +171,12 @@ def end_to_end(config):
             total = time.perf_counter() - t0
     finally:
         sweep.kernel.sweep_batch = real
+    t0 = time.perf_counter()
+    for args in calls:
+        real(*args[:-5], *(np.zeros(shape) for shape in args[-5:]))
+    kernel_alone = time.perf_counter() - t0
     return {"designs": manifest["n_designs"], "seconds": total, "designs_per_s": manifest["n_designs"] / total,
-            "kernel_share": spent["kernel"] / total}
+            "kernel_alone_seconds": kernel_alone, "kernel_share": kernel_alone / total, "kernel_calls": len(calls)}
 
 
 # --------------------------------------------------------------------------- 4. memory

@@ -94,6 +94,21 @@ def test_srs_above_a_tenth_of_the_sample_rate_upsamples_or_refuses():
     assert np.allclose(up, 50.0, rtol=0.03)
 
 
+@pytest.mark.parametrize("n, res", [(120000, 0.5), (3001, 0.5), (999, 7.0)])
+def test_psd_equals_scipy_welch(n, res):
+    from scipy.signal import welch
+
+    x = np.random.default_rng(3).normal(size=(n, 3)) + np.linspace(0, 1, n)[:, None]
+    f, p = analysis.psd(x, SR, res)
+    nper = min(max(8, min(int(round(SR / res)), n)), n)
+    f_ref, p_ref = welch(x, fs=SR, window="hann", nperseg=nper, noverlap=nper // 2, detrend="constant",
+                         return_onesided=True, scaling="density", axis=0)
+    assert np.array_equal(f, f_ref)
+    assert np.abs(p / p_ref - 1).max() < 1e-12
+    f1, p1 = analysis.psd(x[:, 1], SR, res)
+    assert np.abs(p1 / p_ref[:, 1] - 1).max() < 1e-12
+
+
 def test_psd_of_white_noise_integrates_to_its_variance():
     x = np.random.default_rng(2).normal(size=200_000)
     f, p = analysis.psd(x, SR, resolution_hz=0.5)

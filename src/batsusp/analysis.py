@@ -123,22 +123,41 @@ def srs(accel, sample_rate_hz: float, freqs_hz, q: float = 10.0, upsample: bool 
 # --------------------------------------------------------------------------- PSD, FFT
 
 def psd(accel, sample_rate_hz: float, resolution_hz: float = 0.5):
-    """One-sided power spectral density by Welch's method: Hann window, 50 % overlap.
+    """One-sided power spectral density by Welch's method [3]_: Hann window, 50 % overlap.
 
     Segments are ``round(sample_rate_hz / resolution_hz)`` samples long (shorter records use
     their whole length, coarsening the resolution to ``sample_rate_hz / n``); each segment's
     mean is removed. Units: (input unit)²/Hz, e.g. g²/Hz.
 
-    Returns ``freq_hz, psd`` with ``psd`` of shape (len(freq_hz),) or (len(freq_hz), k).
-    """
-    from scipy.signal import welch
+    The same estimate as ``scipy.signal.welch(x, fs, window="hann", nperseg, noverlap=nperseg//2,
+    detrend="constant", scaling="density")`` (a test holds them equal), written over numpy
+    directly: a sweep takes one per vibration run, and welch's general machinery cost 20 ms each.
 
+    Returns ``freq_hz, psd`` with ``psd`` of shape (len(freq_hz),) or (len(freq_hz), k).
+
+    References
+    ----------
+    .. [3] P. Welch, "The use of fast Fourier transform for the estimation of power spectra",
+       IEEE Trans. Audio Electroacoustics 15 (1967).
+    """
     x = np.asarray(accel, dtype=float)
+    one_d = x.ndim == 1
+    x = x.reshape(x.shape[0], -1)
+    n = x.shape[0]
     nper = int(round(sample_rate_hz / resolution_hz))
-    nper = max(8, min(nper, x.shape[0]))
-    f, p = welch(x, fs=sample_rate_hz, window="hann", nperseg=nper, noverlap=nper // 2,
-                 detrend="constant", return_onesided=True, scaling="density", axis=0)
-    return f, p
+    nper = min(max(8, min(nper, n)), n)
+    step = nper - nper // 2
+    window = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(nper) / nper)  # periodic Hann
+    segs = np.lib.stride_tricks.sliding_window_view(x, nper, axis=0)[::step]  # (segments, k, nper)
+    segs = segs - segs.mean(axis=-1, keepdims=True)
+    spec = np.fft.rfft(segs * window, axis=-1)
+    p = (spec.real**2 + spec.imag**2) / (sample_rate_hz * (window**2).sum())
+    p[..., 1:] *= 2  # one-sided: every bin but DC (and Nyquist, below) holds both halves
+    if nper % 2 == 0:
+        p[..., -1] /= 2
+    p = p.mean(axis=0).T
+    f = np.fft.rfftfreq(nper, 1.0 / sample_rate_hz)
+    return f, (p[:, 0] if one_d else p)
 
 
 @dataclass

@@ -7,6 +7,7 @@ distances, silicone fit coefficients in metres) happen here, once (MODEL_NOTES �
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -52,9 +53,12 @@ class Damping:
     constant_zeta: float | None = None
 
 
-@dataclass
+@dataclass(frozen=True)
 class BumpGroup:
-    """One direction group of stops: silicone (``material`` set) or linear (``stiffness_n_m`` set)."""
+    """One direction group of stops: silicone (``material`` set) or linear (``stiffness_n_m`` set).
+
+    Frozen: designs of a sweep share the groups they have in common (:func:`bump_group`).
+    """
 
     group: str
     points: list
@@ -105,13 +109,18 @@ class Design:
         return (*AXIS_MODES[self.assembly], "comp", "tension")[axis]
 
     def travel_m(self) -> np.ndarray:
-        """Rated travel along x, y, compression, tension (m)."""
-        v = self.isolator.values
-        return np.array([v[f"max_{self.axis_mode(a)}_m"] for a in range(4)])
+        """Rated travel along x, y, compression, tension (m); read-only, computed once per design."""
+        t = self.__dict__.get("_travel_m")
+        if t is None:
+            v = self.isolator.values
+            t = np.array([v[f"max_{self.axis_mode(a)}_m"] for a in range(4)])
+            t.flags.writeable = False
+            self.__dict__["_travel_m"] = t
+        return t
 
     def iso_positions_m(self) -> np.ndarray:
-        return np.vstack([geometry.point_coords(face, self.iso_points, self.size_m)
-                          for face in ISO_FACES[self.assembly]])
+        """Isolator points (m, body frame), one row per isolator; read-only (memoised)."""
+        return _iso_positions(self.assembly, tuple(self.iso_points), tuple(self.size_m))
 
     def engage_m(self, group: str) -> float:
         return self.bumps[group].engage_frac * self.travel_m()[GROUP_MODE_AXIS[group]]
@@ -125,6 +134,13 @@ class Design:
         if self.isolator.uses_estimates(names):
             return True
         return any((not b.is_linear) and b.material.uses_estimates() for b in self.bumps.values())
+
+
+@lru_cache(maxsize=4096)
+def _iso_positions(assembly, points, size_m):
+    pos = np.ascontiguousarray(np.vstack([geometry.point_coords(face, points, size_m) for face in ISO_FACES[assembly]]))
+    pos.flags.writeable = False
+    return pos
 
 
 # --------------------------------------------------------------------------- from a config
@@ -164,6 +180,27 @@ def resolve_material(key: str, material) -> Silicone | None:
 
 
 def bump_group(group: str, cfg, size_m) -> BumpGroup:
+    """The group ``cfg`` describes; memoised on its fields, since a sweep repeats each group in
+    thousands of designs (an inline material, a mapping, is rebuilt every time)."""
+    if isinstance(cfg.material, dict):
+        return _bump_group(group, cfg, size_m)
+    fields = tuple(tuple(v) if isinstance(v, list) else v for v in (getattr(cfg, f) for f in type(cfg).model_fields))
+    return _bump_group_memo(group, fields, tuple(size_m), cfg)
+
+
+_BUMP_GROUPS: dict = {}
+
+
+def _bump_group_memo(group, fields, size_m, cfg) -> BumpGroup:
+    key = (group, fields, size_m)
+    if key not in _BUMP_GROUPS:
+        if len(_BUMP_GROUPS) > 65536:
+            _BUMP_GROUPS.clear()
+        _BUMP_GROUPS[key] = _bump_group(group, cfg, size_m)
+    return _BUMP_GROUPS[key]
+
+
+def _bump_group(group: str, cfg, size_m) -> BumpGroup:
     key = f"bump_stops.{group}"
     faces = geometry.GROUP_FACES[group]
     points = _points(f"{key}.points", cfg.points, faces[0])
@@ -249,6 +286,9 @@ class DesignArrays:
     bump_props: np.ndarray
     bump_labels: list  # (face, point) per bump element
     stiffness_set: str
+    group_rows: dict = field(default_factory=dict)  # stop group -> indices of its elements
+    uses_estimates: bool = False  # Design.uses_estimates(stiffness_set)
+
 
     def kernel_args(self):
         return self.params, self.iso_pos, self.iso_props, self.bump_pos, self.bump_props
@@ -277,31 +317,49 @@ def iso_props(design: Design, stiffness_set: str) -> np.ndarray:
 
 def bump_elements(design: Design):
     """Per element: position (3,), props (8,), label (face, point)."""
+    parts = [_group_elements(g, tuple(b.points), design.engage_m(g), design.mass_kg, tuple(design.size_m),
+                             b.stiffness_n_m, b.zeta, None if b.is_linear else
+                             (b.material.c_psi, b.sheets, b.sheet_thickness_m, b.area_m2))
+             for g, b in design.bumps.items()]
+    pos = np.concatenate([p[0] for p in parts]) if parts else np.zeros((0, 3))
+    props = np.concatenate([p[1] for p in parts]) if parts else np.zeros((0, kernel.N_BUMP_PROPS))
+    labels = [label for p in parts for label in p[2]]
+    return pos, props, labels
+
+
+@lru_cache(maxsize=16384)
+def _group_elements(group, points, engage, mass_kg, size_m, stiffness_n_m, zeta, silicone):
+    """One stop group's elements, memoised: a sweep builds the same group for many designs.
+
+    ``silicone`` = (c_psi, sheets, sheet thickness, area per point) or None for a linear stop.
+    The arrays are shared between callers: read them, never write them.
+    """
+    m_bump = mass_kg / len(points)  # Eq 4-8, elements on that face
+    if silicone is None:
+        a = (stiffness_n_m, 0.0, 0.0)
+        c = 2 * zeta * np.sqrt(m_bump * stiffness_n_m)  # MODEL_NOTES §10 item 7
+        thick = 0.0
+    else:
+        (c1, c2, c3), sheets, sheet_m, area_m2 = silicone
+        thick = sheets * sheet_m  # Eq 4-12
+        sc = 100.0 / thick  # ε% per metre of penetration (Eq 4-14, 5-36)
+        a = (area_m2 * c1 * sc * PSI_PA, area_m2 * c2 * sc**2 * PSI_PA, area_m2 * c3 * sc**3 * PSI_PA)
+        e40 = 0.40 * 100.0  # Eq 4-7 at 40 % strain (Silicone.pressure_pa; p(0) = 0)
+        p40 = (c1 * e40 + c2 * e40**2 + c3 * e40**3) * PSI_PA
+        k_lin = p40 / 0.40 * area_m2 / sheet_m  # Eq 4-9
+        c = 2 * zeta * np.sqrt(m_bump * k_lin) / sheets  # Eq 4-10, 4-16
     pos, props, labels = [], [], []
-    for group, b in design.bumps.items():
-        engage = design.engage_m(group)
-        m_bump = design.mass_kg / len(b.points)  # Eq 4-8, elements on that face
-        if b.is_linear:
-            a = (b.stiffness_n_m, 0.0, 0.0)
-            c = 2 * b.zeta * np.sqrt(m_bump * b.stiffness_n_m)  # MODEL_NOTES §10 item 7
-            thick = 0.0
-        else:
-            thick = b.stack_thickness_m
-            c1, c2, c3 = b.material.c_psi
-            s = 100.0 / thick  # ε% per metre of penetration (Eq 4-14, 5-36)
-            a = (b.area_m2 * c1 * s * PSI_PA, b.area_m2 * c2 * s**2 * PSI_PA, b.area_m2 * c3 * s**3 * PSI_PA)
-            p40 = float(b.material.pressure_pa(0.40)) - float(b.material.pressure_pa(0.0))
-            k_lin = p40 / 0.40 * b.area_m2 / b.sheet_thickness_m  # Eq 4-9
-            c = 2 * b.zeta * np.sqrt(m_bump * k_lin) / b.sheets  # Eq 4-10, 4-16
-        for face in geometry.GROUP_FACES[group]:
-            axis, sigma = geometry.FACE_NORMAL[face]
-            for p, r in zip(b.points, geometry.point_coords(face, b.points, design.size_m)):
-                pos.append(r)
-                props.append((axis, sigma, engage, *a, c, thick))
-                labels.append((face, p))
+    for face in geometry.GROUP_FACES[group]:
+        axis, sigma = geometry.FACE_NORMAL[face]
+        for p, r in zip(points, geometry.point_coords(face, points, size_m)):
+            pos.append(r)
+            props.append((axis, sigma, engage, *a, c, thick))
+            labels.append((face, p))
     pos = np.array(pos, dtype=float).reshape(-1, 3)
     props = np.array(props, dtype=float).reshape(-1, kernel.N_BUMP_PROPS)
-    return pos, props, labels
+    pos.flags.writeable = False
+    props.flags.writeable = False
+    return pos, props, tuple(labels)
 
 
 def compile_design(design: Design, stiffness_set: str) -> DesignArrays:
@@ -311,5 +369,10 @@ def compile_design(design: Design, stiffness_set: str) -> DesignArrays:
     j = geometry.inertia_kg_m2(design.mass_kg, design.size_m)
     params = np.array([design.mass_kg, j[0], j[1], j[2], design.d_static_m, design.damping.breakpoint_frac])
     bpos, bprops, labels = bump_elements(design)
-    return DesignArrays(params, np.ascontiguousarray(design.iso_positions_m()), iso_props(design, stiffness_set),
-                        np.ascontiguousarray(bpos), np.ascontiguousarray(bprops), labels, stiffness_set)
+    face_group = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
+    rows: dict = {}
+    for i, (face, _) in enumerate(labels):
+        rows.setdefault(face_group[face], []).append(i)
+    return DesignArrays(params, design.iso_positions_m().copy(), iso_props(design, stiffness_set),
+                        np.ascontiguousarray(bpos), np.ascontiguousarray(bprops), labels, stiffness_set,
+                        {g: np.array(r, dtype=np.int64) for g, r in rows.items()}, design.uses_estimates(stiffness_set))

@@ -688,7 +688,7 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
         srs_peak[c, :] = w[SRS_STATE + 3 * c + 2]
 
 
-@njit(cache=True, parallel=True, fastmath=FAST)
+@njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
 def sweep_batch(u, dt, substeps, x0, params, iso_pos, n_iso, iso_props, bump_pos, n_bump, bump_props, half_size,
                 srs_coef, n_pad, probe_pos, n_probe, probe_as,
                 scalars, srs_peak, pen_max, probe_max, hist):
@@ -699,6 +699,7 @@ def sweep_batch(u, dt, substeps, x0, params, iso_pos, n_iso, iso_props, bump_pos
     lengths, m); outputs
     ``scalars[d]`` (see ``M_*``), ``srs_peak[d]`` (3, nf), ``pen_max[d]`` (n_bump), ``probe_max[d]``
     and, when ``hist.shape[1] == len(u)``, ``hist[d]`` (n, 3) body accelerations in g.
+    Releases the GIL, so another thread can prepare the next batch meanwhile.
     """
     for d in prange(x0.shape[0]):
         run_design(u, dt, substeps, x0[d], params[d], iso_pos[d, :n_iso[d]], iso_props[d],

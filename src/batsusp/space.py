@@ -91,6 +91,8 @@ def _set_path(data: dict, path: str, value):
         node = node[k]
     if value is None and len(keys) >= 2 and keys[0] == "bump_stops" and len(keys) == 2:
         node.pop(keys[-1], None)  # sweeping a whole group: null = no stop in that direction
+    elif isinstance(value, (int, float, str, type(None))):
+        node[keys[-1]] = value  # immutable: no copy needed
     else:
         node[keys[-1]] = copy.deepcopy(value)
 
@@ -344,7 +346,7 @@ def design_id(params: dict) -> str:
     """A stable id: the first 16 hex digits of SHA-256 over the parameters' canonical JSON."""
     def norm(v):
         if isinstance(v, float):
-            return None if np.isnan(v) else repr(round(v, 12))
+            return None if v != v else repr(round(v, 12))  # v != v: NaN
         if isinstance(v, (np.integer,)):
             return int(v)
         return v
