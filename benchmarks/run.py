@@ -249,7 +249,11 @@ def write_readme(res):
               f"(The baseline's time excludes its SRS, which alone takes another {b['srs_seconds']:.3f} s per design.)", "",
               "## End to end: `batsusp sweep configs/stacked.yaml`", "",
               f"{e['designs']} designs × 3 inputs (severe, typical shock, 60-s vibration) in {e['seconds']:.1f} s: "
-              f"**{e['designs_per_s']:.0f} designs/s**; {100 * e['kernel_share']:.0f} % of the wall time is in the kernel.", "",
+              f"**{e['designs_per_s']:.0f} designs/s**. The same {e['kernel_calls']} kernel calls replayed alone "
+              f"(both cores, one call at a time) take {e['kernel_alone_seconds']:.1f} s: the sweep keeps "
+              f"**{100 * e['kernel_share']:.0f} %** of the kernel's throughput. (It runs one chunk per core with a "
+              "single-threaded kernel, which releases the GIL, so a chunk's Python work overlaps another's "
+              "integration; time spent inside its kernel calls is therefore not the kernel's own speed.)", "",
               "## Peak memory of planning a sweep (enumeration + static pruning, fresh process)", "",
               "| designs in the space | after pruning | seconds | peak RSS [MB] |", "|---:|---:|---:|---:|"]
     for m in res["memory"]:
@@ -263,10 +267,18 @@ def write_readme(res):
               f"| ≥ 3000× faster per design than solve_ivp | {ratio:,.0f}× | {ok(ratio >= 3000)} |",
               f"| end to end ≥ 80 % of kernel throughput | {100 * e['kernel_share']:.0f} % | {ok(e['kernel_share'] >= 0.8)} |",
               f"| planning memory flat in designs, < 2 GB | {mem[0]['peak_rss_mb']:.0f} → {mem[-1]['peak_rss_mb']:.0f} MB | {ok(flat)} |",
-              "", "The kernel integrates one design per thread (scalar code, ~130 ns per right-hand side of "
-              "10 isolators and 18 stop elements, 4 per step) and spends ~25 % of each step in the 279 SRS "
-              "filters. A designs-in-SIMD-lanes kernel was tried and was slower under numba (its lane loops "
-              "did not vectorise); that is the open route to the 250 ns target.", ""]
+              "", "How the kernel gets there (`src/batsusp/kernel.py`): one design per thread, its working set "
+              "(state, RK4 stages, the SRS filter bank) ~12 KB, in L1. The isolators are summed in closed form "
+              "in their common regime (low damping, compression) from per-design point sums and second "
+              "moments, and the per-isolator loop, which adds each isolator's departure from that regime, is "
+              "skipped when the box around the isolator points proves there is none; stop faces are skipped "
+              "the same way when their box cannot reach the engage distance. The SRS filters take four "
+              "samples per pass with their state in registers, vectorised across the 276 filters (92 per "
+              "axis; AVX-512 here), and the residual after the record runs a filter on only while its free-decay envelope "
+              "can still beat its peak. Each shortcut gives the plain computation's result (the skips "
+              "exactly, the closed-form sums to rounding), and a test holds each against it. Vectorising across designs instead (designs in SIMD lanes, the issue's first "
+              "suggestion) was tried before and ran 2× slower under numba: the per-isolator regimes and the "
+              "stop contacts branch differently in every lane.", ""]
     (ROOT / "benchmarks" / "README.md").write_text("\n".join(lines))
 
 
