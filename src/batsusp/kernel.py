@@ -56,6 +56,24 @@ def euler_rates(phi, th, p, q, r):
     return p + q * phi * th + r * th, q - r * phi, q * phi + r
 
 
+@njit(cache=True, inline="always", fastmath=FAST)
+def along(b0, b1, b2, m, px, py, pz, axis):
+    """Component ``axis`` of b + M·r, M a row-major 9-tuple: a point's deflection
+    (b = D, M = R − I) or velocity (b = Ḋ, M = Ṙ) along one tray axis (Eq 5-13..5-20)."""
+    if axis == 0:
+        return b0 + m[0] * px + m[1] * py + m[2] * pz
+    if axis == 1:
+        return b1 + m[3] * px + m[4] * py + m[5] * pz
+    return b2 + m[6] * px + m[7] * py + m[8] * pz
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def deflection_along(x, rot, px, py, pz, axis):
+    """Component ``axis`` of δ = D + (R − I)·r at body point r."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    return along(x[0], x[1], x[2], (r00 - 1.0, r01, r02, r10, r11 - 1.0, r12, r20, r21, r22 - 1.0), px, py, pz, axis)
+
+
 #: columns of the per-design ``aux`` array (:func:`design_aux`): row 0 the isolator points'
 #: count, sums and second moments; rows 1.. one per run of bump elements on one face
 #: (start, stop, axis, sigma, smallest engage); every row ends with the box around its points
@@ -268,6 +286,8 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
             wzx += h * px
             wzy += h * py
             wzz += h * pz
+    a_mat = (a00, r01, r02, r10, a11, r12, r20, r21, a22)  # R − I
+    d_mat = (d00, d01, d02, d10, d11, d12, d20, d21, d22)  # Ṙ
     for f in range(1, aux.shape[0]):
         if face_clear(x, rot, aux, f):
             continue
@@ -275,21 +295,10 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
             px, py, pz = bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2]
             axis = int(bump_props[j, B_AXIS])
             sigma = bump_props[j, B_SIGMA]
-            if axis == 0:
-                da = x[0] + a00 * px + r01 * py + r02 * pz
-            elif axis == 1:
-                da = x[1] + r10 * px + a11 * py + r12 * pz
-            else:
-                da = x[2] + r20 * px + r21 * py + a22 * pz
-            e = sigma * da - bump_props[j, B_ENGAGE]  # penetration, MODEL_NOTES §4
+            e = sigma * along(x[0], x[1], x[2], a_mat, px, py, pz, axis) - bump_props[j, B_ENGAGE]  # MODEL_NOTES §4
             if e <= 0.0:
                 continue
-            if axis == 0:
-                va = x[6] + d00 * px + d01 * py + d02 * pz
-            elif axis == 1:
-                va = x[7] + d10 * px + d11 * py + d12 * pz
-            else:
-                va = x[8] + d20 * px + d21 * py + d22 * pz
+            va = along(x[6], x[7], x[8], d_mat, px, py, pz, axis)
             mag = e * (bump_props[j, B_A1] + e * (bump_props[j, B_A2] + e * bump_props[j, B_A3]))
             mag += bump_props[j, B_C] * sigma * va
             if mag <= 0.0:
@@ -339,17 +348,6 @@ def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
     """:func:`rhs_core` for one call (notebooks, tests), deriving its ``aux`` here."""
     rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, design_aux(params, iso_pos, bump_pos, bump_props),
              NO_TRAVEL, xdot, force)
-
-
-@njit(cache=True, inline="always", fastmath=FAST)
-def deflection_along(x, rot, px, py, pz, axis):
-    """Component ``axis`` of δ = D + (R − I)·r at body point r."""
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
-    if axis == 0:
-        return x[0] + (r00 - 1.0) * px + r01 * py + r02 * pz
-    if axis == 1:
-        return x[1] + r10 * px + (r11 - 1.0) * py + r12 * pz
-    return x[2] + r20 * px + r21 * py + (r22 - 1.0) * pz
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
