@@ -111,11 +111,11 @@ def design_aux(params, iso_pos, bump_pos, bump_props):
     groups of points can be skipped when they provably stay in that regime or off their stops.
     """
     n_bump = bump_pos.shape[0]
-    n_faces = 0
-    for j in range(n_bump):
-        if j == 0 or bump_props[j, B_AXIS] != bump_props[j - 1, B_AXIS] or \
-                bump_props[j, B_SIGMA] != bump_props[j - 1, B_SIGMA]:
-            n_faces += 1
+    starts = [0]  # where each run of elements with one (axis, sigma), i.e. one face, begins
+    for j in range(1, n_bump):
+        if bump_props[j, B_AXIS] != bump_props[j - 1, B_AXIS] or bump_props[j, B_SIGMA] != bump_props[j - 1, B_SIGMA]:
+            starts.append(j)
+    n_faces = len(starts) if n_bump else 0
     out = np.zeros((1 + n_faces, N_AUX))
     out[0, A_N] = iso_pos.shape[0]
     out[0, A_INV_M] = 1.0 / params[P_MASS]
@@ -134,20 +134,15 @@ def design_aux(params, iso_pos, bump_pos, bump_props):
         out[0, A_SYZ] += py * pz
         out[0, A_SZZ] += pz * pz
     _box(iso_pos, 0, iso_pos.shape[0], out[0])
-    f = 0
-    start = 0
-    for j in range(1, n_bump + 1):
-        if j == n_bump or bump_props[j, B_AXIS] != bump_props[start, B_AXIS] or \
-                bump_props[j, B_SIGMA] != bump_props[start, B_SIGMA]:
-            row = out[1 + f]
-            row[F_START] = start
-            row[F_STOP] = j
-            row[F_AXIS] = bump_props[start, B_AXIS]
-            row[F_SIGMA] = bump_props[start, B_SIGMA]
-            row[F_ENGAGE] = bump_props[start:j, B_ENGAGE].min()
-            _box(bump_pos, start, j, row)
-            f += 1
-            start = j
+    for f in range(n_faces):
+        start, stop = starts[f], (starts[f + 1] if f + 1 < n_faces else n_bump)
+        row = out[1 + f]
+        row[F_START] = start
+        row[F_STOP] = stop
+        row[F_AXIS] = bump_props[start, B_AXIS]
+        row[F_SIGMA] = bump_props[start, B_SIGMA]
+        row[F_ENGAGE] = bump_props[start:stop, B_ENGAGE].min()
+        _box(bump_pos, start, stop, row)
     return out
 
 
@@ -156,13 +151,10 @@ def _box_reach(x, rot, aux, row, axis):
     """(δ_axis at the centre of the box of ``aux[row]``, the most Σ_b |(R − I)_ab|·h_b any point
     of the box adds). Indexes ``aux`` in place: a row view would cost reference counting."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
-    cx, cy, cz = aux[row, A_BOX], aux[row, A_BOX + 1], aux[row, A_BOX + 2]
-    hx, hy, hz = aux[row, A_BOX + 3], aux[row, A_BOX + 4], aux[row, A_BOX + 5]
-    if axis == 0:
-        return x[0] + (r00 - 1.0) * cx + r01 * cy + r02 * cz, abs(r00 - 1.0) * hx + abs(r01) * hy + abs(r02) * hz
-    if axis == 1:
-        return x[1] + r10 * cx + (r11 - 1.0) * cy + r12 * cz, abs(r10) * hx + abs(r11 - 1.0) * hy + abs(r12) * hz
-    return x[2] + r20 * cx + r21 * cy + (r22 - 1.0) * cz, abs(r20) * hx + abs(r21) * hy + abs(r22 - 1.0) * hz
+    centre = deflection_along(x, rot, aux[row, A_BOX], aux[row, A_BOX + 1], aux[row, A_BOX + 2], axis)
+    abs_a = (abs(r00 - 1.0), abs(r01), abs(r02), abs(r10), abs(r11 - 1.0), abs(r12), abs(r20), abs(r21), abs(r22 - 1.0))
+    reach = along(0.0, 0.0, 0.0, abs_a, aux[row, A_BOX + 3], aux[row, A_BOX + 4], aux[row, A_BOX + 5], axis)
+    return centre, reach
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
