@@ -545,29 +545,36 @@ def run_local(plan: SweepPlan, out: Path, todo: list, meta: dict, finish, worker
         pool.shutdown(wait=False, cancel_futures=True)
 
 
+#: end to end, a sweep keeps ~89 % of its kernel's throughput (benchmarks/README.md)
+KERNEL_SHARE = 0.89
+
+
 def estimate_seconds(plan: SweepPlan, sample_designs: int = 8) -> float:
-    """Run-time estimate from a short timed run of a few designs (compile time excluded).
+    """Run-time estimate from timed runs of a few designs over the whole of each input.
 
     Shock inputs cost every design its full record; a vibration input costs about two runs
     per distinct isolator/damping design (the stops' variants share them, see :func:`_vibration`).
+    Whole records, because a run's cost per sample changes along it (the shortcuts of the kernel
+    pay off once the response has rung down) and the residual SRS after it is a fixed cost; the
+    Python around the kernel adds ``1 / KERNEL_SHARE``. Compile time is excluded.
     """
     n = len(plan.space)
     if n == 0:
         return 0.0
     pick = np.linspace(0, n - 1, min(sample_designs, n)).astype(int)
     designs = [plan.space.design(int(i)) for i in pick]
-    per_step = []
-    for inp in plan.inputs:
-        m = min(inp.n, 400)
-        short = TrayInput(inp.name, inp.accel_m_s2[:m], inp.sample_rate_hz, inp.kind)
-        batch = make_batch(designs, [stiffness_set_for(d, inp.kind) for d in designs])
-        run_batch(batch, short, designs[0].substeps)  # warm (compile or cache load)
-        t0 = time.perf_counter()
-        run_batch(batch, short, designs[0].substeps)
-        per_step.append((time.perf_counter() - t0) / (len(designs) * m))
     iso_variants = int(np.prod([len(a.values) for a in plan.space.axes if not a.path.startswith("bump_stops")] or [1]))
-    steps = sum(inp.n * (n if inp.kind == "shock" else min(n, 2 * iso_variants)) for inp in plan.inputs)
-    return float(np.mean(per_step) * steps)
+    total = 0.0
+    for inp in plan.inputs:
+        batch = make_batch(designs, [stiffness_set_for(d, inp.kind) for d in designs])
+        vib = inp.kind == "vibration"
+        warm = TrayInput(inp.name, inp.accel_m_s2[:8], inp.sample_rate_hz, inp.kind)
+        run_batch(batch, warm, designs[0].substeps, keep_history=vib)  # compile or load the cache
+        t0 = time.perf_counter()
+        run_batch(batch, inp, designs[0].substeps, keep_history=vib)
+        per_run = (time.perf_counter() - t0) / len(designs)
+        total += per_run * (min(n, 2 * iso_variants) if vib else n)
+    return float(total / KERNEL_SHARE)
 
 
 def read_results(out_dir):
