@@ -132,22 +132,29 @@ def test_worker_count_and_chunk_size_do_not_change_results(tmp_path, clean):
     _compare(table(tmp_path / "b"), clean)
 
 
-def test_kill_and_resume_gives_the_clean_table(tmp_path, clean):
+def test_kill_and_resume_gives_the_clean_table(tmp_path):
+    # the small space widened tenfold (360 one-design chunks), so the kill lands mid-run
+    # however fast the chunks go
+    cfg = yaml.safe_load(SMALL.read_text())
+    cfg["sweep"]["damping.extra_zeta"] = [round(0.01 * i, 2) for i in range(10)]
+    config = tmp_path / "wide.yaml"
+    config.write_text(yaml.safe_dump(cfg))
+    run_sweep(config, tmp_path / "clean", chunk_size=40)
     out = tmp_path / "killed"
-    cmd = [sys.executable, "-m", "batsusp.cli", "sweep", str(SMALL), "--out", str(out), "--chunk-size", "1"]
+    cmd = [sys.executable, "-m", "batsusp.cli", "sweep", str(config), "--out", str(out), "--chunk-size", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while time.time() < deadline and len(list(out.glob("part-*.parquet"))) < 2:
-        time.sleep(0.02)
+        time.sleep(0.005)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    plan = plan_sweep(SMALL, chunk_size=1)
+    plan = plan_sweep(config, chunk_size=1)
     done_before = len(list(out.glob("part-*.parquet")))
     assert 0 < done_before < plan.n_chunks, "the kill should land mid-run"
     (out / ".part-99999.parquet.123.tmp").write_bytes(b"half a file")  # a torn write, as after SIGKILL
-    res = CliRunner().invoke(main, ["sweep", str(SMALL), "--out", str(out), "--chunk-size", "1"])
+    res = CliRunner().invoke(main, ["sweep", str(config), "--out", str(out), "--chunk-size", "1"])
     assert res.exit_code == 0, res.output
-    _compare(table(out), clean)
+    _compare(table(out), table(tmp_path / "clean"))
     assert not list(out.glob(".*.tmp"))
 
 

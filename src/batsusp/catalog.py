@@ -86,7 +86,7 @@ class Silicone:
     zeta: float = 0.05  # section 4.4.2
     default_sheet_thickness_in: float | None = None
     max_sheet_thickness_in: float | None = None
-    sources: dict = field(default_factory=dict)
+    sources: dict = field(default_factory=dict, hash=False, compare=False)  # provenance, not physics
 
     def pressure_pa(self, strain_frac):
         """Pressure (Pa) at a compressive strain (fraction), Eq 4-7."""

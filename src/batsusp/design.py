@@ -289,7 +289,6 @@ class DesignArrays:
     group_rows: dict = field(default_factory=dict)  # stop group -> indices of its elements
     uses_estimates: bool = False  # Design.uses_estimates(stiffness_set)
 
-
     def kernel_args(self):
         return self.params, self.iso_pos, self.iso_props, self.bump_pos, self.bump_props
 
@@ -318,8 +317,7 @@ def iso_props(design: Design, stiffness_set: str) -> np.ndarray:
 def bump_elements(design: Design):
     """Per element: position (3,), props (8,), label (face, point)."""
     parts = [_group_elements(g, tuple(b.points), design.engage_m(g), design.mass_kg, tuple(design.size_m),
-                             b.stiffness_n_m, b.zeta, None if b.is_linear else
-                             (b.material.c_psi, b.sheets, b.sheet_thickness_m, b.area_m2))
+                             b.stiffness_n_m, b.zeta, b.material, b.sheets, b.sheet_thickness_m, b.area_m2)
              for g, b in design.bumps.items()]
     pos = np.concatenate([p[0] for p in parts]) if parts else np.zeros((0, 3))
     props = np.concatenate([p[1] for p in parts]) if parts else np.zeros((0, kernel.N_BUMP_PROPS))
@@ -328,24 +326,23 @@ def bump_elements(design: Design):
 
 
 @lru_cache(maxsize=16384)
-def _group_elements(group, points, engage, mass_kg, size_m, stiffness_n_m, zeta, silicone):
+def _group_elements(group, points, engage, mass_kg, size_m, stiffness_n_m, zeta, material, sheets, sheet_m, area_m2):
     """One stop group's elements, memoised: a sweep builds the same group for many designs.
 
-    ``silicone`` = (c_psi, sheets, sheet thickness, area per point) or None for a linear stop.
-    The arrays are shared between callers: read them, never write them.
+    ``material`` None is a linear stop of ``stiffness_n_m``. The arrays are shared between
+    callers: read them, never write them.
     """
     m_bump = mass_kg / len(points)  # Eq 4-8, elements on that face
-    if silicone is None:
+    if material is None:
         a = (stiffness_n_m, 0.0, 0.0)
         c = 2 * zeta * np.sqrt(m_bump * stiffness_n_m)  # MODEL_NOTES §10 item 7
         thick = 0.0
     else:
-        (c1, c2, c3), sheets, sheet_m, area_m2 = silicone
         thick = sheets * sheet_m  # Eq 4-12
+        c1, c2, c3 = material.c_psi
         sc = 100.0 / thick  # ε% per metre of penetration (Eq 4-14, 5-36)
         a = (area_m2 * c1 * sc * PSI_PA, area_m2 * c2 * sc**2 * PSI_PA, area_m2 * c3 * sc**3 * PSI_PA)
-        e40 = 0.40 * 100.0  # Eq 4-7 at 40 % strain (Silicone.pressure_pa; p(0) = 0)
-        p40 = (c1 * e40 + c2 * e40**2 + c3 * e40**3) * PSI_PA
+        p40 = float(material.pressure_pa(0.40)) - float(material.pressure_pa(0.0))
         k_lin = p40 / 0.40 * area_m2 / sheet_m  # Eq 4-9
         c = 2 * zeta * np.sqrt(m_bump * k_lin) / sheets  # Eq 4-10, 4-16
     pos, props, labels = [], [], []
