@@ -370,30 +370,24 @@ def rk4_step(x, u, k, h, substeps, params, iso_pos, iso_props, bump_pos, bump_pr
     """
     hs = h / substeps
     for s in range(substeps):
-        am = (s + 0.5) / substeps
-        a1 = (s + 1.0) / substeps
-        if s > 0:
-            a0 = s / substeps
-            for i in range(3):
-                um[i] = u[k, i] + a0 * (u[k + 1, i] - u[k, i])
-            rhs_core(x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k1, fscratch)
-        update_probes(x, probe_pos, probe_as, probe_max)
-        for i in range(3):
-            um[i] = u[k, i] + am * (u[k + 1, i] - u[k, i])
-        for i in range(12):
-            tmp[i] = x[i] + 0.5 * hs * k1[i]
-        update_probes(tmp, probe_pos, probe_as, probe_max)
-        rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k2, fscratch)
-        for i in range(12):
-            tmp[i] = x[i] + 0.5 * hs * k2[i]
-        update_probes(tmp, probe_pos, probe_as, probe_max)
-        rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k3, fscratch)
-        for i in range(3):
-            um[i] = u[k, i] + a1 * (u[k + 1, i] - u[k, i])
-        for i in range(12):
-            tmp[i] = x[i] + hs * k3[i]
-        update_probes(tmp, probe_pos, probe_as, probe_max)
-        rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k4, fscratch)
+        # one loop over the four stages, so the right-hand side is compiled once here, not four times
+        for stage in range(4):
+            if stage == 0:
+                k_in, k_out, c, at = k1, k1, 0.0, 0.0  # the step's start: tmp = x
+            elif stage == 1:
+                k_in, k_out, c, at = k1, k2, 0.5, 0.5
+            elif stage == 2:
+                k_in, k_out, c, at = k2, k3, 0.5, 0.5
+            else:
+                k_in, k_out, c, at = k3, k4, 1.0, 1.0
+            for i in range(12):
+                tmp[i] = x[i] + c * hs * k_in[i]
+            update_probes(tmp, probe_pos, probe_as, probe_max)
+            if stage > 0 or s > 0:  # on entry k1 is given
+                a = (s + at) / substeps
+                for i in range(3):
+                    um[i] = u[k, i] + a * (u[k + 1, i] - u[k, i])
+                rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k_out, fscratch)
         for i in range(12):
             x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
