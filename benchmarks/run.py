@@ -205,6 +205,36 @@ def plan_memory(n_extra_values: int):
     return {"designs": int(total), "kept": int(kept), "seconds": float(secs), "peak_rss_mb": float(rss)}
 
 
+# --------------------------------------------------------------------------- 5. compile time
+
+COMPILE_SNIPPET = """
+import time
+from batsusp import sweep
+from batsusp.config import load_config
+from batsusp.design import design_from_config
+from batsusp.inputs import load_input
+from batsusp.simulate import simulate
+d = design_from_config(load_config(sys.argv[1])); inp = load_input("severe_shock")
+t0 = time.perf_counter(); simulate(d, inp); t1 = time.perf_counter()
+sweep.run_batch(sweep.make_batch([d], ["shock"]), inp, 1); t2 = time.perf_counter()
+print(t1 - t0, t2 - t1)
+"""
+
+
+def compile_seconds():
+    """Cold (empty numba cache) and cached first-call times of simulate and of the sweep kernel."""
+    out = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        for label in ("cold", "cached"):
+            res = subprocess.run([sys.executable, "-c", "import sys\n" + COMPILE_SNIPPET,
+                                  str(ROOT / "configs" / "stacked_E.yaml")], capture_output=True, text=True,
+                                 check=True, env=env)
+            sim, swp = map(float, res.stdout.split())
+            out[label] = {"simulate_s": sim, "sweep_kernel_s": swp}
+    return out
+
+
 def main():
     cfg = load_config(ROOT / "configs" / "stacked_E.yaml")
     design = design_from_config(cfg)
@@ -218,6 +248,8 @@ def main():
     res["end_to_end"] = end_to_end(ROOT / "configs" / "stacked.yaml")
     print("planning memory …", flush=True)
     res["memory"] = [plan_memory(2), plan_memory(17)]
+    print("compile time …", flush=True)
+    res["compile"] = compile_seconds()
     (ROOT / "benchmarks" / "results.json").write_text(json.dumps(res, indent=1))
     write_readme(res)
     print((ROOT / "benchmarks" / "README.md").read_text())
@@ -258,6 +290,12 @@ def write_readme(res):
               "| designs in the space | after pruning | seconds | peak RSS [MB] |", "|---:|---:|---:|---:|"]
     for m in res["memory"]:
         lines.append(f"| {m['designs']} | {m['kept']} | {m['seconds']:.1f} | {m['peak_rss_mb']:.0f} |")
+    if "compile" in res:
+        c = res["compile"]
+        lines += ["", "## Compile time (first call in a fresh process)", "",
+                  "| numba cache | `simulate` | sweep kernel |", "|---|---:|---:|",
+                  f"| empty | {c['cold']['simulate_s']:.1f} s | {c['cold']['sweep_kernel_s']:.1f} s |",
+                  f"| warm (`cache=True`) | {c['cached']['simulate_s']:.2f} s | {c['cached']['sweep_kernel_s']:.2f} s |"]
     mem = res["memory"]
     flat = mem[-1]["peak_rss_mb"] <= 1.1 * mem[0]["peak_rss_mb"] and mem[-1]["peak_rss_mb"] < 2048
     ok = lambda c: "met" if c else "**not met**"  # noqa: E731

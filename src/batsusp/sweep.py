@@ -545,8 +545,8 @@ def run_local(plan: SweepPlan, out: Path, todo: list, meta: dict, finish, worker
         pool.shutdown(wait=False, cancel_futures=True)
 
 
-#: end to end, a sweep keeps ~87 % of its kernel's throughput (benchmarks/README.md)
-KERNEL_SHARE = 0.87
+#: end to end, a sweep keeps ~90 % of its kernel's throughput (benchmarks/README.md: 87-94 %)
+KERNEL_SHARE = 0.9
 
 
 def estimate_seconds(plan: SweepPlan, sample_designs: int = 8) -> float:
