@@ -147,13 +147,19 @@ def design_aux(params, iso_pos, bump_pos, bump_props):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
+def abs_r_minus_i(rot):
+    """|R − I| entrywise, row major: how far a box's half sizes can move its points per axis."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    return (abs(r00 - 1.0), abs(r01), abs(r02), abs(r10), abs(r11 - 1.0), abs(r12), abs(r20), abs(r21), abs(r22 - 1.0))
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
 def _box_reach(x, rot, aux, row, axis):
     """(δ_axis at the centre of the box of ``aux[row]``, the most Σ_b |(R − I)_ab|·h_b any point
     of the box adds). Indexes ``aux`` in place: a row view would cost reference counting."""
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     centre = deflection_along(x, rot, aux[row, A_BOX], aux[row, A_BOX + 1], aux[row, A_BOX + 2], axis)
-    abs_a = (abs(r00 - 1.0), abs(r01), abs(r02), abs(r10), abs(r11 - 1.0), abs(r12), abs(r20), abs(r21), abs(r22 - 1.0))
-    reach = along(0.0, 0.0, 0.0, abs_a, aux[row, A_BOX + 3], aux[row, A_BOX + 4], aux[row, A_BOX + 5], axis)
+    reach = along(0.0, 0.0, 0.0, abs_r_minus_i(rot), aux[row, A_BOX + 3], aux[row, A_BOX + 4], aux[row, A_BOX + 5],
+                  axis)
     return centre, reach
 
 
@@ -177,14 +183,16 @@ def isolator_bounds(x, rot, params, aux):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel, xdot, force):
+def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel, pen_max, xdot, force):
     """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
 
     Writes ``xdot`` (12,) and ``force`` (3,): the total suspension force on the battery in tray
     axes, so that ``force / m`` is the battery's absolute acceleration (Eq 5-48).
 
     ``travel`` holds running maxima of the isolators' ``(|δx|, |δy|, s, −s)`` (the sweep's travel
-    metrics); returned raised to this state's. Pass :data:`NO_TRAVEL` where they are not wanted.
+    metrics), returned raised to this state's, followed by whether any stop is touching;
+    ``pen_max`` (n_bump) running maxima of the stops' penetrations, raised in place. Pass
+    :data:`NO_TRAVEL` and a zero-length ``pen_max`` where they are not wanted (RK4's stages).
 
     Every isolator force is linear in its point r_i in the common regime (low damping,
     compression): g_i = g0 + M·r_i with g0 = −K·D − C·Ḋ and M = −K·(R − I) − C·Ṙ (Eq 5-13..5-29).
@@ -199,7 +207,8 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
     phi, th, psi = x[3], x[4], x[5]
     p, q, r = x[9], x[10], x[11]
     dphi, dth, dpsi = euler_rates(phi, th, p, q, r)
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(phi, th, psi)
+    rot = rotation(phi, th, psi)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     a00, a11, a22 = r00 - 1.0, r11 - 1.0, r22 - 1.0  # R − I
     d00, d01, d02, d10, d11, d12, d20, d21, d22 = rotation_rate(phi, th, psi, dphi, dth, dpsi)
     kx, ky, kc, kt = iso_props[0, I_K], iso_props[1, I_K], iso_props[2, I_K], iso_props[3, I_K]
@@ -236,7 +245,6 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
     dcy = iso_props[1, I_CHI] - cy
     dcc = iso_props[2, I_CHI] - cc
     ct_lo, ct_hi = iso_props[3, I_CLO], iso_props[3, I_CHI]
-    rot = (r00, r01, r02, r10, r11, r12, r20, r21, r22)
     # skip the loop when the isolators' box proves it would add nothing: every isolator in the
     # common regime, and no travel above the running maxima
     lim_x, lim_y, s_lo, s_hi = isolator_bounds(x, rot, params, aux)
@@ -280,6 +288,7 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
             wzz += h * pz
     a_mat = (a00, r01, r02, r10, a11, r12, r20, r21, a22)  # R − I
     d_mat = (d00, d01, d02, d10, d11, d12, d20, d21, d22)  # Ṙ
+    touching = False
     for f in range(1, aux.shape[0]):
         if face_clear(x, rot, aux, f):
             continue
@@ -290,6 +299,9 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
             e = sigma * along(x[0], x[1], x[2], a_mat, px, py, pz, axis) - bump_props[j, B_ENGAGE]  # MODEL_NOTES §4
             if e <= 0.0:
                 continue
+            touching = True
+            if pen_max.shape[0] and e > pen_max[j]:
+                pen_max[j] = e
             va = along(x[6], x[7], x[8], d_mat, px, py, pz, axis)
             mag = e * (bump_props[j, B_A1] + e * (bump_props[j, B_A2] + e * bump_props[j, B_A3]))
             mag += bump_props[j, B_C] * sigma * va
@@ -332,14 +344,14 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
     force[0] = fx
     force[1] = fy
     force[2] = fz
-    return max_dx, max_dy, max_s, max_tens
+    return max_dx, max_dy, max_s, max_tens, touching
 
 
 @njit(cache=True, fastmath=FAST)
 def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
     """:func:`rhs_core` for one call (notebooks, tests), deriving its ``aux`` here."""
     rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, design_aux(params, iso_pos, bump_pos, bump_props),
-             NO_TRAVEL, xdot, force)
+             NO_TRAVEL, np.zeros(0), xdot, force)
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
@@ -361,7 +373,7 @@ def update_probes(x, probe_pos, probe_as, probe_max):
 
 @njit(cache=True, inline="always", fastmath=FAST)
 def rk4_step(x, u, k, h, substeps, params, iso_pos, iso_props, bump_pos, bump_props, aux,
-             k1, k2, k3, k4, tmp, um, fscratch, probe_pos, probe_as, probe_max):
+             k1, k2, k3, k4, tmp, um, fscratch, no_pen, probe_pos, probe_as, probe_max):
     """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps.
 
     On entry ``k1`` must hold ``rhs(x, u[k])`` (the caller needs that force for its outputs).
@@ -387,16 +399,18 @@ def rk4_step(x, u, k, h, substeps, params, iso_pos, iso_props, bump_pos, bump_pr
                 a = (s + at) / substeps
                 for i in range(3):
                     um[i] = u[k, i] + a * (u[k + 1, i] - u[k, i])
-                rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k_out, fscratch)
+                rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, no_pen, k_out,
+                         fscratch)
         for i in range(12):
             x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
 @njit(cache=True, inline="always")
 def _rk4_scratch():
-    """k1..k4, the stage state, the interpolated input and two force vectors."""
+    """k1..k4, the stage state, the interpolated input, two force vectors and a zero-length
+    array (the ``pen_max`` of right-hand sides that track no penetrations)."""
     return (np.empty(12), np.empty(12), np.empty(12), np.empty(12), np.empty(12), np.empty(3), np.empty(3),
-            np.empty(3))
+            np.empty(3), np.empty(0))
 
 
 @njit(cache=True, fastmath=FAST)
@@ -408,20 +422,19 @@ def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_pr
     """
     n = u.shape[0]
     x = x0.copy()
-    k1, k2, k3, k4, tmp, um, f, fs = _rk4_scratch()
+    k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
     no_pos = np.zeros((0, 3))
     no_as = np.zeros((0, 2))
-    no_max = np.zeros(0)
     aux = design_aux(params, iso_pos, bump_pos, bump_props)
     for k in range(n):
         for i in range(3):
             um[i] = u[k, i]
-        rhs_core(x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, k1, f)
+        rhs_core(x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, no_pen, k1, f)
         states[k, :] = x
         forces[k, :] = f
         if k < n - 1:
             rk4_step(x, u, k, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, aux,
-                     k1, k2, k3, k4, tmp, um, fs, no_pos, no_as, no_max)
+                     k1, k2, k3, k4, tmp, um, fs, no_pen, no_pos, no_as, no_pen)
     return x
 
 
@@ -579,12 +592,13 @@ def srs_residual(w, xb, nb, n_pad):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def _sample_metrics(x, force, travel, params, half_size, bump_pos, bump_props, aux, scalars, pen_max, g):
+def _sample_metrics(x, force, travel, touching, aux, half_size, scalars, g):
     """Fold the outputs at one sample into the running metrics (the same formulas as simulate).
 
-    ``travel`` is what :func:`rhs_core` returned at this state (running maxima). The corners of the box of half
-    sizes ``half_size`` are at (±lx, ±ly, ±lz), so the extreme deflection along axis c over the
-    eight of them is ``D_c ± Σ_b |(R − I)_cb|·l_b``.
+    ``travel`` (running maxima) and ``touching`` are what :func:`rhs_core` returned at this
+    state; it also folded in the stops' penetrations. The corners of the box of half sizes
+    ``half_size`` are at (±lx, ±ly, ±lz), so the extreme deflection along axis c over the eight
+    of them is ``D_c ± Σ_b |(R − I)_cb|·l_b``.
     """
     rot = rotation(x[3], x[4], x[5])
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
@@ -600,28 +614,11 @@ def _sample_metrics(x, force, travel, params, half_size, bump_pos, bump_props, a
     scalars[M_ISO_Y] = travel[1]
     scalars[M_ISO_COMP] = travel[2]
     scalars[M_ISO_TENS] = travel[3]
-    lx, ly, lz = half_size[0], half_size[1], half_size[2]
-    reach = abs(r00 - 1.0) * lx + abs(r01) * ly + abs(r02) * lz
-    scalars[M_CX_MAX] = max(scalars[M_CX_MAX], x[0] + reach)
-    scalars[M_CX_MIN] = min(scalars[M_CX_MIN], x[0] - reach)
-    reach = abs(r10) * lx + abs(r11 - 1.0) * ly + abs(r12) * lz
-    scalars[M_CY_MAX] = max(scalars[M_CY_MAX], x[1] + reach)
-    scalars[M_CY_MIN] = min(scalars[M_CY_MIN], x[1] - reach)
-    reach = abs(r20) * lx + abs(r21) * ly + abs(r22 - 1.0) * lz
-    scalars[M_CZ_MAX] = max(scalars[M_CZ_MAX], x[2] + reach)
-    scalars[M_CZ_MIN] = min(scalars[M_CZ_MIN], x[2] - reach)
-    touching = False
-    for f in range(1, aux.shape[0]):
-        if face_clear(x, rot, aux, f):
-            continue  # penetrations all 0 there: nothing to fold in
-        for j in range(int(aux[f, F_START]), int(aux[f, F_STOP])):
-            e = bump_props[j, B_SIGMA] * deflection_along(x, rot, bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2],
-                                                          int(bump_props[j, B_AXIS])) - bump_props[j, B_ENGAGE]
-            pen = max(e, 0.0)
-            if pen > pen_max[j]:
-                pen_max[j] = pen
-            if pen > 0.0:
-                touching = True
+    abs_a = abs_r_minus_i(rot)
+    for c in range(3):
+        reach = along(0.0, 0.0, 0.0, abs_a, half_size[0], half_size[1], half_size[2], c)
+        scalars[M_CX_MAX + 2 * c] = max(scalars[M_CX_MAX + 2 * c], x[c] + reach)
+        scalars[M_CX_MIN + 2 * c] = min(scalars[M_CX_MIN + 2 * c], x[c] - reach)
     if touching:
         scalars[M_CONTACT] += 1.0
 
@@ -636,7 +633,7 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     """
     n = u.shape[0]
     x = x0.copy()
-    k1, k2, k3, k4, tmp, um, f, fs = _rk4_scratch()
+    k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
     g = np.empty(3)
     w = srs_work(srs_coef, 3)
     xb = np.zeros((2 + SRS_BLOCK, 3))
@@ -655,9 +652,10 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     for k in range(n):
         for i in range(3):
             um[i] = u[k, i]
-        travel = rhs_core(x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux,
-                          (scalars[M_ISO_X], scalars[M_ISO_Y], scalars[M_ISO_COMP], scalars[M_ISO_TENS]), k1, f)
-        _sample_metrics(x, f, travel, params, half_size, bump_pos, bump_props, aux, scalars, pen_max, g)
+        ix, iy, icomp, itens, touching = rhs_core(
+            x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux,
+            (scalars[M_ISO_X], scalars[M_ISO_Y], scalars[M_ISO_COMP], scalars[M_ISO_TENS]), pen_max, k1, f)
+        _sample_metrics(x, f, (ix, iy, icomp, itens), touching, aux, half_size, scalars, g)
         nb = srs_push(w, xb, nb, g)
         if keep:
             hist[k, 0] = g[0]
@@ -665,7 +663,7 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
             hist[k, 2] = g[2]
         if k < n - 1:
             rk4_step(x, u, k, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, aux,
-                     k1, k2, k3, k4, tmp, um, fs, probe_pos, probe_as, probe_max)
+                     k1, k2, k3, k4, tmp, um, fs, no_pen, probe_pos, probe_as, probe_max)
     update_probes(x, probe_pos, probe_as, probe_max)
     srs_residual(w, xb, nb, n_pad)
     for c in range(3):
