@@ -31,15 +31,16 @@ def _stacked_axes(n: int, title: str, sharex=True, figsize=(9, 7)):
     return fig, axes[:, 0]
 
 
-def time_series(t, columns, labels, ylabel: str, title: str, legend=None):
-    """One subplot per entry of ``columns`` (each (n,) or (n, k)), sharing the time axis."""
+def time_series(t, columns, labels, ylabel: str, title: str, legends=None):
+    """One subplot per entry of ``columns`` (each (n,) or (n, k)), sharing the time axis;
+    ``legends[i]`` names the k lines of subplot i."""
     fig, axes = _stacked_axes(len(columns), title)
-    for ax, col, lab in zip(axes, columns, labels):
+    for i, (ax, col, lab) in enumerate(zip(axes, columns, labels)):
         ax.plot(t, col, lw=0.8)
         ax.set_ylabel(f"{lab} [{ylabel}]" if ylabel else lab)
         ax.grid(True, alpha=0.3)
-        if legend is not None and np.ndim(col) == 2:
-            ax.legend(legend, fontsize=7, ncol=4, loc="upper right")
+        if legends is not None and np.ndim(col) == 2:
+            ax.legend(legends[i], fontsize=7, ncol=4, loc="upper right")
     axes[-1].set_xlabel("time [s]")
     fig.tight_layout()
     return fig
@@ -54,17 +55,10 @@ def plot_tray_accel(res):
 def plot_states(res):
     """2. States: CG displacements (in) and Euler angles (deg)."""
     s = res.states
-    cols = [s[:, 0:3] / IN_M, np.degrees(s[:, 3:6]), s[:, 6:9], s[:, 9:12]]
-    fig, axes = _stacked_axes(4, _title(res, "States"))
-    for ax, col, lab, leg in zip(axes, cols, ["displacement [in]", "angle [deg]", "velocity [m/s]", "rate [rad/s]"],
-                                 [("Dx", "Dy", "Dz"), ("φ", "θ", "ψ"), ("vx", "vy", "vz"), ("p", "q", "r")]):
-        ax.plot(res.t_s, col, lw=0.8)
-        ax.set_ylabel(lab)
-        ax.legend(leg, fontsize=7, ncol=3, loc="upper right")
-        ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("time [s]")
-    fig.tight_layout()
-    return fig
+    return time_series(res.t_s, [s[:, 0:3] / IN_M, np.degrees(s[:, 3:6]), s[:, 6:9], s[:, 9:12]],
+                       ["displacement [in]", "angle [deg]", "velocity [m/s]", "rate [rad/s]"], "",
+                       _title(res, "States"),
+                       legends=[("Dx", "Dy", "Dz"), ("φ", "θ", "ψ"), ("vx", "vy", "vz"), ("p", "q", "r")])
 
 
 def plot_battery_accel(res):
