@@ -429,3 +429,57 @@ def compile_design(design: Design, stiffness_set: str) -> DesignArrays:
     return DesignArrays(params, design.iso_positions_m().copy(), iso_props(design, stiffness_set),
                         np.ascontiguousarray(bpos), np.ascontiguousarray(bprops), labels, stiffness_set,
                         {g: np.array(r, dtype=np.int64) for g, r in rows.items()}, design.uses_estimates(stiffness_set))
+
+
+def compile_designs(designs: list[Design], stiffness_set: str) -> list[DesignArrays]:
+    """:func:`compile_design` of many designs under one stiffness set, equal to calling it on
+    each, with the work done once per part the designs share: the isolator arrays (params,
+    positions, properties) once per isolator context and damping, a stop group's elements
+    once per group (a sweep's chunk shares them: :meth:`batsusp.space.Space.designs`).
+
+    The arrays of designs that share a part are the same (read-only) objects: read them,
+    never write them (:func:`batsusp.sweep.make_batch` copies them into its batch).
+    """
+    if stiffness_set not in ("vibration", "shock"):
+        raise BatsuspError(f"stiffness set {stiffness_set!r}; allowed: vibration, shock")
+    memo: dict = {}  # every design (and so every id() in a key) lives through this call
+    out = []
+    for d in designs:
+        context = (id(d.isolator), d.assembly, tuple(d.iso_points), d.mass_kg, tuple(d.size_m), id(d.travel_scale))
+        key = ("iso", context, id(d.clearance_m), id(d.damping))
+        iso = memo.get(key)
+        if iso is None:
+            j = geometry.inertia_kg_m2(d.mass_kg, d.size_m)
+            iso = memo[key] = tuple(_read_only(a) for a in (
+                np.array([d.mass_kg, j[0], j[1], j[2], d.d_static_m, d.damping.breakpoint_frac, d.diverge_m]),
+                d.iso_positions_m().copy(), iso_props(d, stiffness_set)))
+        key = ("estimates", context, tuple(id(b.material) for b in d.bumps.values()))
+        estimates = memo.get(key)
+        if estimates is None:
+            estimates = memo[key] = d.uses_estimates(stiffness_set)
+        groups = []
+        for g, b in d.bumps.items():
+            key = ("group", context, g, id(b))
+            elements = memo.get(key)
+            if elements is None:
+                elements = memo[key] = _group_elements(
+                    g, tuple(b.points), d.engage_m(g), d.mass_kg, tuple(d.size_m), b.stiffness_n_m, b.zeta, b.material,
+                    b.sheets, b.sheet_thickness_m, b.area_m2)
+            groups.append((g, elements))
+        if groups:
+            bpos = np.concatenate([e[0] for _, e in groups])
+            bprops = np.concatenate([e[1] for _, e in groups])
+        else:
+            bpos, bprops = np.zeros((0, 3)), np.zeros((0, kernel.N_BUMP_PROPS))
+        rows, start = {}, 0
+        for g, e in groups:  # a group's elements are contiguous (bump_elements)
+            rows[g] = np.arange(start, start + len(e[2]), dtype=np.int64)
+            start += len(e[2])
+        out.append(DesignArrays(*iso[:2], iso[2], bpos, bprops, [label for _, e in groups for label in e[2]],
+                                stiffness_set, rows, estimates))
+    return out
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a

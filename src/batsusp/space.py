@@ -11,6 +11,7 @@ any simulation, and every removed design is attributed to the first rule it fail
 from __future__ import annotations
 
 import copy
+import dataclasses
 import hashlib
 import itertools
 import json
@@ -243,6 +244,52 @@ class Space:
     def design(self, i: int) -> Design:
         return design_from_config(DesignConfig.model_validate(self.config_dict(i)))
 
+    def designs(self, start: int, stop: int) -> list[Design]:
+        """Designs ``start`` to ``stop - 1``, equal to ``[self.design(i) for i in range(start, stop)]``
+        but built from the parts they share: a chunk of a 16k-design space builds a few dozen
+        designs from their configs, not 256 (benchmarks/README.md, end to end).
+
+        :func:`batsusp.design.design_from_config` builds a design's damping from the config's
+        ``damping`` section alone and each stop group from its own ``bump_stops.<group>`` section
+        (with the battery's size and the catalogues, which are in the other sections); so a
+        design is the design of the first index with its other sections, with the damping of
+        the first with its damping section and each group of the first with that group's
+        section. The designs share those parts (as they share catalogue parts): treat them as
+        read-only (``dataclasses.replace`` to change one). ``tests/test_rows_chunked.py``
+        checks the equality on spaces that sweep every kind of section.
+        """
+        parts = self.__dict__.setdefault("_parts", {})
+        if len(parts) > 65536:
+            parts.clear()
+        sections = _sections(self.axes)
+        out = []
+        for i in range(start, stop):
+            combo = self.kept[i].tolist()
+            keys = {s: tuple(combo[j] for j in idx) for s, idx in sections.items()}
+            other = keys.pop("other")
+            template = parts.get(("design", other))
+            if template is None:
+                template = parts[("design", other)] = self.design(i)
+            pieces = {}
+            for s, k in keys.items():
+                piece = parts.get((s, other, k), parts)  # parts: a sentinel (a group may be None)
+                if piece is parts:
+                    built = self.design(i)
+                    piece = built.damping if s == "damping" else built.bumps.get(s)
+                    parts[(s, other, k)] = piece
+                pieces[s] = piece
+            if not pieces:
+                out.append(dataclasses.replace(template))  # every axis in the other sections: its own design
+                continue
+            groups = {g: pieces.get(g, template.bumps.get(g)) for g in geometry.GROUPS}
+            present = tuple(g for g in geometry.GROUPS if groups[g] is not None)
+            order = parts.get(("order", other, present))
+            if order is None:  # the groups' order is the config's (a group swept in from null comes last)
+                order = parts[("order", other, present)] = tuple(self.design(i).bumps)
+            out.append(dataclasses.replace(template, damping=pieces.get("damping", template.damping),
+                                           bumps={g: groups[g] for g in order}))
+        return out
+
 
 def _apply(data, axis, value):
     if axis.path == ISOLATOR_AXIS:
@@ -250,6 +297,22 @@ def _apply(data, axis, value):
         data["isolator"] = {"part": copy.deepcopy(spec), "points": list(points)}
     else:
         _set_path(data, axis.path, value)
+
+
+def _sections(axes) -> dict:
+    """Axis indices by the config section each axis sets: ``damping``, a stop group
+    (``bump_stops.<group>`` and its fields), or ``other`` (everything else, the whole
+    ``bump_stops`` mapping included)."""
+    out: dict = {"other": []}
+    for j, axis in enumerate(axes):
+        keys = axis.path.split(".")
+        if keys[0] == "damping":
+            out.setdefault("damping", []).append(j)
+        elif keys[0] == "bump_stops" and len(keys) >= 2:
+            out.setdefault(keys[1], []).append(j)
+        else:
+            out["other"].append(j)
+    return out
 
 
 #: sweep axes no static rule reads (feasibility.static_rules): a stop's stiffness and damping ratio
@@ -366,42 +429,55 @@ def design_params(design: Design) -> dict:
 
     Lengths and areas are the config's own numbers in inches (:func:`config_number`), so a
     column compares equal to the value its config gave (``df.clearance_y_in == 0.75``)."""
-    d = design.damping
-    out = {
+    head, tail = _context_params(design)
+    out = {**head, **_damping_params(design.damping), **tail}
+    for g in geometry.GROUPS:
+        out.update(_group_params(g, design.bumps.get(g)))
+    return out
+
+
+def _context_params(design: Design) -> tuple[dict, dict]:
+    """The columns of everything but the damping and the stops: those before the damping
+    columns and those after them."""
+    head = {
         "assembly": design.assembly,
         "battery_mass_kg": design.mass_kg,
         "battery_size_m": [float(s) for s in design.size_m],
         "isolator_part": part_name(design.isolator),
         "isolator_count": design.n_iso,
         "isolator_points": [int(p) for p in design.iso_points],
-        "damping_zeta_low": d.zeta_low, "damping_zeta_high": d.zeta_high,
-        "damping_breakpoint_frac": d.breakpoint_frac, "damping_extra_zeta": d.extra_zeta,
-        "damping_constant_zeta": np.nan if d.constant_zeta is None else d.constant_zeta,
-        "stiffness": design.stiffness,
-        "substeps_setting": str(design.substeps),  # "auto" or the config's integer; the row's ``substeps`` is what ran
     }
+    tail = {"stiffness": design.stiffness,
+            "substeps_setting": str(design.substeps)}  # "auto" or the config's integer; the row's ``substeps`` is what ran
     for k in ("x", "y", "top", "bottom"):
-        out[f"clearance_{k}_in"] = config_number(design.clearance_m[k], IN_M)
-    for g in geometry.GROUPS:
-        b = design.bumps.get(g)
-        if b is None:
-            out.update({f"bump_{g}_material": None, f"bump_{g}_sheets": 0, f"bump_{g}_sheet_thickness_in": np.nan,
-                        f"bump_{g}_area_in2": np.nan, f"bump_{g}_points": [], f"bump_{g}_engage_frac": np.nan,
-                        f"bump_{g}_stiffness_n_m": np.nan, f"bump_{g}_zeta": np.nan})
-            continue
-        out[f"bump_{g}_material"] = "linear" if b.is_linear else material_name(b.material)
-        out[f"bump_{g}_sheets"] = 0 if b.is_linear else b.sheets
-        out[f"bump_{g}_sheet_thickness_in"] = np.nan if b.is_linear else config_number(b.sheet_thickness_m, IN_M)
-        out[f"bump_{g}_area_in2"] = np.nan if b.is_linear else config_number(b.area_m2, IN2_M2)
-        out[f"bump_{g}_points"] = [int(p) for p in b.points]
-        out[f"bump_{g}_engage_frac"] = b.engage_frac
-        out[f"bump_{g}_stiffness_n_m"] = b.stiffness_n_m if b.is_linear else np.nan
-        out[f"bump_{g}_zeta"] = b.zeta
-    return out
+        tail[f"clearance_{k}_in"] = config_number(design.clearance_m[k], IN_M)
+    return head, tail
 
 
-def design_id(params: dict) -> str:
-    """A stable id: the first 16 hex digits of SHA-256 over the parameters' canonical JSON."""
+def _damping_params(d) -> dict:
+    return {"damping_zeta_low": d.zeta_low, "damping_zeta_high": d.zeta_high,
+            "damping_breakpoint_frac": d.breakpoint_frac, "damping_extra_zeta": d.extra_zeta,
+            "damping_constant_zeta": np.nan if d.constant_zeta is None else d.constant_zeta}
+
+
+def _group_params(g: str, b) -> dict:
+    """The columns of stop group ``g`` (``b`` None: no stop there)."""
+    if b is None:
+        return {f"bump_{g}_material": None, f"bump_{g}_sheets": 0, f"bump_{g}_sheet_thickness_in": np.nan,
+                f"bump_{g}_area_in2": np.nan, f"bump_{g}_points": [], f"bump_{g}_engage_frac": np.nan,
+                f"bump_{g}_stiffness_n_m": np.nan, f"bump_{g}_zeta": np.nan}
+    return {f"bump_{g}_material": "linear" if b.is_linear else material_name(b.material),
+            f"bump_{g}_sheets": 0 if b.is_linear else b.sheets,
+            f"bump_{g}_sheet_thickness_in": np.nan if b.is_linear else config_number(b.sheet_thickness_m, IN_M),
+            f"bump_{g}_area_in2": np.nan if b.is_linear else config_number(b.area_m2, IN2_M2),
+            f"bump_{g}_points": [int(p) for p in b.points],
+            f"bump_{g}_engage_frac": b.engage_frac,
+            f"bump_{g}_stiffness_n_m": b.stiffness_n_m if b.is_linear else np.nan,
+            f"bump_{g}_zeta": b.zeta}
+
+
+def _canonical(params: dict) -> dict:
+    """The values design_id hashes: floats as repr rounded to 12 digits, NaN as null."""
     def norm(v):
         if isinstance(v, float):
             return None if v != v else repr(round(v, 12))  # v != v: NaN
@@ -409,9 +485,72 @@ def design_id(params: dict) -> str:
             return int(v)
         return v
 
-    text = json.dumps({k: norm(v) if not isinstance(v, list) else [norm(x) for x in v] for k, v in params.items()},
-                      sort_keys=True)
+    return {k: norm(v) if not isinstance(v, list) else [norm(x) for x in v] for k, v in params.items()}
+
+
+def design_id(params: dict) -> str:
+    """A stable id: the first 16 hex digits of SHA-256 over the parameters' canonical JSON."""
+    text = json.dumps(_canonical(params), sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _column_section(column: str) -> str:
+    if column.startswith("damping_"):
+        return "damping"
+    if column.startswith("bump_"):
+        return column[5:column.index("_", 5)]
+    return "context"
+
+
+#: PARAMETER_COLUMNS in design_id's (sorted) order, cut into runs of one section each: the
+#: canonical JSON of a design is its sections' pieces of JSON in this order
+_ID_RUNS = [(section, tuple(cols)) for section, cols in
+            itertools.groupby(sorted(PARAMETER_COLUMNS), key=_column_section)]
+
+
+def designs_params(designs: list[Design]) -> tuple[list[dict], list[str]]:
+    """:func:`design_params` and :func:`design_id` of many designs, equal to calling them on
+    each, with the work done once per part the designs share (their context, damping and each
+    stop group: :meth:`Space.designs` builds a chunk from shared parts).
+
+    A design's canonical JSON is the concatenation of its sections' runs of sorted columns
+    (:data:`_ID_RUNS`), so each part's piece of JSON is encoded once and only the SHA-256 is
+    per design.
+
+    Returns
+    -------
+    (list of dict, list of str)
+        The parameter columns and the id of every design, in order.
+    """
+    memo: dict = {}  # parts by key; every design (and so every id() in a key) lives through this call
+
+    def get(key, make):
+        got = memo.get(key)
+        if got is None:
+            cols = make()
+            flat = cols if isinstance(cols, dict) else {**cols[0], **cols[1]}
+            text = {r: json.dumps(_canonical({c: flat[c] for c in run}), sort_keys=True)[1:-1]
+                    for r, (_, run) in enumerate(_ID_RUNS) if run[0] in flat}
+            got = memo[key] = (cols, text)
+        return got
+
+    params, ids = [], []
+    for d in designs:
+        (head, tail), text = get(("context", id(d.isolator), id(d.clearance_m), d.assembly, d.mass_kg,
+                                  tuple(d.size_m), tuple(d.iso_points), d.stiffness, str(d.substeps)),
+                                 lambda: _context_params(d))  # noqa: B023 (called at once)
+        damping, damping_text = get(("damping", id(d.damping)), lambda: _damping_params(d.damping))  # noqa: B023
+        p = {**head, **damping, **tail}
+        text = {**text, **damping_text}
+        for g in geometry.GROUPS:
+            b = d.bumps.get(g)
+            cols, group_text = get((g, id(b)), lambda g=g, b=b: _group_params(g, b))
+            p.update(cols)
+            text.update(group_text)
+        params.append(p)
+        canonical = "{" + ", ".join(text[r] for r in range(len(_ID_RUNS))) + "}"
+        ids.append(hashlib.sha256(canonical.encode()).hexdigest()[:16])
+    return params, ids
 
 
 # --------------------------------------------------------------------------- the tables the CLI prints

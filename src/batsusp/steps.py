@@ -172,6 +172,25 @@ def stiffest_mode(design, arrays) -> StiffestMode:
     return StiffestMode(omega, what)
 
 
+def stiffest_modes(designs, arrays) -> list[StiffestMode]:
+    """:func:`stiffest_mode` of many designs, equal to calling it on each, computed once per
+    distinct stiff element set: designs whose arrays share the isolator arrays (as
+    :func:`batsusp.design.compile_designs` shares them) and whose stop groups agree in all but
+    their engage fraction, which no mode depends on, share one mode (a chunk of the 16k inline
+    space has 16 such sets in its 256 designs)."""
+    memo: dict = {}  # every design and its arrays (and so every id() in a key) live through this call
+    out = []
+    for d, a in zip(designs, arrays):
+        key = (id(a.params), id(a.iso_props), id(a.iso_pos), d.mass_kg, tuple(d.size_m),
+               tuple((g, id(b.material), tuple(b.points), b.stiffness_n_m, b.zeta, b.sheets, b.sheet_thickness_m,
+                      b.area_m2) for g, b in d.bumps.items()))
+        mode = memo.get(key)
+        if mode is None:
+            mode = memo[key] = stiffest_mode(d, a)
+        out.append(mode)
+    return out
+
+
 @dataclass(frozen=True)
 class StepPlan:
     """RK4 substeps per input sample for one design under one input, and what they give."""

@@ -103,7 +103,7 @@ def plan_from_config(raw: dict, base_dir: Path, chunk_size: int = DEFAULT_CHUNK,
 def compute_chunk(plan: SweepPlan, index: int) -> list[dict]:
     """The metric rows of chunk ``index`` of ``plan`` (its designs under every input)."""
     start, stop = plan.chunk_range(index)
-    designs = [plan.space.design(i) for i in range(start, stop)]
+    designs = plan.space.designs(start, stop)
     rows = evaluate_designs(designs, plan.inputs, step_check=plan.cfg.step_check)
     if plan.cfg.uncertainty is not None:  # feasibility under tolerances: the robust columns (issue 13)
         from .robust import add_robust_columns

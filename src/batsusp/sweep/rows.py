@@ -14,13 +14,13 @@ import dataclasses
 import numpy as np
 
 from .. import analysis, geometry, kernel
-from ..design import Design, compile_design, stiffness_set_for
+from ..design import Design, compile_design, compile_designs, stiffness_set_for
 from ..feasibility import verdict
 from ..frequency import input_spectrum, linear_system, verdicts
 from ..inputs import DEFAULT_METHOD, TrayInput, has_spectrum
 from ..requirements import Response
-from ..space import design_id, design_params, silicone_area_in2
-from ..steps import STEP_CHECK_FACTOR, STEP_CHECK_TOL, plan_steps, step_difference, stiffest_mode
+from ..space import design_id, design_params, designs_params, silicone_area_in2
+from ..steps import STEP_CHECK_FACTOR, STEP_CHECK_TOL, plan_steps, step_difference, stiffest_mode, stiffest_modes
 from ..units import IN_M
 from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch
 from .vibration import vibration_results
@@ -152,7 +152,7 @@ def _param_keys(params: dict) -> tuple[tuple, dict]:
 
 
 def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibration: bool = True,
-                     step_check: bool = True) -> list[dict]:
+                     step_check: bool = True, shared: bool = True) -> list[dict]:
     """Rows (design × input) of metrics for a list of designs; the work of one chunk.
 
     Parameters
@@ -166,6 +166,12 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
         Every row that comes out feasible with a stop in contact is run again at
         :data:`batsusp.steps.STEP_CHECK_FACTOR` × its substeps, and stays feasible only if its
         metrics move by at most :data:`batsusp.steps.STEP_CHECK_TOL` (:func:`check_steps`).
+    shared : bool
+        Compute parameter columns, ids, compiled arrays and step plans once per part the
+        designs share (:func:`batsusp.space.designs_params`, :func:`batsusp.design.compile_designs`,
+        :func:`batsusp.steps.stiffest_modes`: a sweep's chunk, built by
+        :meth:`batsusp.space.Space.designs`, shares most of them). False computes each per
+        design (the reference ``tests/test_rows_chunked.py`` holds the shared path equal to).
 
     Returns
     -------
@@ -183,8 +189,11 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
     (True, 6.92, 0.686)
     """
     rows = []
-    params = [design_params(d) for d in designs]
-    ids = [design_id(p) for p in params]
+    if shared:
+        params, ids = designs_params(designs)
+    else:
+        params = [design_params(d) for d in designs]
+        ids = [design_id(p) for p in params]
     # the vibration runs are shared by these keys; shock inputs never read them
     keys = [_param_keys(p) for p in params] if any(i.kind == "vibration" for i in inputs) else None
     compiled: dict = {}  # (design, stiffness set) -> arrays: the shock inputs share theirs
@@ -205,12 +214,10 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
                 if method == "frequency" or res["linear_valid"]:
                     freq_rows[i] = frequency_row(designs[i], sets[i], inp, res, _SRS_FREQS_HZ.size, peak_in)
         timed = [i for i in range(len(designs)) if i not in freq_rows]  # auto: the designs the linear answer fails
+        _compile(designs, [(i, sets[i]) for i in timed if (i, sets[i]) not in compiled], compiled, modes, shared)
         arrays, steps = {}, {}
         for i in timed:  # only what the kernel runs is compiled and step-planned
             d, s = designs[i], sets[i]
-            if (i, s) not in compiled:
-                compiled[(i, s)] = compile_design(d, s)
-                modes[(i, s)] = stiffest_mode(d, compiled[(i, s)])
             arrays[i] = compiled[(i, s)]
             steps[i] = plan_steps(d, compiled[(i, s)], inp.dt_s, mode=modes[(i, s)])
         results = dict(zip(timed, _time_results([designs[i] for i in timed], [sets[i] for i in timed], inp,
@@ -231,9 +238,25 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
             row["step_check_diff"] = np.nan
             these.append(row)
         if step_check:
-            check_steps(designs, these, inp, reuse_vibration)
+            check_steps(designs, these, inp, reuse_vibration, shared)
         rows += these
     return rows
+
+
+def _compile(designs, todo, compiled, modes, shared):
+    """Compile and find the stiffest mode of the (design index, stiffness set) pairs ``todo``
+    into ``compiled`` and ``modes``: per stiffness set at once when ``shared``, else one by one."""
+    if not shared:
+        for i, s in todo:
+            compiled[(i, s)] = compile_design(designs[i], s)
+            modes[(i, s)] = stiffest_mode(designs[i], compiled[(i, s)])
+        return
+    for s in dict.fromkeys(s for _, s in todo):
+        idx = [i for i, t in todo if t == s]
+        these = [designs[i] for i in idx]
+        arrays = compile_designs(these, s)
+        for i, a, m in zip(idx, arrays, stiffest_modes(these, arrays)):
+            compiled[(i, s)], modes[(i, s)] = a, m
 
 
 def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays) -> list:
@@ -249,7 +272,7 @@ def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays) -> l
             for i in range(len(designs))]
 
 
-def check_steps(designs, rows, inp, reuse_vibration):
+def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True):
     """The step check (in place): a feasible row whose run touched a stop (at any RK4 stage:
     a contact with a stiff stop can begin and end between two samples) is run again at
     STEP_CHECK_FACTOR × its substeps. Contacts make the right-hand side non-smooth (a stop's
@@ -262,7 +285,7 @@ def check_steps(designs, rows, inp, reuse_vibration):
     if not todo:
         return
     finer = [dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"]) for i in todo]
-    checks = evaluate_designs(finer, [inp], reuse_vibration, step_check=False)
+    checks = evaluate_designs(finer, [inp], reuse_vibration, step_check=False, shared=shared)
     for i, fine in zip(todo, checks):
         limits = {g: b.material.max_strain_frac for g, b in designs[i].bumps.items() if not b.is_linear}
         diff, where = step_difference(rows[i], fine, limits)
