@@ -11,7 +11,6 @@ any simulation, and every removed design is attributed to the first rule it fail
 from __future__ import annotations
 
 import copy
-import dataclasses
 import hashlib
 import itertools
 import json
@@ -279,15 +278,17 @@ class Space:
                     parts[(s, other, k)] = piece
                 pieces[s] = piece
             if not pieces:
-                out.append(dataclasses.replace(template))  # every axis in the other sections: its own design
+                out.append(copy.copy(template))  # every axis in the other sections: its own design
                 continue
             groups = {g: pieces.get(g, template.bumps.get(g)) for g in geometry.GROUPS}
             present = tuple(g for g in geometry.GROUPS if groups[g] is not None)
             order = parts.get(("order", other, present))
             if order is None:  # the groups' order is the config's (a group swept in from null comes last)
                 order = parts[("order", other, present)] = tuple(self.design(i).bumps)
-            out.append(dataclasses.replace(template, damping=pieces.get("damping", template.damping),
-                                           bumps={g: groups[g] for g in order}))
+            # a shallow copy keeps the template's memoised travel (it depends on the isolator alone)
+            d = copy.copy(template)
+            d.damping, d.bumps = pieces.get("damping", template.damping), {g: groups[g] for g in order}
+            out.append(d)
         return out
 
 

@@ -74,6 +74,77 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
                             nan3 if stats is None else stats["expected_peak_accel_g"])
 
 
+def kernel_columns(scalars: np.ndarray, srs: np.ndarray) -> dict:
+    """The kernel's metric arrays of many runs as columns: the one place the chunked rows read
+    the kernel's layout (:data:`batsusp.kernel.M_PEAK_X` and the other ``M_*``).
+
+    Parameters
+    ----------
+    scalars : (n, N_SCALARS) array
+        :attr:`batsusp.sweep.batch.BatchResult.scalars` (or those rows of several batches).
+    srs : (n, 3, nf) array
+        The maximax SRS per axis (g).
+
+    Returns
+    -------
+    dict
+        ``peak_g`` (n, 3), ``iso_extremes`` (n, 4), ``corner_extremes`` (n, 6), ``diverged_step``
+        (n,) (< 0: not diverged), ``contact_samples`` (n,), ``touched`` (n,) bool, ``srs_max_g`` (n, 3).
+    """
+    return {"peak_g": scalars[:, kernel.M_PEAK_X:kernel.M_PEAK_X + 3], "iso_extremes": scalars[:, _ISO_EXTREMES],
+            "corner_extremes": scalars[:, _CORNER_EXTREMES], "diverged_step": scalars[:, kernel.M_DIVERGED],
+            "contact_samples": scalars[:, kernel.M_CONTACT], "touched": scalars[:, kernel.M_TOUCHED] > 0,
+            "srs_max_g": srs.max(axis=2)}
+
+
+def metric_rows(designs: list[Design], arrays: list, inp: TrayInput, scalars: np.ndarray, srs: np.ndarray,
+                pen_max: list, isolation_db: list, peak_input_g, steps: list, stats: list, linear_valid: list) -> list[dict]:
+    """:func:`metric_row` of many runs under one input, equal to calling it on each: the
+    kernel's arrays are read as columns once (:func:`kernel_columns`), the input's peaks once;
+    the verdict is still one call per design (:func:`batsusp.feasibility.verdict`).
+
+    ``scalars`` (n, N_SCALARS) and ``srs`` (n, 3, nf) stack the runs; the lists hold one entry
+    per run (``pen_max[i]`` its stop elements' penetrations; ``isolation_db[i]``,
+    ``stats[i]`` None for a shock; ``linear_valid[i]`` None unless method ``auto`` sent it here).
+    """
+    if not designs:
+        return []
+    cols = kernel_columns(scalars, srs)
+    peak, srs_max = cols["peak_g"].tolist(), cols["srs_max_g"].tolist()
+    contact, touched, diverged = cols["contact_samples"].tolist(), cols["touched"].tolist(), cols["diverged_step"].tolist()
+    peak_in = _peak_input(inp, peak_input_g)
+    nan3 = (np.nan,) * 3
+    rows = []
+    for i, (design, arr, step, st) in enumerate(zip(designs, arrays, steps, stats)):
+        thick = arr.bump_props[:, kernel.B_THICK]
+        strain = {}
+        for g, b in design.bumps.items():
+            idx = arr.group_rows[g]
+            strain[g] = None if b.is_linear else float((pen_max[i][idx] / thick[idx]).max())
+        v = verdict(design, cols["iso_extremes"][i], cols["corner_extremes"][i], strain,
+                    diverged_at_s=diverged[i] * inp.dt_s if diverged[i] >= 0 else None, step=step,
+                    response=_time_response(design, inp, cols["peak_g"][i], srs[i], st))
+        row = {"input": inp.name, "input_kind": inp.kind, "stiffness_set": arr.stiffness_set,
+               "d_static_in": design.d_static_m / IN_M,
+               "substeps": None if step is None else step.substeps, "omega_h": None if step is None else step.omega_h}
+        row.update(zip(_AX_KEYS["peak_accel"], peak[i]))
+        row.update(zip(_AX_KEYS["peak_input"], peak_in))
+        row.update(zip(_AX_KEYS["srs_max"], srs_max[i]))
+        for c, key in enumerate(_AX_KEYS["srs"]):
+            row[key] = srs[i, c]  # a list column (rows_to_table)
+        for g, key in _STRAIN_KEYS:
+            s = strain.get(g)
+            row[key] = np.nan if s is None else s
+        row["bump_contact_frac"] = contact[i] / inp.n if design.bumps else 0.0
+        row["stop_touched"] = touched[i]  # at any RK4 stage, between samples too
+        iso_db = nan3 if isolation_db[i] is None else np.asarray(isolation_db[i], dtype=float).tolist()
+        row.update(zip(_ISOLATION_KEYS, iso_db))
+        rows.append(_verdict_columns(row, design, arr.uses_estimates, v, "time", linear_valid[i],
+                                     nan3 if st is None else st["response_grms_g"],
+                                     nan3 if st is None else st["expected_peak_accel_g"]))
+    return rows
+
+
 def frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: dict, n_srs: int,
                   peak_input_g=None) -> dict:
     """A row of the frequency method (:func:`batsusp.frequency.verdicts`), with the columns of
@@ -224,6 +295,12 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
                                                 [steps[i] for i in timed], reuse_vibration,
                                                 None if keys is None else [keys[i] for i in timed],
                                                 [arrays[i] for i in timed])))
+        if shared and timed:
+            res = [results[i] for i in timed]
+            timed_rows = dict(zip(timed, metric_rows(
+                [designs[i] for i in timed], [r[0] for r in res], inp, np.array([r[1] for r in res]),
+                np.array([r[2] for r in res]), [r[3] for r in res], [r[4] for r in res], peak_in,
+                [steps[i] for i in timed], [r[6] for r in res], [linear[i] for i in timed])))
         these = []
         for i, (d, p, did) in enumerate(zip(designs, params, ids)):
             row = {"design_id": did, **p}
@@ -232,8 +309,8 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
                 reused = False
             else:
                 arr, sc, srs_peak, pen, iso_db, reused, stats = results[i]
-                row.update(metric_row(d, arr, inp, sc, srs_peak, pen, iso_db, peak_in, step=steps[i], stats=stats,
-                                      linear_valid=linear[i]))
+                row.update(timed_rows[i] if shared else metric_row(d, arr, inp, sc, srs_peak, pen, iso_db, peak_in,
+                                                                    step=steps[i], stats=stats, linear_valid=linear[i]))
             row["vibration_reused"] = reused
             row["step_check_diff"] = np.nan
             these.append(row)
