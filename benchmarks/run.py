@@ -167,17 +167,56 @@ def end_to_end(config):
     kernel.sweep_batch = recording_kernel
     try:
         with tempfile.TemporaryDirectory() as out:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             manifest = sweep.run_sweep(config, out)
-            total = time.perf_counter() - t0
+            total, cpu = time.perf_counter() - t0, time.process_time() - c0
     finally:
         kernel.sweep_batch = real
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for args in calls:
         real(*args[:-5], *(np.zeros(shape) for shape in args[-5:]))
-    kernel_alone = time.perf_counter() - t0
+    kernel_alone, kernel_cpu = time.perf_counter() - t0, time.process_time() - c0
+    # CPU seconds of all threads, too: on a machine other work shares, the wall times measure
+    # the neighbours as much as the sweep, the CPU ratio is the share the sweep's own work allows
     return {"designs": manifest["n_designs"], "seconds": total, "designs_per_s": manifest["n_designs"] / total,
-            "kernel_alone_seconds": kernel_alone, "kernel_share": kernel_alone / total, "kernel_calls": len(calls)}
+            "kernel_alone_seconds": kernel_alone, "kernel_share": kernel_alone / total, "kernel_calls": len(calls),
+            "cpu_seconds": cpu, "kernel_alone_cpu_seconds": kernel_cpu, "kernel_share_cpu": kernel_cpu / cpu}
+
+
+def python_per_design(config, chunks=(1, 2, 3, 4)):
+    """CPU seconds per design of the Python around the kernel (planning excluded): a few of the
+    sweep's chunks computed and written in this thread, single-threaded kernel, minus the
+    thread time inside its kernel calls. On two cores a sweep keeps about K / (K + P) of the
+    kernel's throughput, K and P the kernel's and the Python's CPU per design."""
+    from batsusp.sweep.plan import compute_chunk, plan_sweep
+    from batsusp.sweep.store import chunk_metadata, write_chunk
+
+    plan = plan_sweep(config)
+    chunks = [c for c in chunks if c < plan.n_chunks]
+    inside = [0.0]
+    real = kernel.sweep_batch
+
+    def timed_kernel(*args):
+        t0 = time.thread_time()
+        real(*args)
+        inside[0] += time.thread_time() - t0
+
+    numba.set_num_threads(1)
+    kernel.sweep_batch = timed_kernel
+    try:
+        with tempfile.TemporaryDirectory() as out:
+            write_chunk(Path(out), 0, compute_chunk(plan, 0), chunk_metadata(plan))  # warm: compile, first write
+            inside[0] = 0.0
+            t0 = time.thread_time()
+            for c in chunks:
+                write_chunk(Path(out), c, compute_chunk(plan, c), chunk_metadata(plan))
+            total = time.thread_time() - t0
+    finally:
+        kernel.sweep_batch = real
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    n = sum(plan.chunk_range(c)[1] - plan.chunk_range(c)[0] for c in chunks)
+    return {"designs": n, "python_ms_per_design": (total - inside[0]) / n * 1e3,
+            "kernel_ms_per_design": inside[0] / n * 1e3}
 
 
 # --------------------------------------------------------------------------- 4. memory
@@ -249,6 +288,7 @@ def main():
     res["end_to_end"] = end_to_end(configs_dir() / "stacked.yaml")
     print("end to end, inline-isolator space …", flush=True)
     res["end_to_end_inline"] = end_to_end(ROOT / "benchmarks" / "configs" / "inline_linear.yaml")
+    res["python_inline"] = python_per_design(ROOT / "benchmarks" / "configs" / "inline_linear.yaml")
     print("planning memory …", flush=True)
     res["memory"] = [plan_memory(2), plan_memory(17)]
     print("compile time …", flush=True)
@@ -262,15 +302,25 @@ def _inline_section(res) -> list[str]:
     e = res.get("end_to_end_inline")
     if e is None:
         return []
-    return ["## End to end: a space unlike it (`benchmarks/configs/inline_linear.yaml`)", "",
+    out = ["## End to end: a space unlike it (`benchmarks/configs/inline_linear.yaml`)", "",
             f"{e['designs']} designs (an inline isolator mapping, four linear stop groups swept in stiffness and "
             f"engage distance, damping) under one short shock (the severe shock, {res['steps']} samples) in "
             f"{e['seconds']:.1f} s: **{e['designs_per_s']:.0f} designs/s**; its {e['kernel_calls']} kernel calls "
             f"replayed alone take {e['kernel_alone_seconds']:.1f} s: the sweep keeps **{100 * e['kernel_share']:.0f} %** "
-            "of the kernel's throughput. The kernel calls inside the sweep take what they take replayed (38.6 "
-            "thread-seconds against 2 × 19.6, measured separately); the rest is the Python around them, about "
-            "0.25 ms of CPU per design (building it from its config, its id, its step plan, its row), which one "
-            "short input per design cannot hide.", ""]
+            "of the kernel's throughput."]
+    p = res.get("python_inline")
+    if p is not None:
+        k, py = p["kernel_ms_per_design"], p["python_ms_per_design"]
+        out[-1] += (f" Measured in one thread on {p['designs']} of its designs, the Python around the kernel "
+                    f"(designs, ids, arrays, step plans, rows, Parquet) costs {py:.3f} ms of CPU per design against "
+                    f"the kernel's {k:.2f} ms, so on two cores the sweep can keep about K / (K + P) = "
+                    f"{100 * k / (k + py):.0f} % of the kernel. A chunk builds its designs from the parts they share "
+                    "(`Space.designs`: its 16,384 designs come from 38 built from their configs) "
+                    "and computes ids, arrays and step plans once per shared part (`designs_params`, "
+                    "`compile_designs`, `stiffest_modes`: engage distances enter no mode, so a chunk plans 16 "
+                    "distinct stiff element sets, not 256); `tests/test_rows_chunked.py` holds every column equal "
+                    "to the per-design path.")
+    return out + [""]
 
 
 def write_readme(res):

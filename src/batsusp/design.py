@@ -437,8 +437,19 @@ def compile_designs(designs: list[Design], stiffness_set: str) -> list[DesignArr
     positions, properties) once per isolator context and damping, a stop group's elements
     once per group (a sweep's chunk shares them: :meth:`batsusp.space.Space.designs`).
 
-    The arrays of designs that share a part are the same (read-only) objects: read them,
-    never write them (:func:`batsusp.sweep.make_batch` copies them into its batch).
+    Parameters
+    ----------
+    designs : list of Design
+        Parts are recognised by identity (the same isolator, damping, clearance or stop group
+        object, with equal mass, box and points).
+    stiffness_set : {"vibration", "shock"}
+
+    Returns
+    -------
+    list of DesignArrays
+        One per design, in order. The arrays of designs that share a part are the same
+        read-only objects: read them, never write them (:func:`batsusp.sweep.make_batch` copies
+        them into its batch).
     """
     if stiffness_set not in ("vibration", "shock"):
         raise BatsuspError(f"stiffness set {stiffness_set!r}; allowed: vibration, shock")

@@ -518,6 +518,12 @@ def designs_params(designs: list[Design]) -> tuple[list[dict], list[str]]:
     (:data:`_ID_RUNS`), so each part's piece of JSON is encoded once and only the SHA-256 is
     per design.
 
+    Parameters
+    ----------
+    designs : list of Design
+        Any designs; parts are recognised by identity (the same isolator, clearance, damping
+        or stop group object), so designs built one by one share little and cost as before.
+
     Returns
     -------
     (list of dict, list of str)

@@ -177,7 +177,19 @@ def stiffest_modes(designs, arrays) -> list[StiffestMode]:
     distinct stiff element set: designs whose arrays share the isolator arrays (as
     :func:`batsusp.design.compile_designs` shares them) and whose stop groups agree in all but
     their engage fraction, which no mode depends on, share one mode (a chunk of the 16k inline
-    space has 16 such sets in its 256 designs)."""
+    space has 16 such sets in its 256 designs).
+
+    Parameters
+    ----------
+    designs : list of batsusp.design.Design
+    arrays : list of batsusp.design.DesignArrays
+        Their compiled arrays, one stiffness set.
+
+    Returns
+    -------
+    list of StiffestMode
+        One per design, in order.
+    """
     memo: dict = {}  # every design and its arrays (and so every id() in a key) live through this call
     out = []
     for d, a in zip(designs, arrays):

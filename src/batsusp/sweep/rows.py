@@ -42,16 +42,20 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     columns; an explicit substeps too coarse for the design is a reason); ``stats``: a
     vibration record's RMS, expected peak and isolation at the requirements' frequencies
     (:func:`batsusp.sweep.vibration.vibration_results`); ``linear_valid``: the frequency
-    method's answer when method ``auto`` sent this design to the time domain."""
+    method's answer when method ``auto`` sent this design to the time domain.
+
+    One run at a time: the per-design reference of :func:`metric_rows` (``evaluate_designs(...,
+    shared=False)``); both read the kernel's arrays through :func:`kernel_columns`."""
     thick = arrays.bump_props[:, kernel.B_THICK]
     strain = {}
     for g, b in design.bumps.items():
         idx = arrays.group_rows[g]
         strain[g] = None if b.is_linear else float((pen_max[idx] / thick[idx]).max())
-    diverged = scalars[kernel.M_DIVERGED] >= 0
-    peak = scalars[kernel.M_PEAK_X:kernel.M_PEAK_X + 3]
-    v = verdict(design, scalars[_ISO_EXTREMES], scalars[_CORNER_EXTREMES], strain,
-                diverged_at_s=float(scalars[kernel.M_DIVERGED]) * inp.dt_s if diverged else None, step=step,
+    k = {name: col[0] for name, col in kernel_columns(np.asarray(scalars)[None], np.asarray(srs_peak)[None]).items()}
+    diverged = k["diverged_step"] >= 0
+    peak = k["peak_g"]
+    v = verdict(design, k["iso_extremes"], k["corner_extremes"], strain,
+                diverged_at_s=float(k["diverged_step"]) * inp.dt_s if diverged else None, step=step,
                 response=_time_response(design, inp, peak, srs_peak, stats))
     row = {"input": inp.name, "input_kind": inp.kind, "stiffness_set": arrays.stiffness_set,
            "d_static_in": design.d_static_m / IN_M,
@@ -64,8 +68,8 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     for g, key in _STRAIN_KEYS:
         s = strain.get(g)
         row[key] = np.nan if s is None else s
-    row["bump_contact_frac"] = float(scalars[kernel.M_CONTACT] / inp.n) if design.bumps else 0.0
-    row["stop_touched"] = bool(scalars[kernel.M_TOUCHED] > 0)  # at any RK4 stage, between samples too
+    row["bump_contact_frac"] = float(k["contact_samples"] / inp.n) if design.bumps else 0.0
+    row["stop_touched"] = bool(k["touched"])  # at any RK4 stage, between samples too
     iso_db = (np.nan,) * 3 if isolation_db is None else np.asarray(isolation_db, dtype=float).tolist()
     row.update(zip(_ISOLATION_KEYS, iso_db))
     nan3 = (np.nan,) * 3
