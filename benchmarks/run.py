@@ -74,12 +74,14 @@ def _timed(fn) -> float:
 
 def numpy_rhs_factory(arrays, u, dt):
     """The model's right-hand side as an engineer writes it in numpy: vectorised over elements."""
-    m, jx, jy, jz, dstat, brk = arrays.params[:6]  # the divergence bound is the kernel's guard, not physics
-    ip, props = arrays.iso_pos, arrays.iso_props
-    bp, bprops = arrays.bump_pos, arrays.bump_props
-    axis = bprops[:, kernel.B_AXIS].astype(int)
-    sigma, engage = bprops[:, kernel.B_SIGMA], bprops[:, kernel.B_ENGAGE]
-    a1, a2, a3, cb = bprops[:, kernel.B_A1], bprops[:, kernel.B_A2], bprops[:, kernel.B_A3], bprops[:, kernel.B_C]
+    body = arrays.body  # (its divergence bound is the kernel's guard, not physics)
+    m, jx, jy, jz = (float(body[f]) for f in ("mass_kg", "jx_kg_m2", "jy_kg_m2", "jz_kg_m2"))
+    dstat, brk = float(body["d_static_m"]), float(body["breakpoint_frac"])
+    ip = arrays.iso_pos_m
+    props = np.array([arrays.iso_mode(mode) for mode in kernel.ISO_MODES])  # rows x, y, comp, tension: k, c_lo, c_hi, travel
+    bp, b = arrays.bump_pos_m, arrays.bumps
+    axis, sigma, engage = b["axis"], b["sigma"], b["engage_m"]
+    a1, a2, a3, cb = b["a1_n_m"], b["a2_n_m2"], b["a3_n_m3"], b["c_n_s_m"]
     t_grid = np.arange(len(u)) * dt
 
     def rhs(t, x):
@@ -161,7 +163,7 @@ def end_to_end(config):
     real = kernel.sweep_batch
 
     def recording_kernel(*args):
-        calls.append(args[:-5] + tuple(a.shape for a in args[-5:]))  # inputs; outputs re-made on replay
+        calls.append((args[:-1], [(a.shape, a.dtype) for a in args[-1]]))  # inputs; the Outputs re-made on replay
         real(*args)
 
     kernel.sweep_batch = recording_kernel
@@ -173,8 +175,8 @@ def end_to_end(config):
     finally:
         kernel.sweep_batch = real
     t0 = time.perf_counter()
-    for args in calls:
-        real(*args[:-5], *(np.zeros(shape) for shape in args[-5:]))
+    for args, outputs in calls:
+        real(*args, kernel.Outputs(*(np.zeros(shape, dtype) for shape, dtype in outputs)))
     kernel_alone = time.perf_counter() - t0
     return {"designs": manifest["n_designs"], "seconds": total, "designs_per_s": manifest["n_designs"] / total,
             "kernel_alone_seconds": kernel_alone, "kernel_share": kernel_alone / total, "kernel_calls": len(calls)}

@@ -38,7 +38,7 @@ def test_table_a1_constants():
 
     design = design_from_config(load_config(CONFIGS / "appendix_a.yaml"))
     arrays = compile_design(design, "shock")
-    k_x, c_lo, c_hi, _ = arrays.iso_props[0]
+    k_x, c_lo, c_hi, _ = arrays.iso_mode("x")
     assert k_x == 163568.0
     assert abs(c_lo - 410.5) < 0.05 and c_hi == c_lo
     assert design.n_iso == 4

@@ -28,7 +28,7 @@ def asymmetric_stacked(**extra):
 def free_energy(design, res):
     """Spring energy (bilinear vertical spring about the unloaded point) plus kinetic energy."""
     a = res.arrays
-    k = a.iso_props[:, kernel.I_K]
+    k = np.array([kernel.iso_mode(a.isolators, m)[0] for m in kernel.ISO_MODES])  # x, y, comp, tension
     d = design.d_static_m
     s = res.iso_defl_m[:, :, 2]
     dz = s - d
@@ -139,8 +139,8 @@ def test_rhs_shortcuts_change_nothing():
     result must equal the independent RHS there, and the bounds must hold for every point."""
     design = asymmetric_stacked()
     arrays = compile_design(design, "shock")
-    aux = kernel.design_aux(arrays.params, arrays.iso_pos, arrays.bump_pos, arrays.bump_props)
-    assert aux.shape[0] == 1 + 6  # one row of isolator sums, one per face carrying stops
+    sums, faces = kernel.design_aux(arrays.body, arrays.iso_pos_m, arrays.bumps)
+    assert faces.shape[0] == 6  # one per face carrying stops
     rng = np.random.default_rng(11)
     eng = design.travel_m()
     xdot, force = np.empty(12), np.empty(3)
@@ -156,23 +156,25 @@ def test_rhs_shortcuts_change_nothing():
             ref, ref_force = reference_rhs(x, u, design, "shock")
             assert np.abs(xdot - ref).max() <= 1e-10 * np.abs(ref).max()
             rot = kernel.rotation(x[3], x[4], x[5])
-            lim_x, lim_y, s_lo, s_hi = kernel.isolator_bounds(x, rot, arrays.params, aux)
-            defl = np.empty((1, arrays.iso_pos.shape[0], 3))
-            kernel.point_deflections(x[None], arrays.iso_pos, defl)
+            lim_x, lim_y, s_lo, s_hi = kernel.isolator_bounds(x, rot, arrays.body, sums[0])
+            defl = np.empty((1, arrays.iso_pos_m.shape[0], 3))
+            kernel.point_deflections(x[None], arrays.iso_pos_m, defl)
             s_iso = defl[0, :, 2] + design.d_static_m
             tol = kernel.BOUND_MARGIN_M  # a bound can be tight (a corner of the box is a point)
             assert np.abs(defl[0, :, 0]).max() <= lim_x + tol and np.abs(defl[0, :, 1]).max() <= lim_y + tol
             assert s_lo - tol <= s_iso.min() and s_iso.max() <= s_hi + tol
-            brk = arrays.params[kernel.P_BREAK] * arrays.iso_props[:, kernel.I_TRAVEL]
+            brk = arrays.body["breakpoint_frac"] * np.array([kernel.iso_mode(arrays.isolators, m)[3]
+                                                             for m in kernel.ISO_MODES])
             skipped += bool(lim_x < brk[0] and lim_y < brk[1] and 0 <= s_lo and s_hi < brk[2])
-            bd = np.empty((1, arrays.bump_pos.shape[0], 3))
-            kernel.point_deflections(x[None], arrays.bump_pos, bd)
-            axis = arrays.bump_props[:, kernel.B_AXIS].astype(int)
-            pen = arrays.bump_props[:, kernel.B_SIGMA] * bd[0, np.arange(axis.size), axis] - arrays.bump_props[:, kernel.B_ENGAGE]
-            for f in range(1, aux.shape[0]):
-                if kernel.face_clear(x, rot, aux, f):
+            bumps = arrays.bumps
+            bd = np.empty((1, bumps.shape[0], 3))
+            kernel.point_deflections(x[None], arrays.bump_pos_m, bd)
+            axis = bumps["axis"]
+            pen = bumps["sigma"] * bd[0, np.arange(axis.size), axis] - bumps["engage_m"]
+            for face in faces:
+                if kernel.face_clear(x, rot, face):
                     faces_skipped += 1
-                    assert (pen[int(aux[f, kernel.F_START]):int(aux[f, kernel.F_STOP])] <= 0).all()
+                    assert (pen[face["start"]:face["stop"]] <= 0).all()
     assert skipped >= 20 and faces_skipped > 100  # both shortcuts were taken
 
 

@@ -341,9 +341,10 @@ def linear_matrices(design, stiffness_set: str = "vibration"):
     from .design import compile_design
 
     arrays = compile_design(design, stiffness_set)
-    k_axes = arrays.iso_props[:3, kernel.I_K]
-    c_axes = arrays.iso_props[:3, kernel.I_CLO]
-    mass, stiff, damp = linear_matrices_batch([design.mass_kg], arrays.params[None, 1:4], arrays.iso_pos[None],
+    modes = [kernel.iso_mode(arrays.isolators, m) for m in kernel.ISO_MODES[:3]]  # x, y, comp
+    k_axes = np.array([k for k, _, _, _ in modes])
+    c_axes = np.array([c_low for _, c_low, _, _ in modes])
+    mass, stiff, damp = linear_matrices_batch([design.mass_kg], arrays.inertia_kg_m2[None], arrays.iso_pos_m[None],
                                               k_axes[None], c_axes[None])
     return mass[0], stiff[0], damp[0]
 

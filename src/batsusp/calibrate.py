@@ -136,7 +136,7 @@ class _Model:
         sub = max(plan_steps(d, a, dt).substeps for d, a in zip(designs, arrays))  # one step for all columns
         batch = make_batch(designs, [self.set] * len(designs), arrays=arrays, substeps=[sub] * len(designs))
         res = run_batch(batch, self.record.input, keep_history=True)
-        return res.hist, res.pen_max, arrays
+        return res.hist_g, res.pen_max_m, arrays
 
     def residuals_and_jacobian(self, theta, lo, hi, free):
         """Residuals at θ and the forward-difference Jacobian over the ``free`` columns, as one batch."""

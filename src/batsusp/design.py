@@ -26,7 +26,7 @@ ISO_FACES = {"stacked": ("bottom",), "single": ("front", "back")}
 #: which isolator mode each tray axis loads (docs/model.md §3)
 AXIS_MODES = {"stacked": ("shear", "roll"), "single": ("roll", "shear")}
 #: the isolator mode whose rated travel sets each bump stop group's engage distance (§4)
-GROUP_MODE_AXIS = {"x": 0, "y": 1, "bottom": 2, "top": 3}  # rows of iso_props
+GROUP_MODE_AXIS = {"x": 0, "y": 1, "bottom": 2, "top": 3}  # the mode (kernel.ISO_MODES, travel_m()) a stop group guards
 
 
 @dataclass
@@ -332,20 +332,35 @@ def design_from_config(cfg: DesignConfig) -> Design:
 
 @dataclass
 class DesignArrays:
-    """The flat arrays the kernel takes (layout in :mod:`batsusp.kernel`)."""
+    """One design's kernel bundles under one stiffness set (dtypes in :mod:`batsusp.kernel`)."""
 
-    params: np.ndarray
-    iso_pos: np.ndarray
-    iso_props: np.ndarray
-    bump_pos: np.ndarray
-    bump_props: np.ndarray
+    body: np.void  # a kernel.BODY record
+    isolators: np.void  # a kernel.ISOLATOR record: the isolator properties by named mode
+    iso_pos_m: np.ndarray  # (n_iso, 3) isolator points, body frame
+    bumps: np.ndarray  # (n_bump,) kernel.BUMP: one record per bump stop element
     bump_labels: list  # (face, point) per bump element
     stiffness_set: str
     group_rows: dict = field(default_factory=dict)  # stop group -> indices of its elements
     uses_estimates: bool = False  # Design.uses_estimates(stiffness_set)
 
     def kernel_args(self):
-        return self.params, self.iso_pos, self.iso_props, self.bump_pos, self.bump_props
+        """``(body, isolators, iso_pos_m, bumps)``, in the order the kernels take them."""
+        return self.body, self.isolators, self.iso_pos_m, self.bumps
+
+    @property
+    def bump_pos_m(self) -> np.ndarray:
+        """(n_bump, 3) the bump elements' points, body frame."""
+        return np.column_stack((self.bumps["x_m"], self.bumps["y_m"], self.bumps["z_m"]))
+
+    @property
+    def inertia_kg_m2(self) -> np.ndarray:
+        """(3,) the principal inertias Jx, Jy, Jz."""
+        return np.array([self.body["jx_kg_m2"], self.body["jy_kg_m2"], self.body["jz_kg_m2"]])
+
+    def iso_mode(self, mode: str) -> tuple:
+        """``(k_n_m, c_low_n_s_m, c_high_n_s_m, travel_m)`` of isolator mode ``mode``
+        (one of :data:`batsusp.kernel.ISO_MODES`)."""
+        return kernel.iso_mode(self.isolators, mode)
 
 
 def stiffness_set_for(design: Design, input_kind: str) -> str:
@@ -353,39 +368,44 @@ def stiffness_set_for(design: Design, input_kind: str) -> str:
     return input_kind if design.stiffness == "auto" else design.stiffness
 
 
-def iso_props(design: Design, stiffness_set: str) -> np.ndarray:
-    """Rows x, y, comp, tension; columns k, c_low, c_high, travel (Eq 4-6, Fig 4-5)."""
+def isolator_record(design: Design, stiffness_set: str) -> np.void:
+    """The :data:`batsusp.kernel.ISOLATOR` record: per mode x, y, comp, tension the stiffness,
+    the damping below and above the breakpoint, c = 2ζ√(m_iso·k) (Eq 4-6), and the rated
+    travel (Fig 4-5)."""
     v = design.isolator.values
     kind = "kv" if stiffness_set == "vibration" else "ks"
     m_iso = design.mass_kg / design.n_iso
     d = design.damping
     z_lo, z_hi = (d.constant_zeta, d.constant_zeta) if d.constant_zeta is not None else (d.zeta_low, d.zeta_high)
     z_lo, z_hi = z_lo + d.extra_zeta, z_hi + d.extra_zeta
-    out = np.zeros((4, kernel.N_ISO_PROPS))
+    rec = np.zeros(1, kernel.ISOLATOR)[0]
     travel = design.travel_m()
-    for a in range(4):
+    for a, mode in enumerate(kernel.ISO_MODES):
         k = v[f"{kind}_{design.axis_mode(a)}_n_m"]
-        out[a] = (k, 2 * z_lo * np.sqrt(m_iso * k), 2 * z_hi * np.sqrt(m_iso * k), travel[a])
-    return out
+        rec[f"k_{mode}_n_m"] = k
+        rec[f"c_low_{mode}_n_s_m"] = 2 * z_lo * np.sqrt(m_iso * k)
+        rec[f"c_high_{mode}_n_s_m"] = 2 * z_hi * np.sqrt(m_iso * k)
+        rec[f"travel_{mode}_m"] = travel[a]
+    return rec
 
 
 def bump_elements(design: Design):
-    """Per element: position (3,), props (8,), label (face, point)."""
+    """Every bump stop element: ``(bumps, labels)``, a :data:`batsusp.kernel.BUMP` array and
+    (face, point) per element, faces in the order of the design's stop groups."""
     parts = [_group_elements(g, tuple(b.points), design.engage_m(g), design.mass_kg, tuple(design.size_m),
                              b.stiffness_n_m, b.zeta, b.material, b.sheets, b.sheet_thickness_m, b.area_m2)
              for g, b in design.bumps.items()]
-    pos = np.concatenate([p[0] for p in parts]) if parts else np.zeros((0, 3))
-    props = np.concatenate([p[1] for p in parts]) if parts else np.zeros((0, kernel.N_BUMP_PROPS))
-    labels = [label for p in parts for label in p[2]]
-    return pos, props, labels
+    bumps = np.concatenate([p[0] for p in parts]) if parts else np.zeros(0, kernel.BUMP)
+    labels = [label for p in parts for label in p[1]]
+    return bumps, labels
 
 
 @lru_cache(maxsize=16384)
 def _group_elements(group, points, engage, mass_kg, size_m, stiffness_n_m, zeta, material, sheets, sheet_m, area_m2):
     """One stop group's elements, memoised: a sweep builds the same group for many designs.
 
-    ``material`` None is a linear stop of ``stiffness_n_m``. The arrays are shared between
-    callers: read them, never write them.
+    ``material`` None is a linear stop of ``stiffness_n_m``. The array is shared between
+    callers (read-only).
     """
     m_bump = mass_kg / len(points)  # Eq 4-8, elements on that face
     if material is None:
@@ -400,32 +420,40 @@ def _group_elements(group, points, engage, mass_kg, size_m, stiffness_n_m, zeta,
         p40 = float(material.pressure_pa(0.40)) - float(material.pressure_pa(0.0))
         k_lin = p40 / 0.40 * area_m2 / sheet_m  # Eq 4-9
         c = 2 * zeta * np.sqrt(m_bump * k_lin) / sheets  # Eq 4-10, 4-16
-    pos, props, labels = [], [], []
-    for face in geometry.GROUP_FACES[group]:
-        axis, sigma = geometry.FACE_NORMAL[face]
-        for p, r in zip(points, geometry.point_coords(face, points, size_m)):
-            pos.append(r)
-            props.append((axis, sigma, engage, *a, c, thick))
-            labels.append((face, p))
-    pos = np.array(pos, dtype=float).reshape(-1, 3)
-    props = np.array(props, dtype=float).reshape(-1, kernel.N_BUMP_PROPS)
-    pos.flags.writeable = False
-    props.flags.writeable = False
-    return pos, props, tuple(labels)
+    faces = geometry.GROUP_FACES[group]
+    bumps = np.zeros(len(faces) * len(points), kernel.BUMP)
+    labels = []
+    for f, face in enumerate(faces):
+        el = bumps[f * len(points):(f + 1) * len(points)]
+        coords = np.asarray(geometry.point_coords(face, points, size_m), dtype=float).reshape(-1, 3)
+        el["x_m"], el["y_m"], el["z_m"] = coords.T
+        el["axis"], el["sigma"] = geometry.FACE_NORMAL[face]
+        labels += [(face, p) for p in points]
+    bumps["engage_m"] = engage
+    bumps["a1_n_m"], bumps["a2_n_m2"], bumps["a3_n_m3"] = a
+    bumps["c_n_s_m"] = c
+    bumps["thickness_m"] = thick
+    bumps.flags.writeable = False
+    return bumps, tuple(labels)
 
 
 def compile_design(design: Design, stiffness_set: str) -> DesignArrays:
-    """Flat kernel arrays for one design and one stiffness set (``vibration`` or ``shock``)."""
+    """The kernel bundles of one design under one stiffness set (``vibration`` or ``shock``)."""
     if stiffness_set not in ("vibration", "shock"):
         raise BatsuspError(f"stiffness set {stiffness_set!r}; allowed: vibration, shock")
     j = geometry.inertia_kg_m2(design.mass_kg, design.size_m)
-    params = np.array([design.mass_kg, j[0], j[1], j[2], design.d_static_m, design.damping.breakpoint_frac,
-                       design.diverge_m])
-    bpos, bprops, labels = bump_elements(design)
+    body = np.zeros(1, kernel.BODY)[0]
+    body["mass_kg"] = design.mass_kg
+    body["jx_kg_m2"], body["jy_kg_m2"], body["jz_kg_m2"] = j[0], j[1], j[2]
+    body["d_static_m"] = design.d_static_m
+    body["breakpoint_frac"] = design.damping.breakpoint_frac
+    body["diverge_m"] = design.diverge_m
+    body["half_x_m"], body["half_y_m"], body["half_z_m"] = (s / 2 for s in design.size_m)
+    bumps, labels = bump_elements(design)
     face_group = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
     rows: dict = {}
     for i, (face, _) in enumerate(labels):
         rows.setdefault(face_group[face], []).append(i)
-    return DesignArrays(params, design.iso_positions_m().copy(), iso_props(design, stiffness_set),
-                        np.ascontiguousarray(bpos), np.ascontiguousarray(bprops), labels, stiffness_set,
-                        {g: np.array(r, dtype=np.int64) for g, r in rows.items()}, design.uses_estimates(stiffness_set))
+    return DesignArrays(body, isolator_record(design, stiffness_set), design.iso_positions_m().copy(), bumps, labels,
+                        stiffness_set, {g: np.array(r, dtype=np.int64) for g, r in rows.items()},
+                        design.uses_estimates(stiffness_set))

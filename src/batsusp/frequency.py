@@ -158,24 +158,27 @@ def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     arrays = [compile_design(d, stiffness_set) for d in designs]
     group_index = {g: i for i, g in enumerate(GROUPS)}
     face_group = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
-    p = max(a.iso_pos.shape[0] for a in arrays)
-    b = max(a.bump_pos.shape[0] for a in arrays)
-    iso_pos = _padded([a.iso_pos for a in arrays], p, 0.0, (3,))
-    mask = _padded([np.ones(a.iso_pos.shape[0]) for a in arrays], p, 0.0) > 0
-    props = np.stack([a.iso_props for a in arrays])
-    inertia = np.stack([a.params[kernel.P_JX:kernel.P_JZ + 1] for a in arrays])
+    p = max(a.iso_pos_m.shape[0] for a in arrays)
+    b = max(a.bumps.shape[0] for a in arrays)
+    iso_pos = _padded([a.iso_pos_m for a in arrays], p, 0.0, (3,))
+    mask = _padded([np.ones(a.iso_pos_m.shape[0]) for a in arrays], p, 0.0) > 0
+    iso = np.array([a.isolators for a in arrays], dtype=kernel.ISOLATOR)
+    body = np.array([a.body for a in arrays], dtype=kernel.BODY)
+    per_mode = {q: np.column_stack([iso[f"{q}_{m}_{unit}"] for m in kernel.ISO_MODES])
+                for q, unit in (("k", "n_m"), ("c_low", "n_s_m"), ("travel", "m"))}  # (n, 4) per quantity
+    inertia = np.column_stack([body["jx_kg_m2"], body["jy_kg_m2"], body["jz_kg_m2"]])
     mass, stiff, damp = analysis.linear_matrices_batch([d.mass_kg for d in designs], inertia, iso_pos,
-                                                       props[:, :3, kernel.I_K], props[:, :3, kernel.I_CLO], mask)
+                                                       per_mode["k"][:, :3], per_mode["c_low"][:, :3], mask)
     return LinearSystem(
         mass, stiff, damp, iso_pos, mask,
         np.stack([geometry.corners(d.size_m) for d in designs]),
-        props[:, :, kernel.I_TRAVEL],
-        np.array([a.params[kernel.P_DSTATIC] for a in arrays]),
-        np.array([a.params[kernel.P_BREAK] for a in arrays]),
+        per_mode["travel"],
+        body["d_static_m"].copy(),
+        body["breakpoint_frac"].copy(),
         np.array([[d.clearance_m[w] for w, _ in WALLS] for d in designs]),
-        _padded([a.bump_pos for a in arrays], b, 0.0, (3,)),
-        _padded([a.bump_props[:, kernel.B_AXIS] for a in arrays], b, 0).astype(np.int64),
-        _padded([a.bump_props[:, kernel.B_ENGAGE] for a in arrays], b, np.inf),
+        _padded([a.bump_pos_m for a in arrays], b, 0.0, (3,)),
+        _padded([a.bumps["axis"] for a in arrays], b, 0).astype(np.int64),
+        _padded([a.bumps["engage_m"] for a in arrays], b, np.inf),
         _padded([[group_index[face_group[f]] for f, _ in a.bump_labels] for a in arrays], b, -1).astype(np.int64),
         np.array([0 if d.axis_mode(0) == "shear" else 1 for d in designs], dtype=np.int64))
 

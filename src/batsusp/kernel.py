@@ -1,28 +1,36 @@
 """The numba kernels: the 6-DOF right-hand side and the fixed-step RK4 integrator.
 
-Knows nothing of YAML, catalogues or pandas: it takes flat arrays built by
-:func:`batsusp.design.compile_design` and returns arrays. Layout (SI):
+Knows nothing of YAML, catalogues or pandas: it takes the named bundles built by
+:func:`batsusp.design.compile_design` (one design) or :class:`Designs` (a padded batch) and
+fills arrays. Every bundle is a NumPy structured dtype (below), so its fields are read by name,
+``body.mass_kg``, in compiled code and in Python alike (``arrays.bumps["engage_m"]`` is a column):
 
-``params`` (7,)
-    ``[m, Jx, Jy, Jz, D_static, breakpoint_frac, diverge_m]``: ``diverge_m`` is the runaway
-    bound of :func:`state_ok` (a displacement far beyond any physical one).
-``iso_pos`` (n_iso, 3)
-    isolator attachment points, body frame.
-``iso_props`` (4, 4)
-    rows ``x, y, comp, tension``; columns ``k, c_low, c_high, rated travel``.
-``bump_pos`` (n_bump, 3)
-    bump stop element points, body frame.
-``bump_props`` (n_bump, 8)
-    ``[axis, sigma, engage, a1, a2, a3, c, stack_thickness]``: spring force
-    ``a1·e + a2·e² + a3·e³`` at penetration ``e`` (silicone Eq 4-7 rewritten in metres; linear
-    stop a1 = k), damper ``c``; stack thickness 0 marks a linear stop.
+:data:`BODY`
+    the battery as a rigid body, one record per design.
+:data:`ISOLATOR`
+    the isolators' properties by named mode (``x, y, comp, tension``: :data:`ISO_MODES`),
+    one record per design; their attachment points are an (n_iso, 3) float array, body frame.
+:data:`BUMP`
+    one record per bump stop element (its point, face normal, engage distance, force law).
+:data:`PROBE`
+    one record per watched body point (vibration reuse, :mod:`batsusp.sweep.vibration`).
+:data:`METRICS`
+    what :func:`sweep_batch` folds per design (peaks, travels, corners, contacts, divergence).
 
-State ``x = [Dx, Dy, Dz, φ, θ, ψ, Ḋx, Ḋy, Ḋz, p, q, r]`` (docs/model.md §1).
+Why structured dtypes and not NamedTuples of arrays: a record array is one array, and a record
+is a pointer into it, so the RK4 loop reads ``bump.engage_m`` at a fixed offset with no
+reference counting; NamedTuples of per-field arrays (tried, branch ``bundles``) made each
+stage extract and reference-count a dozen arrays and the kernel 11–25 % slower
+(docs/model.md §13.1). :class:`Designs` and :class:`Outputs` (NamedTuples of those arrays) group
+the batch at :func:`sweep_batch`'s boundary, where they are unpacked once per design.
+
+State ``x = [Dx, Dy, Dz, φ, θ, ψ, Ḋx, Ḋy, Ḋz, p, q, r]`` (docs/model.md §1). SI units throughout.
 """
 
 from __future__ import annotations
 
 import os
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -31,10 +39,104 @@ from numba import njit, prange
 #: so both give the same numbers; results move by rounding only (~1e-16 relative per operation)
 FAST = {"contract"}
 
-P_MASS, P_JX, P_JY, P_JZ, P_DSTATIC, P_BREAK, P_DIVERGE = range(7)
-I_K, I_CLO, I_CHI, I_TRAVEL = range(4)
-B_AXIS, B_SIGMA, B_ENGAGE, B_A1, B_A2, B_A3, B_C, B_THICK = range(8)
-N_PARAMS, N_ISO_PROPS, N_BUMP_PROPS = 7, 4, 8
+
+def _record(fields) -> np.dtype:
+    """An aligned structured dtype; a bare name is a float64 field."""
+    return np.dtype([(f, "f8") if isinstance(f, str) else f for f in fields], align=True)
+
+
+#: the battery as a rigid body (one record per design)
+BODY = _record([
+    "mass_kg", "jx_kg_m2", "jy_kg_m2", "jz_kg_m2",  # mass and principal inertias (Eq 5-44..5-46)
+    "d_static_m",  # static deflection of the isolators under the battery's weight (Eq 5-27)
+    "breakpoint_frac",  # |δ| / rated travel where the damping turns high (Fig 4-5)
+    "diverge_m",  # the runaway bound of state_ok: a displacement far beyond any physical one
+    "half_x_m", "half_y_m", "half_z_m",  # the battery box's half lengths: its corners are at (±, ±, ±)
+])
+
+#: the isolator modes, by the tray direction that loads them (the catalogue's shear or roll mode
+#: per lateral axis is the design's choice, docs/model.md §3)
+ISO_MODES = ("x", "y", "comp", "tension")
+
+#: the isolators' properties per mode: stiffness, damping below and above the breakpoint, rated
+#: travel (Eq 4-6, Fig 4-5); field ``k_x_n_m`` is the x mode's stiffness, and so on
+ISOLATOR = _record([f"{q}_{mode}_{unit}" for q, unit in (("k", "n_m"), ("c_low", "n_s_m"), ("c_high", "n_s_m"),
+                                                         ("travel", "m")) for mode in ISO_MODES])
+
+def iso_mode(isolators, mode: str) -> tuple:
+    """``(k_n_m, c_low_n_s_m, c_high_n_s_m, travel_m)`` of mode ``mode`` (:data:`ISO_MODES`) of an
+    :data:`ISOLATOR` record, or columns of an array of them (Python side)."""
+    return tuple(isolators[f"{q}_{mode}_{unit}"] for q, unit in (("k", "n_m"), ("c_low", "n_s_m"),
+                                                                 ("c_high", "n_s_m"), ("travel", "m")))
+
+
+#: one bump stop element: its point (body frame), the tray axis and sign of its face's outward
+#: normal, the deflection along it where it starts to push, and its force law
+#: ``a1·e + a2·e² + a3·e³ + c·ė`` at penetration e (silicone Eq 4-7 rewritten in metres; a linear
+#: stop has a1 = k); stack thickness 0 marks a linear stop
+BUMP = _record(["x_m", "y_m", "z_m", ("axis", "i8"), "sigma", "engage_m", "a1_n_m", "a2_n_m2", "a3_n_m3",
+                "c_n_s_m", "thickness_m"])
+
+#: a body point watched along one tray axis and sign (the largest sigma·δ_axis it reaches)
+PROBE = _record(["x_m", "y_m", "z_m", ("axis", "i8"), "sigma"])
+
+#: what :func:`run_design` folds per design: peak body accelerations (g, body axes), the largest
+#: isolator travels (|δx|, |δy|, compression s, tension −s over every isolator and sample), the
+#: extreme corner deflections per tray axis, the samples with a stop touching, the sample at
+#: which the state diverged (−1: never) and whether a stop was touched at any RK4 stage
+METRICS = _record(["peak_x_g", "peak_y_g", "peak_z_g", "iso_x_m", "iso_y_m", "iso_comp_m", "iso_tension_m",
+                   "corner_x_max_m", "corner_x_min_m", "corner_y_max_m", "corner_y_min_m",
+                   "corner_z_max_m", "corner_z_min_m", ("contact_samples", "i8"), ("diverged_at", "i8"),
+                   ("stop_touched", "b1")])
+
+#: what :func:`design_aux` derives once per design from the isolator points: their count, sums
+#: and second moments, the box around them, and the body's inverse mass and inertias (a divide
+#: costs ~10 multiplies)
+ISO_SUMS = _record(["n", "sx", "sy", "sz", "sxx", "sxy", "sxz", "syy", "syz", "szz",
+                    "centre_x_m", "centre_y_m", "centre_z_m", "half_x_m", "half_y_m", "half_z_m",
+                    "inv_m", "inv_jx", "inv_jy", "inv_jz"])
+
+#: one face's run of bump elements (``start:stop`` of the design's :data:`BUMP` array, one
+#: axis and sign), its smallest engage distance and the box around its points
+FACE = _record([("start", "i8"), ("stop", "i8"), ("axis", "i8"), "sigma", "engage_m",
+                "centre_x_m", "centre_y_m", "centre_z_m", "half_x_m", "half_y_m", "half_z_m"])
+
+
+class Designs(NamedTuple):
+    """A batch of designs padded to common lengths, first axis the design (:func:`sweep_batch`).
+
+    Design d uses the first ``n_iso[d]`` rows of ``iso_pos_m[d]``, ``n_bump[d]`` of
+    ``bumps[d]`` and ``n_probe[d]`` of ``probes[d]``.
+    """
+
+    substeps: np.ndarray  # (n,) int64: RK4 steps per input sample (batsusp.steps)
+    x0: np.ndarray  # (n, 12) initial states
+    body: np.ndarray  # (n,) BODY
+    isolators: np.ndarray  # (n,) ISOLATOR
+    iso_pos_m: np.ndarray  # (n, max_iso, 3) body frame
+    n_iso: np.ndarray  # (n,) int64
+    bumps: np.ndarray  # (n, max(max_bump, 1)) BUMP
+    n_bump: np.ndarray  # (n,) int64
+    probes: np.ndarray  # (n, max(max_probe, 1)) PROBE
+    n_probe: np.ndarray  # (n,) int64
+
+
+class Outputs(NamedTuple):
+    """What :func:`sweep_batch` fills, first axis the design (:meth:`empty` allocates it)."""
+
+    metrics: np.ndarray  # (n,) METRICS
+    srs_peak_g: np.ndarray  # (n, 3, n_freq) maximax SRS of the body accelerations, body axes
+    pen_max_m: np.ndarray  # (n, max_bump) largest penetration per bump element
+    probe_max_m: np.ndarray  # (n, max_probe) largest sigma·δ_axis per probe
+    hist_g: np.ndarray  # (n, len(u), 3) body accelerations when kept, else (n, 0, 3)
+
+    @classmethod
+    def empty(cls, n: int, n_freq: int, max_bump: int, max_probe: int, n_hist: int) -> "Outputs":
+        """Outputs for ``n`` designs (:func:`run_design` initialises every field)."""
+        return cls(np.zeros(n, METRICS), np.zeros((n, 3, n_freq)), np.zeros((n, max_bump)),
+                   np.zeros((n, max_probe)), np.zeros((n, n_hist, 3)))
+
+
 #: the runaway bound on the Euler angles (rad): the small-angle model means nothing near it,
 #: and no battery in a tray of inch clearances turns a tenth of it
 DIVERGE_ANGLE_RAD = 1.0
@@ -90,14 +192,6 @@ def deflection_along(x, rot, px, py, pz, axis):
     return along(x[0], x[1], x[2], (r00 - 1.0, r01, r02, r10, r11 - 1.0, r12, r20, r21, r22 - 1.0), px, py, pz, axis)
 
 
-#: columns of the per-design ``aux`` array (:func:`design_aux`): row 0 the isolator points'
-#: count, sums and second moments; rows 1.. one per run of bump elements on one face
-#: (start, stop, axis, sigma, smallest engage); every row ends with the box around its points
-A_N, A_SX, A_SY, A_SZ, A_SXX, A_SXY, A_SXZ, A_SYY, A_SYZ, A_SZZ = range(10)
-F_START, F_STOP, F_AXIS, F_SIGMA, F_ENGAGE = range(5)
-A_BOX = 10  # centre x, y, z then half sizes x, y, z
-A_INV_M, A_INV_JX, A_INV_JY, A_INV_JZ = range(16, 20)  # row 0: 1/m, 1/Jx, 1/Jy, 1/Jz (a divide costs ~10 multiplies)
-N_AUX = 20
 #: what a bound must clear by (m) before it may skip exact per-point work: far above rounding
 #: (~1e-18 m on these deflections), far below any physical length
 BOUND_MARGIN_M = 1e-12
@@ -106,60 +200,69 @@ NO_TRAVEL = (np.inf, np.inf, np.inf, np.inf)
 
 
 @njit(cache=True, inline="always")
-def _box(pts, start, stop, row):
-    """Centre and half sizes of the box around ``pts[start:stop]`` into ``row[A_BOX:]``."""
-    for b in range(3):
-        lo = np.inf
-        hi = -np.inf
-        for i in range(start, stop):
-            lo = min(lo, pts[i, b])
-            hi = max(hi, pts[i, b])
-        row[A_BOX + b] = 0.5 * (lo + hi) if stop > start else 0.0
-        row[A_BOX + 3 + b] = 0.5 * (hi - lo) if stop > start else 0.0
+def _box(xs, ys, zs):
+    """Centre and half sizes of the box around the points (``xs``, ``ys``, ``zs``), zeros when
+    there are none: ``(cx, cy, cz, hx, hy, hz)``."""
+    out = np.zeros(6)
+    if xs.shape[0] == 0:
+        return out
+    for b, v in enumerate((xs, ys, zs)):
+        lo, hi = v.min(), v.max()
+        out[b] = 0.5 * (lo + hi)
+        out[3 + b] = 0.5 * (hi - lo)
+    return out
 
 
 @njit(cache=True)
-def design_aux(params, iso_pos, bump_pos, bump_props):
-    """What :func:`rhs_core` derives once per design from the points (layout: ``A_*``, ``F_*``).
+def design_aux(body, iso_pos, bumps):
+    """What :func:`rhs_core` derives once per design from the points: ``(sums, faces)``, one
+    :data:`ISO_SUMS` record in a (1,) array and a :data:`FACE` array.
 
     The isolator sums let the isolators' summed force and moment in their common regime cost
     the same for 4 isolators or 40; the boxes bound every point's deflection so that whole
     groups of points can be skipped when they provably stay in that regime or off their stops.
     """
-    n_bump = bump_pos.shape[0]
+    n_bump = bumps.shape[0]
     starts = [0]  # where each run of elements with one (axis, sigma), i.e. one face, begins
     for j in range(1, n_bump):
-        if bump_props[j, B_AXIS] != bump_props[j - 1, B_AXIS] or bump_props[j, B_SIGMA] != bump_props[j - 1, B_SIGMA]:
+        if bumps[j].axis != bumps[j - 1].axis or bumps[j].sigma != bumps[j - 1].sigma:
             starts.append(j)
     n_faces = len(starts) if n_bump else 0
-    out = np.zeros((1 + n_faces, N_AUX))
-    out[0, A_N] = iso_pos.shape[0]
-    out[0, A_INV_M] = 1.0 / params[P_MASS]
-    out[0, A_INV_JX] = 1.0 / params[P_JX]
-    out[0, A_INV_JY] = 1.0 / params[P_JY]
-    out[0, A_INV_JZ] = 1.0 / params[P_JZ]
+    sums_arr = np.zeros(1, ISO_SUMS)
+    s = sums_arr[0]
+    s.n = iso_pos.shape[0]
+    s.inv_m = 1.0 / body.mass_kg
+    s.inv_jx = 1.0 / body.jx_kg_m2
+    s.inv_jy = 1.0 / body.jy_kg_m2
+    s.inv_jz = 1.0 / body.jz_kg_m2
     for i in range(iso_pos.shape[0]):
         px, py, pz = iso_pos[i, 0], iso_pos[i, 1], iso_pos[i, 2]
-        out[0, A_SX] += px
-        out[0, A_SY] += py
-        out[0, A_SZ] += pz
-        out[0, A_SXX] += px * px
-        out[0, A_SXY] += px * py
-        out[0, A_SXZ] += px * pz
-        out[0, A_SYY] += py * py
-        out[0, A_SYZ] += py * pz
-        out[0, A_SZZ] += pz * pz
-    _box(iso_pos, 0, iso_pos.shape[0], out[0])
+        s.sx += px
+        s.sy += py
+        s.sz += pz
+        s.sxx += px * px
+        s.sxy += px * py
+        s.sxz += px * pz
+        s.syy += py * py
+        s.syz += py * pz
+        s.szz += pz * pz
+    box = _box(iso_pos[:, 0], iso_pos[:, 1], iso_pos[:, 2])
+    s.centre_x_m, s.centre_y_m, s.centre_z_m = box[0], box[1], box[2]
+    s.half_x_m, s.half_y_m, s.half_z_m = box[3], box[4], box[5]
+    faces = np.zeros(n_faces, FACE)
     for f in range(n_faces):
         start, stop = starts[f], (starts[f + 1] if f + 1 < n_faces else n_bump)
-        row = out[1 + f]
-        row[F_START] = start
-        row[F_STOP] = stop
-        row[F_AXIS] = bump_props[start, B_AXIS]
-        row[F_SIGMA] = bump_props[start, B_SIGMA]
-        row[F_ENGAGE] = bump_props[start:stop, B_ENGAGE].min()
-        _box(bump_pos, start, stop, row)
-    return out
+        face = faces[f]
+        face.start = start
+        face.stop = stop
+        face.axis = bumps[start].axis
+        face.sigma = bumps[start].sigma
+        run = bumps[start:stop]
+        face.engage_m = run.engage_m.min()
+        box = _box(run.x_m, run.y_m, run.z_m)
+        face.centre_x_m, face.centre_y_m, face.centre_z_m = box[0], box[1], box[2]
+        face.half_x_m, face.half_y_m, face.half_z_m = box[3], box[4], box[5]
+    return sums_arr, faces
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
@@ -170,40 +273,42 @@ def abs_r_minus_i(rot):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def _box_reach(x, rot, aux, row, axis):
-    """(δ_axis at the centre of the box of ``aux[row]``, the most Σ_b |(R − I)_ab|·h_b any point
-    of the box adds). Indexes ``aux`` in place: a row view would cost reference counting."""
-    centre = deflection_along(x, rot, aux[row, A_BOX], aux[row, A_BOX + 1], aux[row, A_BOX + 2], axis)
-    reach = along(0.0, 0.0, 0.0, abs_r_minus_i(rot), aux[row, A_BOX + 3], aux[row, A_BOX + 4], aux[row, A_BOX + 5],
-                  axis)
+def _box_reach(x, rot, box, axis):
+    """(δ_axis at the centre of ``box`` (a record with ``centre_*_m``, ``half_*_m``), the most
+    Σ_b |(R − I)_ab|·h_b any point of the box adds)."""
+    centre = deflection_along(x, rot, box.centre_x_m, box.centre_y_m, box.centre_z_m, axis)
+    reach = along(0.0, 0.0, 0.0, abs_r_minus_i(rot), box.half_x_m, box.half_y_m, box.half_z_m, axis)
     return centre, reach
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def face_clear(x, rot, aux, f):
-    """True when no bump element of face row ``f`` of ``aux`` (:func:`design_aux`) can touch: the
-    box around its points, moved by the state, stays short of the smallest engage distance."""
-    centre, reach = _box_reach(x, rot, aux, f, int(aux[f, F_AXIS]))
-    return aux[f, F_SIGMA] * centre + reach + BOUND_MARGIN_M < aux[f, F_ENGAGE]
+def face_clear(x, rot, face):
+    """True when no bump element of ``face`` (a :data:`FACE` record) can touch: the box around
+    its points, moved by the state, stays short of the smallest engage distance."""
+    centre, reach = _box_reach(x, rot, face, face.axis)
+    return face.sigma * centre + reach + BOUND_MARGIN_M < face.engage_m
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def isolator_bounds(x, rot, params, aux):
+def isolator_bounds(x, rot, body, sums):
     """Bounds over every isolator from the box around their points: ``(max |δx|, max |δy|,
     min s, max s)`` are within these, give or take rounding (well inside ``BOUND_MARGIN_M``)."""
-    ex, rx = _box_reach(x, rot, aux, 0, 0)
-    ey, ry = _box_reach(x, rot, aux, 0, 1)
-    ez, rz = _box_reach(x, rot, aux, 0, 2)
-    sz = ez + params[P_DSTATIC]
+    ex, rx = _box_reach(x, rot, sums, 0)
+    ey, ry = _box_reach(x, rot, sums, 1)
+    ez, rz = _box_reach(x, rot, sums, 2)
+    sz = ez + body.d_static_m
     return abs(ex) + rx, abs(ey) + ry, sz - rz, sz + rz
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel, pen_max, xdot, force):
+def rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdot, force):
     """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
 
-    Writes ``xdot`` (12,) and ``force`` (3,): the total suspension force on the battery in tray
-    axes, so that ``force / m`` is the battery's absolute acceleration (Eq 5-48).
+    ``body`` (:data:`BODY`) and ``iso`` (:data:`ISOLATOR`) are records, ``iso_pos`` (n_iso, 3)
+    the isolator points, ``bumps`` the :data:`BUMP` elements; ``sums`` and ``faces`` are what
+    :func:`design_aux` derived from them. Writes ``xdot`` (12,) and ``force`` (3,): the total
+    suspension force on the battery in tray axes, so that ``force / m`` is the battery's
+    absolute acceleration (Eq 5-48).
 
     ``travel`` holds running maxima of the isolators' ``(|δx|, |δy|, s, −s)`` (the sweep's travel
     metrics), returned raised to this state's, followed by whether any stop is touching;
@@ -218,8 +323,8 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
     breakpoint, tension stiffness), skipped when the box around the isolators proves every one
     in it; and the bump stops, face by face, skipping faces whose box cannot reach its stops.
     """
-    dstat = params[P_DSTATIC]
-    brk = params[P_BREAK]
+    dstat = body.d_static_m
+    brk = body.breakpoint_frac
     phi, th, psi = x[3], x[4], x[5]
     p, q, r = x[9], x[10], x[11]
     dphi, dth, dpsi = euler_rates(phi, th, p, q, r)
@@ -227,8 +332,8 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     a00, a11, a22 = r00 - 1.0, r11 - 1.0, r22 - 1.0  # R − I
     d00, d01, d02, d10, d11, d12, d20, d21, d22 = rotation_rate(phi, th, psi, dphi, dth, dpsi)
-    kx, ky, kc, kt = iso_props[0, I_K], iso_props[1, I_K], iso_props[2, I_K], iso_props[3, I_K]
-    cx, cy, cc = iso_props[0, I_CLO], iso_props[1, I_CLO], iso_props[2, I_CLO]
+    kx, ky, kc, kt = iso.k_x_n_m, iso.k_y_n_m, iso.k_comp_n_m, iso.k_tension_n_m
+    cx, cy, cc = iso.c_low_x_n_s_m, iso.c_low_y_n_s_m, iso.c_low_comp_n_s_m
     # the common regime, summed in closed form
     g0x = -kx * x[0] - cx * x[6]
     g0y = -ky * x[1] - cy * x[7]
@@ -236,9 +341,9 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
     m00, m01, m02 = -kx * a00 - cx * d00, -kx * r01 - cx * d01, -kx * r02 - cx * d02
     m10, m11, m12 = -ky * r10 - cy * d10, -ky * a11 - cy * d11, -ky * r12 - cy * d12
     m20, m21, m22 = -kc * r20 - cc * d20, -kc * r21 - cc * d21, -kc * a22 - cc * d22
-    n, sx, sy, sz = aux[0, A_N], aux[0, A_SX], aux[0, A_SY], aux[0, A_SZ]
-    sxx, sxy, sxz = aux[0, A_SXX], aux[0, A_SXY], aux[0, A_SXZ]
-    syy, syz, szz = aux[0, A_SYY], aux[0, A_SYZ], aux[0, A_SZZ]
+    n, sx, sy, sz = sums.n, sums.sx, sums.sy, sums.sz
+    sxx, sxy, sxz = sums.sxx, sums.sxy, sums.sxz
+    syy, syz, szz = sums.syy, sums.syz, sums.szz
     fx = n * g0x + m00 * sx + m01 * sy + m02 * sz
     fy = n * g0y + m10 * sx + m11 * sy + m12 * sz
     fz = n * g0z + m20 * sx + m21 * sy + m22 * sz
@@ -253,17 +358,17 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
     wzz = g0z * sz + m20 * sxz + m21 * syz + m22 * szz
     # each isolator's departure from it: ζ by |δ| against the mode's rated travel (Fig 4-5);
     # vertical bilinear about the unloaded point s = δz + D_static (docs/model.md §3)
-    bx = brk * iso_props[0, I_TRAVEL]
-    by = brk * iso_props[1, I_TRAVEL]
-    bc = brk * iso_props[2, I_TRAVEL]
-    bt = brk * iso_props[3, I_TRAVEL]
-    dcx = iso_props[0, I_CHI] - cx
-    dcy = iso_props[1, I_CHI] - cy
-    dcc = iso_props[2, I_CHI] - cc
-    ct_lo, ct_hi = iso_props[3, I_CLO], iso_props[3, I_CHI]
+    bx = brk * iso.travel_x_m
+    by = brk * iso.travel_y_m
+    bc = brk * iso.travel_comp_m
+    bt = brk * iso.travel_tension_m
+    dcx = iso.c_high_x_n_s_m - cx
+    dcy = iso.c_high_y_n_s_m - cy
+    dcc = iso.c_high_comp_n_s_m - cc
+    ct_lo, ct_hi = iso.c_low_tension_n_s_m, iso.c_high_tension_n_s_m
     # skip the loop when the isolators' box proves it would add nothing: every isolator in the
     # common regime, and no travel above the running maxima
-    lim_x, lim_y, s_lo, s_hi = isolator_bounds(x, rot, params, aux)
+    lim_x, lim_y, s_lo, s_hi = isolator_bounds(x, rot, body, sums)
     common = ((lim_x + BOUND_MARGIN_M < bx) & (lim_y + BOUND_MARGIN_M < by)
               & (s_lo - BOUND_MARGIN_M >= 0.0) & (s_hi + BOUND_MARGIN_M < bc))
     covered = ((lim_x + BOUND_MARGIN_M <= travel[0]) & (lim_y + BOUND_MARGIN_M <= travel[1])
@@ -305,22 +410,24 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
     a_mat = (a00, r01, r02, r10, a11, r12, r20, r21, a22)  # R − I
     d_mat = (d00, d01, d02, d10, d11, d12, d20, d21, d22)  # Ṙ
     touching = False
-    for f in range(1, aux.shape[0]):
-        if face_clear(x, rot, aux, f):
+    for f in range(faces.shape[0]):
+        face = faces[f]
+        if face_clear(x, rot, face):
             continue
-        for j in range(int(aux[f, F_START]), int(aux[f, F_STOP])):
-            px, py, pz = bump_pos[j, 0], bump_pos[j, 1], bump_pos[j, 2]
-            axis = int(bump_props[j, B_AXIS])
-            sigma = bump_props[j, B_SIGMA]
-            e = sigma * along(x[0], x[1], x[2], a_mat, px, py, pz, axis) - bump_props[j, B_ENGAGE]  # docs/model.md §4
+        for j in range(face.start, face.stop):
+            bump = bumps[j]
+            px, py, pz = bump.x_m, bump.y_m, bump.z_m
+            axis = bump.axis
+            sigma = bump.sigma
+            e = sigma * along(x[0], x[1], x[2], a_mat, px, py, pz, axis) - bump.engage_m  # docs/model.md §4
             if e <= 0.0:
                 continue
             touching = True
             if pen_max.shape[0] and e > pen_max[j]:
                 pen_max[j] = e
             va = along(x[6], x[7], x[8], d_mat, px, py, pz, axis)
-            mag = e * (bump_props[j, B_A1] + e * (bump_props[j, B_A2] + e * bump_props[j, B_A3]))
-            mag += bump_props[j, B_C] * sigma * va
+            mag = e * (bump.a1_n_m + e * (bump.a2_n_m2 + e * bump.a3_n_m3))
+            mag += bump.c_n_s_m * sigma * va
             if mag <= 0.0:
                 continue  # a stop pushes, never pulls
             g = -sigma * mag
@@ -343,20 +450,20 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
     tx = (wxy * r02 - wxz * r01) + (wyy * r12 - wyz * r11) + (wzy * r22 - wzz * r21)
     ty = (wxz * r00 - wxx * r02) + (wyz * r10 - wyx * r12) + (wzz * r20 - wzx * r22)
     tz = (wxx * r01 - wxy * r00) + (wyx * r11 - wyy * r10) + (wzx * r21 - wzy * r20)
-    jx, jy, jz = params[P_JX], params[P_JY], params[P_JZ]
+    jx, jy, jz = body.jx_kg_m2, body.jy_kg_m2, body.jz_kg_m2
     xdot[0] = x[6]
     xdot[1] = x[7]
     xdot[2] = x[8]
     xdot[3] = dphi
     xdot[4] = dth
     xdot[5] = dpsi
-    inv_m = aux[0, A_INV_M]
+    inv_m = sums.inv_m
     xdot[6] = fx * inv_m - u[0]  # Eq 5-43 without the printed extra m
     xdot[7] = fy * inv_m - u[1]
     xdot[8] = fz * inv_m - u[2]
-    xdot[9] = ((jy - jz) * q * r + tx) * aux[0, A_INV_JX]  # Eq 5-44..5-46
-    xdot[10] = ((jz - jx) * p * r + ty) * aux[0, A_INV_JY]
-    xdot[11] = ((jx - jy) * p * q + tz) * aux[0, A_INV_JZ]
+    xdot[9] = ((jy - jz) * q * r + tx) * sums.inv_jx  # Eq 5-44..5-46
+    xdot[10] = ((jz - jx) * p * r + ty) * sums.inv_jy
+    xdot[11] = ((jx - jy) * p * q + tz) * sums.inv_jz
     force[0] = fx
     force[1] = fy
     force[2] = fz
@@ -364,34 +471,37 @@ def rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, aux, travel
 
 
 @njit(cache=True, fastmath=FAST)
-def rhs(x, u, params, iso_pos, iso_props, bump_pos, bump_props, xdot, force):
-    """:func:`rhs_core` for one call (notebooks, tests), deriving its ``aux`` here."""
-    rhs_core(x, u, params, iso_pos, iso_props, bump_pos, bump_props, design_aux(params, iso_pos, bump_pos, bump_props),
-             NO_TRAVEL, np.zeros(0), xdot, force)
+def rhs(x, u, body, iso, iso_pos, bumps, xdot, force):
+    """:func:`rhs_core` for one call (notebooks, tests), deriving its sums and faces here."""
+    sums, faces = design_aux(body, iso_pos, bumps)
+    rhs_core(x, u, body, iso, iso_pos, bumps, sums[0], faces, NO_TRAVEL, np.zeros(0), xdot, force)
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def update_probes(x, probe_pos, probe_as, probe_max):
-    """Track max σ·δ_axis of probe points over every state the integrator evaluates.
+def update_probes(x, probes, probe_max):
+    """Track max σ·δ_axis of the :data:`PROBE` points over every state the integrator evaluates.
 
-    Probes let a stops-free run prove that a stop would never have engaged (vibration reuse):
-    ``probe_as[j] = (axis, sigma)``.
+    Probes let a stops-free run prove that a stop would never have engaged (vibration reuse).
     """
-    if probe_pos.shape[0] == 0:
+    if probes.shape[0] == 0:
         return
     rot = rotation(x[3], x[4], x[5])
-    for j in range(probe_pos.shape[0]):
-        v = probe_as[j, 1] * deflection_along(x, rot, probe_pos[j, 0], probe_pos[j, 1], probe_pos[j, 2],
-                                              int(probe_as[j, 0]))
+    for j in range(probes.shape[0]):
+        pr = probes[j]
+        v = pr.sigma * deflection_along(x, rot, pr.x_m, pr.y_m, pr.z_m, pr.axis)
         if v > probe_max[j]:
             probe_max[j] = v
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def rk4_step(x, u, k, h, substeps, params, iso_pos, iso_props, bump_pos, bump_props, aux,
-             k1, k2, k3, k4, tmp, um, fscratch, no_pen, probe_pos, probe_as, probe_max):
+def rk4_step(x, u, k, h, substeps, body, iso, iso_pos, bumps, sums, faces,
+             k1, k2, k3, k4, tmp, um, fscratch, no_pen, probes, probe_max):
     """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps; returns
     whether any stage's state touched a stop (contacts shorter than a sample show up only here).
+
+    The design is as in :func:`rhs_core`; ``k1``..``k4``, ``tmp`` (12,), ``um``, ``fscratch``
+    (3,) are scratch, ``no_pen`` a zero-length array; ``probes`` (:data:`PROBE`) are watched
+    at every stage, their maxima raised in ``probe_max``.
 
     On entry ``k1`` must hold ``rhs(x, u[k])`` (the caller needs that force for its outputs).
     The input is linearly interpolated between the samples ``u[k]`` and ``u[k + 1]``
@@ -412,12 +522,12 @@ def rk4_step(x, u, k, h, substeps, params, iso_pos, iso_props, bump_pos, bump_pr
                 k_in, k_out, c, at = k3, k4, 1.0, 1.0
             for i in range(12):
                 tmp[i] = x[i] + c * hs * k_in[i]
-            update_probes(tmp, probe_pos, probe_as, probe_max)
+            update_probes(tmp, probes, probe_max)
             if stage > 0 or s > 0:  # on entry k1 is given
                 a = (s + at) / substeps
                 for i in range(3):
                     um[i] = u[k, i] + a * (u[k + 1, i] - u[k, i])
-                touched |= rhs_core(tmp, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, no_pen,
+                touched |= rhs_core(tmp, um, body, iso, iso_pos, bumps, sums, faces, NO_TRAVEL, no_pen,
                                     k_out, fscratch)[4]
         for i in range(12):
             x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -433,8 +543,12 @@ def _rk4_scratch():
 
 
 @njit(cache=True, fastmath=FAST)
-def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, states, forces):
+def integrate(x0, u, dt, substeps, body, iso, iso_pos, bumps, states, forces):
     """Integrate over every sample of ``u`` (n, 3); fills ``states`` (n, 12) and ``forces`` (n, 3).
+
+    The design: ``body`` (:data:`BODY` record), ``iso`` (:data:`ISOLATOR` record), ``iso_pos``
+    (n_iso, 3) and ``bumps`` (:data:`BUMP` array); ``dt`` the sample interval (s), ``substeps``
+    the RK4 steps per sample.
 
     Row k holds the state at sample k and the suspension force there. ``x0`` is the state at
     sample 0; call again with the last state to continue (blocks for a progress bar).
@@ -445,21 +559,21 @@ def integrate(x0, u, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_pr
     n = u.shape[0]
     x = x0.copy()
     k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
-    no_pos = np.zeros((0, 3))
-    no_as = np.zeros((0, 2))
-    aux = design_aux(params, iso_pos, bump_pos, bump_props)
-    bound = params[P_DIVERGE]
+    no_probes = np.zeros(0, PROBE)
+    sums_arr, faces = design_aux(body, iso_pos, bumps)
+    sums = sums_arr[0]
+    bound = body.diverge_m
     for k in range(n):
         if not state_ok(x, bound):
             return x, k
         for i in range(3):
             um[i] = u[k, i]
-        rhs_core(x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux, NO_TRAVEL, no_pen, k1, f)
+        rhs_core(x, um, body, iso, iso_pos, bumps, sums, faces, NO_TRAVEL, no_pen, k1, f)
         states[k, :] = x
         forces[k, :] = f
         if k < n - 1:
-            rk4_step(x, u, k, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, aux,
-                     k1, k2, k3, k4, tmp, um, fs, no_pen, no_pos, no_as, no_pen)
+            rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
+                     k1, k2, k3, k4, tmp, um, fs, no_pen, no_probes, no_pen)
     return x, n
 
 
@@ -501,14 +615,6 @@ def cache_is_warm(dispatcher) -> bool:
 # --------------------------------------------------------------------------- batched sweep kernel
 
 G_M_S2 = 9.81  # the same g as batsusp.units, for outputs in g
-
-#: indices of the per-design metric vector ``scalars`` of :func:`sweep_batch`
-#: (``M_DIVERGED``: the sample at which the state diverged, −1 when it never did)
-#: (``M_TOUCHED``: 1 when a stop was touched at any RK4 stage, between samples included)
-(M_PEAK_X, M_PEAK_Y, M_PEAK_Z, M_ISO_X, M_ISO_Y, M_ISO_COMP, M_ISO_TENS,
- M_CX_MAX, M_CX_MIN, M_CY_MAX, M_CY_MIN, M_CZ_MAX, M_CZ_MIN, M_CONTACT, M_DIVERGED, M_TOUCHED) = range(16)
-N_SCALARS = 16
-
 
 #: SRS work array (:func:`srs_work`): rows b0, b1, b2, a1, a2, then per axis c the rows
 #: ``SRS_STATE + 3c + (0, 1, 2)`` = last output y1, the one before y2, running max |y|
@@ -628,46 +734,56 @@ def srs_residual(w, xb, nb, n_pad):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def _sample_metrics(x, force, travel, touching, aux, half_size, scalars, g):
-    """Fold the outputs at one sample into the running metrics (the same formulas as simulate).
+def _sample_metrics(x, force, travel, touching, body, sums, met, g):
+    """Fold the outputs at one sample into the running metrics ``met`` (a :data:`METRICS`
+    record; the same formulas as simulate).
 
     ``travel`` (running maxima) and ``touching`` are what :func:`rhs_core` returned at this
-    state; it also folded in the stops' penetrations. The corners of the box of half sizes
-    ``half_size`` are at (±lx, ±ly, ±lz), so the extreme deflection along axis c over the eight
+    state; it also folded in the stops' penetrations. The corners of the box are at
+    (±lx, ±ly, ±lz) (``body.half_*_m``), so the extreme deflection along axis c over the eight
     of them is ``D_c ± Σ_b |(R − I)_cb|·l_b``.
     """
     rot = rotation(x[3], x[4], x[5])
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
-    per_g = aux[0, A_INV_M] / G_M_S2
+    per_g = sums.inv_m / G_M_S2
     ax, ay, az = force[0] * per_g, force[1] * per_g, force[2] * per_g
     g[0] = r00 * ax + r10 * ay + r20 * az  # body axes, Rᵀ·F/m, in g
     g[1] = r01 * ax + r11 * ay + r21 * az
     g[2] = r02 * ax + r12 * ay + r22 * az
-    for c in range(3):
-        if abs(g[c]) > scalars[M_PEAK_X + c]:
-            scalars[M_PEAK_X + c] = abs(g[c])
-    scalars[M_ISO_X] = travel[0]
-    scalars[M_ISO_Y] = travel[1]
-    scalars[M_ISO_COMP] = travel[2]
-    scalars[M_ISO_TENS] = travel[3]
+    if abs(g[0]) > met.peak_x_g:  # a comparison, not max(): a NaN never becomes the peak
+        met.peak_x_g = abs(g[0])
+    if abs(g[1]) > met.peak_y_g:
+        met.peak_y_g = abs(g[1])
+    if abs(g[2]) > met.peak_z_g:
+        met.peak_z_g = abs(g[2])
+    met.iso_x_m, met.iso_y_m, met.iso_comp_m, met.iso_tension_m = travel
     abs_a = abs_r_minus_i(rot)
-    for c in range(3):
-        reach = along(0.0, 0.0, 0.0, abs_a, half_size[0], half_size[1], half_size[2], c)
-        scalars[M_CX_MAX + 2 * c] = max(scalars[M_CX_MAX + 2 * c], x[c] + reach)
-        scalars[M_CX_MIN + 2 * c] = min(scalars[M_CX_MIN + 2 * c], x[c] - reach)
+    lx, ly, lz = body.half_x_m, body.half_y_m, body.half_z_m
+    reach = along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 0)
+    met.corner_x_max_m = max(met.corner_x_max_m, x[0] + reach)
+    met.corner_x_min_m = min(met.corner_x_min_m, x[0] - reach)
+    reach = along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 1)
+    met.corner_y_max_m = max(met.corner_y_max_m, x[1] + reach)
+    met.corner_y_min_m = min(met.corner_y_min_m, x[1] - reach)
+    reach = along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 2)
+    met.corner_z_max_m = max(met.corner_z_max_m, x[2] + reach)
+    met.corner_z_min_m = min(met.corner_z_min_m, x[2] - reach)
     if touching:
-        scalars[M_CONTACT] += 1.0
+        met.contact_samples += 1
 
 
 @njit(cache=True, fastmath=FAST)
-def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_props, half_size,
-               srs_coef, n_pad, probe_pos, probe_as,
-               scalars, srs_peak, pen_max, probe_max, hist):
+def run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
+               met, srs_peak, pen_max, probe_max, hist):
     """Integrate one design over the whole input, folding every metric in as it goes.
 
-    No time history is stored unless ``hist`` has a row per sample (vibration isolation).
+    The design is as in :func:`integrate`; ``srs_coef`` (5, nf) the SRS filter bank
+    (:func:`batsusp.analysis.srs_filter_bank`) and ``n_pad`` the samples of free decay the SRS
+    runs on after the record; ``probes`` (:data:`PROBE`) the points watched. Fills ``met`` (a
+    :data:`METRICS` record), ``srs_peak`` (3, nf, g), ``pen_max`` (n_bump, m), ``probe_max``
+    (n_probe, m) and, when ``hist`` has a row per sample, the body accelerations (g).
     A state that diverges (:func:`state_ok`) ends the run there, its sample in
-    ``scalars[M_DIVERGED]``; the metrics then cover the samples before it.
+    ``met.diverged_at``; the metrics then cover the samples before it.
     """
     n = u.shape[0]
     x = x0.copy()
@@ -676,61 +792,60 @@ def run_design(u, dt, substeps, x0, params, iso_pos, iso_props, bump_pos, bump_p
     w = srs_work(srs_coef, 3)
     xb = np.zeros((2 + SRS_BLOCK, 3))
     nb = 0
-    for c in range(scalars.shape[0]):
-        scalars[c] = 0.0
-    scalars[M_ISO_COMP] = -np.inf
-    scalars[M_ISO_TENS] = -np.inf
-    for c in range(3):
-        scalars[M_CX_MAX + 2 * c] = -np.inf
-        scalars[M_CX_MIN + 2 * c] = np.inf
+    met.peak_x_g = met.peak_y_g = met.peak_z_g = 0.0
+    met.iso_x_m = met.iso_y_m = 0.0
+    met.iso_comp_m = met.iso_tension_m = -np.inf
+    met.corner_x_max_m = met.corner_y_max_m = met.corner_z_max_m = -np.inf
+    met.corner_x_min_m = met.corner_y_min_m = met.corner_z_min_m = np.inf
+    met.contact_samples = 0
+    met.diverged_at = -1
+    met.stop_touched = False
     pen_max[:] = 0.0
     probe_max[:] = -np.inf
-    scalars[M_DIVERGED] = -1.0
     keep = hist.shape[0] == n
-    aux = design_aux(params, iso_pos, bump_pos, bump_props)
-    bound = params[P_DIVERGE]
+    sums_arr, faces = design_aux(body, iso_pos, bumps)
+    sums = sums_arr[0]
+    bound = body.diverge_m
     for k in range(n):
         if not state_ok(x, bound):
-            scalars[M_DIVERGED] = k
+            met.diverged_at = k
             break
         for i in range(3):
             um[i] = u[k, i]
         ix, iy, icomp, itens, touching = rhs_core(
-            x, um, params, iso_pos, iso_props, bump_pos, bump_props, aux,
-            (scalars[M_ISO_X], scalars[M_ISO_Y], scalars[M_ISO_COMP], scalars[M_ISO_TENS]), pen_max, k1, f)
-        _sample_metrics(x, f, (ix, iy, icomp, itens), touching, aux, half_size, scalars, g)
+            x, um, body, iso, iso_pos, bumps, sums, faces,
+            (met.iso_x_m, met.iso_y_m, met.iso_comp_m, met.iso_tension_m), pen_max, k1, f)
+        _sample_metrics(x, f, (ix, iy, icomp, itens), touching, body, sums, met, g)
         nb = srs_push(w, xb, nb, g)
         if keep:
             hist[k, 0] = g[0]
             hist[k, 1] = g[1]
             hist[k, 2] = g[2]
         if touching:
-            scalars[M_TOUCHED] = 1.0
+            met.stop_touched = True
         if k < n - 1:
-            if rk4_step(x, u, k, dt, substeps, params, iso_pos, iso_props, bump_pos, bump_props, aux,
-                        k1, k2, k3, k4, tmp, um, fs, no_pen, probe_pos, probe_as, probe_max):
-                scalars[M_TOUCHED] = 1.0
-    update_probes(x, probe_pos, probe_as, probe_max)
+            if rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
+                        k1, k2, k3, k4, tmp, um, fs, no_pen, probes, probe_max):
+                met.stop_touched = True
+    update_probes(x, probes, probe_max)
     srs_residual(w, xb, nb, n_pad)
     for c in range(3):
         srs_peak[c, :] = w[SRS_STATE + 3 * c + 2]
 
 
 @njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
-def sweep_batch(u, dt, substeps, x0, params, iso_pos, n_iso, iso_props, bump_pos, n_bump, bump_props, half_size,
-                srs_coef, n_pad, probe_pos, n_probe, probe_as,
-                scalars, srs_peak, pen_max, probe_max, hist):
+def sweep_batch(u, dt, srs_coef, n_pad, designs, out):
     """:func:`run_design` for every design of a padded batch, designs spread over threads.
 
-    Per design d: ``substeps[d]`` (RK4 steps per input sample), ``x0[d]``, ``params[d]``, the first ``n_iso[d]`` rows of ``iso_pos[d]``, the
-    first ``n_bump[d]`` of ``bump_pos[d]``/``bump_props[d]``, ``half_size[d]`` (the box's half
-    lengths, m); outputs
-    ``scalars[d]`` (see ``M_*``), ``srs_peak[d]`` (3, nf), ``pen_max[d]`` (n_bump), ``probe_max[d]``
-    and, when ``hist.shape[1] == len(u)``, ``hist[d]`` (n, 3) body accelerations in g.
-    Releases the GIL, so another thread can prepare the next batch meanwhile.
+    ``u`` (n_samples, 3) the tray acceleration (m/s²), ``dt`` its sample interval (s),
+    ``srs_coef`` and ``n_pad`` as in :func:`run_design`; ``designs`` a :class:`Designs`,
+    ``out`` the :class:`Outputs` it fills (entry d per design). The bundles are unpacked once
+    per design, outside the integration loop. Releases the GIL, so another thread can prepare
+    the next batch meanwhile.
     """
-    for d in prange(x0.shape[0]):
-        run_design(u, dt, substeps[d], x0[d], params[d], iso_pos[d, :n_iso[d]], iso_props[d],
-                   bump_pos[d, :n_bump[d]], bump_props[d, :n_bump[d]], half_size[d],
-                   srs_coef, n_pad, probe_pos[d, :n_probe[d]], probe_as[d, :n_probe[d]],
-                   scalars[d], srs_peak[d], pen_max[d, :n_bump[d]], probe_max[d, :n_probe[d]], hist[d])
+    for d in prange(designs.x0.shape[0]):
+        nb, npr = designs.n_bump[d], designs.n_probe[d]
+        run_design(u, dt, designs.substeps[d], designs.x0[d], designs.body[d], designs.isolators[d],
+                   designs.iso_pos_m[d, :designs.n_iso[d]], designs.bumps[d, :nb], srs_coef, n_pad,
+                   designs.probes[d, :npr], out.metrics[d], out.srs_peak_g[d], out.pen_max_m[d, :nb],
+                   out.probe_max_m[d, :npr], out.hist_g[d])

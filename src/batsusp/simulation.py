@@ -122,19 +122,18 @@ def simulate(design: Design, inp: TrayInput, x0=None, progress=None, block_sampl
     accel = forces / design.mass_kg
     body = np.empty_like(accel)
     kernel.body_accel(states, accel, body)
-    iso = np.empty((n, arrays.iso_pos.shape[0], 3))
-    kernel.point_deflections(states, arrays.iso_pos, iso)
+    iso = np.empty((n, arrays.iso_pos_m.shape[0], 3))
+    kernel.point_deflections(states, arrays.iso_pos_m, iso)
     iso[:, :, 2] += design.d_static_m  # the isolator's own deflection s (D.2 Step 7)
     corners = np.empty((n, 8, 3))
     kernel.point_deflections(states, geometry.corners(design.size_m), corners)
-    pen = np.zeros((n, arrays.bump_pos.shape[0]))
-    if arrays.bump_pos.shape[0]:
-        d = np.empty((n, arrays.bump_pos.shape[0], 3))
-        kernel.point_deflections(states, arrays.bump_pos, d)
-        axis = arrays.bump_props[:, kernel.B_AXIS].astype(int)
-        sigma = arrays.bump_props[:, kernel.B_SIGMA]
-        along = np.take_along_axis(d, axis[None, :, None], axis=2)[:, :, 0]
-        pen = np.maximum(sigma * along - arrays.bump_props[:, kernel.B_ENGAGE], 0.0)
+    bumps = arrays.bumps
+    pen = np.zeros((n, bumps.shape[0]))
+    if bumps.shape[0]:
+        d = np.empty((n, bumps.shape[0], 3))
+        kernel.point_deflections(states, arrays.bump_pos_m, d)
+        along = np.take_along_axis(d, bumps["axis"][None, :, None], axis=2)[:, :, 0]
+        pen = np.maximum(bumps["sigma"] * along - bumps["engage_m"], 0.0)  # docs/model.md §4
     return SimResult(design, inp, arrays, states, accel, body, iso, corners, pen, elapsed, step, n_ok)
 
 
@@ -150,10 +149,10 @@ def warm_up(echo=None) -> None:
     if echo is not None and not kernel.cache_is_warm(kernel.integrate):
         echo("compiling the kernels (first run only, ~30 s)…")
     u = np.zeros((2, 3))
-    params = np.array([1.0, 1.0, 1.0, 1.0, 0.0, 0.5, 1.0])
-    iso_props = np.ones((4, kernel.N_ISO_PROPS))
-    kernel.integrate(np.zeros(12), u, 1e-3, 1, params, np.zeros((1, 3)), iso_props, np.zeros((0, 3)),
-                     np.zeros((0, kernel.N_BUMP_PROPS)), np.empty((2, 12)), np.empty((2, 3)))
+    body = np.ones(1, kernel.BODY)[0]  # a unit battery: only the types matter here
+    iso = np.ones(1, kernel.ISOLATOR)[0]
+    kernel.integrate(np.zeros(12), u, 1e-3, 1, body, iso, np.zeros((1, 3)), np.zeros(0, kernel.BUMP),
+                     np.empty((2, 12)), np.empty((2, 3)))
     kernel.point_deflections(np.zeros((1, 12)), np.zeros((1, 3)), np.empty((1, 1, 3)))
     kernel.body_accel(np.zeros((1, 12)), np.zeros((1, 3)), np.empty((1, 3)))
     _WARM = True
@@ -161,7 +160,7 @@ def warm_up(echo=None) -> None:
 
 def bump_strain(res: SimResult) -> np.ndarray:
     """Silicone strain (fraction) per element; NaN for linear stops, which have no thickness."""
-    thick = res.arrays.bump_props[:, kernel.B_THICK]
+    thick = res.arrays.bumps["thickness_m"]
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(thick > 0, res.bump_pen_m / np.where(thick > 0, thick, 1.0), np.nan)
 
@@ -202,7 +201,7 @@ def _timeseries_frame(res: SimResult):
             cols[f"corner_{c + 1}_{ax}_m"] = res.corner_defl_m[:, c, i]
     strain = bump_strain(res)
     for j, (face, point) in enumerate(res.arrays.bump_labels):
-        if res.arrays.bump_props[j, kernel.B_THICK] > 0:
+        if res.arrays.bumps[j]["thickness_m"] > 0:
             cols[f"bump_{face}_{point}_strain"] = strain[:, j]
         else:
             cols[f"bump_{face}_{point}_pen_m"] = res.bump_pen_m[:, j]

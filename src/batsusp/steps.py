@@ -45,17 +45,17 @@ def _stop_tangent(design, arrays):
     """Per bump element: tangent stiffness (N/m) at the stiffest point it is rated to reach —
     a linear stop's k; a silicone stack's dF/de at its rated strain (Eq 4-7 in metres) — and
     a name for messages."""
-    props = arrays.bump_props
-    k = np.zeros(props.shape[0])
-    names = [""] * props.shape[0]
+    bumps = arrays.bumps
+    k = np.zeros(bumps.shape[0])
+    names = [""] * bumps.shape[0]
     for g, rows in arrays.group_rows.items():
         b = design.bumps[g]
-        a1, a2, a3 = props[rows, kernel.B_A1], props[rows, kernel.B_A2], props[rows, kernel.B_A3]
+        a1, a2, a3 = bumps["a1_n_m"][rows], bumps["a2_n_m2"][rows], bumps["a3_n_m3"][rows]
         if b.is_linear:
             k[rows] = a1
             label = f"a {b.stiffness_n_m:.3g} N/m linear stop ({g})"
         else:
-            e = b.material.max_strain_frac * props[rows, kernel.B_THICK]
+            e = b.material.max_strain_frac * bumps["thickness_m"][rows]
             k[rows] = a1 + 2.0 * a2 * e + 3.0 * a3 * e * e
             label = f"the {b.material.name} stop ({g}) at its rated {100 * b.material.max_strain_frac:.0f} % strain"
         for r in rows:
@@ -81,7 +81,7 @@ def _jacobian(pos, axis):
 _LARGEST_W2: dict = {}  # key of (isolators[, one face's stops]) -> largest ω² (rad²/s²) of its 6×6 modes
 
 
-def _largest_w2(keys, m, inertia, k_axes, arrays, faces, k_stop) -> None:
+def _largest_w2(keys, m, inertia, k_axes, iso_pos, bump_pos, faces, k_stop) -> None:
     """Fill :data:`_LARGEST_W2` for ``keys``: the isolators' 6×6 stiffness (the larger of the
     compression and tension stiffness vertically), plus a face's stops at their tangent
     stiffness, mass-scaled; the largest eigenvalue of each."""
@@ -90,7 +90,7 @@ def _largest_w2(keys, m, inertia, k_axes, arrays, faces, k_stop) -> None:
     inv_sqrt_m = 1.0 / np.sqrt(np.array([m, m, m, *inertia]))
     k_iso = np.zeros((6, 6))
     for a in range(3):
-        jac = _jacobian(arrays.iso_pos, a)
+        jac = _jacobian(iso_pos, a)
         k_iso += k_axes[a] * jac.T @ jac
     mats = []
     for key in keys:
@@ -98,7 +98,7 @@ def _largest_w2(keys, m, inertia, k_axes, arrays, faces, k_stop) -> None:
             mats.append(k_iso)
             continue
         rows = np.array(faces[key[1]])
-        jac = _jacobian(arrays.bump_pos[rows], geometry.FACE_NORMAL[key[1]][0])
+        jac = _jacobian(bump_pos[rows], geometry.FACE_NORMAL[key[1]][0])
         mats.append(k_iso + (jac.T * k_stop[rows]) @ jac)
     scaled = np.array(mats) * inv_sqrt_m[None, :, None] * inv_sqrt_m[None, None, :]
     for key, w2 in zip(keys, np.linalg.eigvalsh(scaled)[:, -1]):
@@ -130,33 +130,33 @@ def stiffest_mode(design, arrays) -> StiffestMode:
     with the stops added; see docs/model.md §6 for the integrator it guards.
     """
     m = design.mass_kg
-    inertia = arrays.params[kernel.P_JX:kernel.P_JZ + 1]
-    props = arrays.iso_props
-    k_axes = (props[0, kernel.I_K], props[1, kernel.I_K], max(props[2, kernel.I_K], props[3, kernel.I_K]))
-    iso_key = (m, inertia.tobytes(), k_axes, arrays.iso_pos.tobytes())
+    inertia = arrays.inertia_kg_m2
+    iso = arrays.isolators
+    k_axes = (float(iso["k_x_n_m"]), float(iso["k_y_n_m"]), float(max(iso["k_comp_n_m"], iso["k_tension_n_m"])))
+    iso_key = (m, inertia.tobytes(), k_axes, arrays.iso_pos_m.tobytes())
     k_stop, stop_names = _stop_tangent(design, arrays)
-    bump = arrays.bump_props
+    bump_pos = arrays.bump_pos_m
     faces: dict = {}
     for j, (face, _) in enumerate(arrays.bump_labels):
         faces.setdefault(face, []).append(j)
     # a face's largest eigenvalue depends on the isolators and that face's stops alone, and a
     # sweep repeats each in thousands of designs: memoised, the eigenproblems leave the sweep's
     # Python budget (benchmarks/README.md, end to end)
-    keys = [(iso_key, None)] + [(iso_key, face, arrays.bump_pos[rows].tobytes(), k_stop[rows].tobytes())
+    keys = [(iso_key, None)] + [(iso_key, face, bump_pos[rows].tobytes(), k_stop[rows].tobytes())
                                 for face, rows in faces.items()]
     labels = ["the isolators' 6×6 modes"] + [stop_names[rows[0]] for rows in faces.values()]
     missing = [key for key in keys if key not in _LARGEST_W2]
     if missing:
-        _largest_w2(missing, m, inertia, k_axes, arrays, faces, k_stop)
+        _largest_w2(missing, m, inertia, k_axes, arrays.iso_pos_m, bump_pos, faces, k_stop)
     w2 = np.array([_LARGEST_W2[key] for key in keys])
     best = int(np.argmax(w2))
     omega, what = float(np.sqrt(max(w2[best], 0.0))), labels[best]
     # elements alone, with their damping (an overdamped element's fast root is above ω)
-    m_iso = m / arrays.iso_pos.shape[0]
-    for a in range(4):
-        k = props[a, kernel.I_K]
+    m_iso = m / arrays.iso_pos_m.shape[0]
+    for mode in kernel.ISO_MODES:
+        k, _, c_high, _ = kernel.iso_mode(iso, mode)
         if k > 0:
-            zeta = props[a, kernel.I_CHI] / (2.0 * math.sqrt(m_iso * k))
+            zeta = c_high / (2.0 * math.sqrt(m_iso * k))
             w = math.sqrt(k / m_iso) * _damping_factor(zeta)
             if w > omega:
                 omega, what = w, "an isolator element"
@@ -165,7 +165,7 @@ def stiffest_mode(design, arrays) -> StiffestMode:
         r = rows[0]  # a group's elements share k, c and mass
         k = k_stop[r]
         if k > 0:
-            zeta = bump[r, kernel.B_C] / (2.0 * math.sqrt(m_e * k))
+            zeta = arrays.bumps[r]["c_n_s_m"] / (2.0 * math.sqrt(m_e * k))
             w = math.sqrt(k / m_e) * _damping_factor(zeta)
             if w > omega:
                 omega, what = w, stop_names[r]

@@ -13,7 +13,7 @@ The modules, in the order data flows: plan → batch → vibration → rows → 
 runner; summary reads what they wrote.
 """
 
-from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, SRS_Q, Batch, BatchResult, make_batch, run_batch, srs_setup
+from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, SRS_Q, Batch, make_batch, run_batch, srs_setup
 from .executors import ChunkTask, DaskExecutor, LocalExecutor, make_executor
 from .plan import (
     DEFAULT_CHUNK,
@@ -32,7 +32,7 @@ from .summary import BEST_METRICS, OBJECTIVES, feasible_all_inputs, pareto_mask,
 from .vibration import ISOLATION_HZ, VIB_BATCH, vibration_results
 
 __all__ = [
-    "Batch", "BatchResult", "make_batch", "run_batch", "srs_setup", "SRS_F_MIN_HZ", "SRS_F_MAX_HZ", "SRS_PER_OCTAVE",
+    "Batch", "make_batch", "run_batch", "srs_setup", "SRS_F_MIN_HZ", "SRS_F_MAX_HZ", "SRS_PER_OCTAVE",
     "SRS_Q", "ChunkTask", "DaskExecutor", "LocalExecutor", "make_executor", "DEFAULT_CHUNK", "KERNEL_SHARE",
     "SweepPlan", "compute_chunk", "empty_space_message", "estimate_seconds", "plan_from_config", "plan_sweep",
     "check_steps", "evaluate_designs", "metric_row", "run_planned", "run_sweep", "run_sweep_dask", "MANIFEST",

@@ -21,26 +21,29 @@ SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE, SRS_Q = 1.0, 200.0, 12, 10.0
 
 @dataclass
 class Batch:
-    """Padded structure-of-arrays kernel inputs for several designs under one stiffness set."""
+    """Several designs' kernel bundles padded into one :class:`batsusp.kernel.Designs`."""
 
-    x0: np.ndarray
-    params: np.ndarray
-    iso_pos: np.ndarray
-    n_iso: np.ndarray
-    iso_props: np.ndarray
-    bump_pos: np.ndarray
-    n_bump: np.ndarray
-    bump_props: np.ndarray
-    half_size: np.ndarray  # (n, 3) the battery box's half lengths (m), for its corners
-    probe_pos: np.ndarray
-    n_probe: np.ndarray
-    probe_as: np.ndarray
+    designs: kernel.Designs
     arrays: list  # DesignArrays per design
-    substeps: np.ndarray  # (n,) RK4 steps per input sample, per design (batsusp.steps)
+
+    @property
+    def n_bump(self) -> np.ndarray:
+        return self.designs.n_bump
+
+
+def _padded(per_design: list, dtype, shape=()) -> tuple[np.ndarray, np.ndarray]:
+    """``(padded, counts)``: arrays of rows stacked into (n, max(longest, 1), *shape), zeros past
+    each design's own rows (at least one row, so every design's slice exists)."""
+    counts = np.array([a.shape[0] for a in per_design], dtype=np.int64)
+    out = np.zeros((len(per_design), max(int(counts.max(initial=0)), 1), *shape), dtype)
+    for i, a in enumerate(per_design):
+        out[i, :a.shape[0]] = a
+    return out, counts
 
 
 def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None, arrays=None, substeps=None) -> Batch:
-    """Pad the compiled arrays of ``designs`` into one batch; ``probes[d]`` = (pos, axis-sign) arrays.
+    """Pad the compiled bundles of ``designs`` into one batch; ``probes[d]``: design d's
+    :data:`batsusp.kernel.PROBE` array (none by default).
 
     ``arrays``: the designs' :func:`compile_design` results when the caller has them already;
     ``substeps``: RK4 steps per sample per design (default 1; :func:`batsusp.steps.plan_steps`).
@@ -48,43 +51,18 @@ def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None, ar
     if arrays is None:
         arrays = [compile_design(d, s) for d, s in zip(designs, stiffness_sets)]
     n = len(designs)
-    ni = max(a.iso_pos.shape[0] for a in arrays)
-    nb = max([a.bump_pos.shape[0] for a in arrays] + [0])
-    npr = max([p[0].shape[0] for p in probes] + [0]) if probes else 0
-    b = Batch(x0=np.zeros((n, 12)), params=np.zeros((n, kernel.N_PARAMS)), iso_pos=np.zeros((n, ni, 3)),
-              n_iso=np.zeros(n, dtype=np.int64), iso_props=np.zeros((n, 4, kernel.N_ISO_PROPS)),
-              bump_pos=np.zeros((n, max(nb, 1), 3)), n_bump=np.zeros(n, dtype=np.int64),
-              bump_props=np.zeros((n, max(nb, 1), kernel.N_BUMP_PROPS)), half_size=np.zeros((n, 3)),
-              probe_pos=np.zeros((n, max(npr, 1), 3)), n_probe=np.zeros(n, dtype=np.int64),
-              probe_as=np.zeros((n, max(npr, 1), 2)), arrays=arrays,
-              substeps=np.ones(n, dtype=np.int64) if substeps is None else np.asarray(substeps, dtype=np.int64))
-    for i, (d, a) in enumerate(zip(designs, arrays)):
+    x0 = np.zeros((n, 12))
+    for i, d in enumerate(designs):
         if d.initial_state is not None:
-            b.x0[i] = d.initial_state
-        b.params[i] = a.params
-        b.iso_pos[i, : a.iso_pos.shape[0]] = a.iso_pos
-        b.n_iso[i] = a.iso_pos.shape[0]
-        b.iso_props[i] = a.iso_props
-        k = a.bump_pos.shape[0]
-        b.bump_pos[i, :k] = a.bump_pos
-        b.bump_props[i, :k] = a.bump_props
-        b.n_bump[i] = k
-        b.half_size[i] = np.asarray(d.size_m, dtype=float) / 2
-        if probes:
-            pos, axs = probes[i]
-            b.probe_pos[i, : pos.shape[0]] = pos
-            b.probe_as[i, : pos.shape[0]] = axs
-            b.n_probe[i] = pos.shape[0]
-    return b
-
-
-@dataclass
-class BatchResult:
-    scalars: np.ndarray  # (n, N_SCALARS)
-    srs: np.ndarray  # (n, 3, nf)
-    pen_max: np.ndarray  # (n, nb)
-    probe_max: np.ndarray  # (n, np)
-    hist: np.ndarray  # (n, len(u), 3) or (n, 0, 3)
+            x0[i] = d.initial_state
+    iso_pos, n_iso = _padded([a.iso_pos_m for a in arrays], float, (3,))
+    bumps, n_bump = _padded([a.bumps for a in arrays], kernel.BUMP)
+    probe, n_probe = _padded(probes or [np.zeros(0, kernel.PROBE)] * n, kernel.PROBE)
+    return Batch(kernel.Designs(
+        substeps=np.ones(n, dtype=np.int64) if substeps is None else np.asarray(substeps, dtype=np.int64),
+        x0=x0, body=np.array([a.body for a in arrays], dtype=kernel.BODY),
+        isolators=np.array([a.isolators for a in arrays], dtype=kernel.ISOLATOR),
+        iso_pos_m=iso_pos, n_iso=n_iso, bumps=bumps, n_bump=n_bump, probes=probe, n_probe=n_probe), arrays)
 
 
 def srs_setup(sample_rate_hz: float):
@@ -95,15 +73,12 @@ def srs_setup(sample_rate_hz: float):
     return freqs, analysis.srs_filter_bank(freqs, sample_rate_hz, SRS_Q), int(np.ceil(sample_rate_hz / freqs.min()))
 
 
-def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False) -> BatchResult:
-    """Integrate a batch under one input with every metric fused (:func:`kernel.sweep_batch`)."""
+def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False) -> kernel.Outputs:
+    """Integrate a batch under one input with every metric fused (:func:`kernel.sweep_batch`);
+    entry d of each output is design d's."""
     freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
-    n = batch.x0.shape[0]
-    out = BatchResult(scalars=np.zeros((n, kernel.N_SCALARS)), srs=np.zeros((n, 3, freqs.size)),
-                      pen_max=np.zeros(batch.bump_props.shape[:2]), probe_max=np.zeros(batch.probe_pos.shape[:2]),
-                      hist=np.zeros((n, inp.n if keep_history else 0, 3)))
-    kernel.sweep_batch(inp.accel_m_s2, inp.dt_s, batch.substeps, batch.x0, batch.params, batch.iso_pos, batch.n_iso,
-                       batch.iso_props, batch.bump_pos, batch.n_bump, batch.bump_props, batch.half_size,
-                       coef, n_pad, batch.probe_pos, batch.n_probe, batch.probe_as,
-                       out.scalars, out.srs, out.pen_max, out.probe_max, out.hist)
+    d = batch.designs
+    out = kernel.Outputs.empty(d.x0.shape[0], freqs.size, d.bumps.shape[1], d.probes.shape[1],
+                               inp.n if keep_history else 0)
+    kernel.sweep_batch(inp.accel_m_s2, inp.dt_s, coef, n_pad, d, out)
     return out

@@ -2,7 +2,7 @@
 
 :func:`evaluate_designs` is the work of one chunk: it compiles each design once per stiffness
 set, plans its steps, runs shock inputs as one batch and vibration inputs through
-:func:`batsusp.sweep.vibration.vibration_results`, turns the kernel's scalars into a row
+:func:`batsusp.sweep.vibration.vibration_results`, turns the kernel's metrics into a row
 (:func:`metric_row`, the same definitions as :func:`batsusp.simulation.summarize`) and re-runs
 feasible rows that touched a stop at a finer step (:func:`check_steps`).
 """
@@ -30,11 +30,16 @@ _ISO_KEYS = tuple(f"max_iso_{m}_frac" for m in ("shear", "roll", "comp", "tensio
 _CLEAR_KEYS = tuple((g, f"min_clearance_{g}_in") for g in geometry.GROUPS)
 _STRAIN_KEYS = tuple((g, f"max_bump_strain_{g}") for g in geometry.GROUPS)
 _ISOLATION_KEYS = tuple(f"isolation_35hz_{ax}_db" for ax in "xyz")
-_ISO_EXTREMES = [kernel.M_ISO_X, kernel.M_ISO_Y, kernel.M_ISO_COMP, kernel.M_ISO_TENS]
-_CORNER_EXTREMES = [kernel.M_CX_MAX, kernel.M_CX_MIN, kernel.M_CY_MAX, kernel.M_CY_MIN, kernel.M_CZ_MAX, kernel.M_CZ_MIN]
+_PEAK_FIELDS = ("peak_x_g", "peak_y_g", "peak_z_g")  # of kernel.METRICS
+_ISO_FIELDS = tuple(f"iso_{mode}_m" for mode in kernel.ISO_MODES)
+_CORNER_FIELDS = tuple(f"corner_{ax}_{end}_m" for ax in "xyz" for end in ("max", "min"))
 
 
-def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_max, isolation_db=None,
+def _fields(met, names) -> np.ndarray:
+    return np.array([met[f] for f in names], dtype=float)
+
+
+def metric_row(design: Design, arrays, inp: TrayInput, met, srs_peak, pen_max, isolation_db=None,
                peak_input_g=None, step=None, stats=None, linear_valid=None) -> dict:
     """The sweep metrics of one design under one input (the same definitions as :func:`batsusp.simulation.summarize`).
 
@@ -42,16 +47,17 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     columns; an explicit substeps too coarse for the design is a reason); ``stats``: a
     vibration record's RMS, expected peak and isolation at the requirements' frequencies
     (:func:`batsusp.sweep.vibration.vibration_results`); ``linear_valid``: the frequency
-    method's answer when method ``auto`` sent this design to the time domain."""
-    thick = arrays.bump_props[:, kernel.B_THICK]
+    method's answer when method ``auto`` sent this design to the time domain. ``met``: the
+    design's :data:`batsusp.kernel.METRICS` record."""
+    thick = arrays.bumps["thickness_m"]
     strain = {}
     for g, b in design.bumps.items():
         idx = arrays.group_rows[g]
         strain[g] = None if b.is_linear else float((pen_max[idx] / thick[idx]).max())
-    diverged = scalars[kernel.M_DIVERGED] >= 0
-    peak = scalars[kernel.M_PEAK_X:kernel.M_PEAK_X + 3]
-    v = verdict(design, scalars[_ISO_EXTREMES], scalars[_CORNER_EXTREMES], strain,
-                diverged_at_s=float(scalars[kernel.M_DIVERGED]) * inp.dt_s if diverged else None, step=step,
+    diverged = met["diverged_at"] >= 0
+    peak = _fields(met, _PEAK_FIELDS)
+    v = verdict(design, _fields(met, _ISO_FIELDS), _fields(met, _CORNER_FIELDS), strain,
+                diverged_at_s=float(met["diverged_at"]) * inp.dt_s if diverged else None, step=step,
                 response=_time_response(design, inp, peak, srs_peak, stats))
     row = {"input": inp.name, "input_kind": inp.kind, "stiffness_set": arrays.stiffness_set,
            "d_static_in": design.d_static_m / IN_M,
@@ -64,8 +70,8 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     for g, key in _STRAIN_KEYS:
         s = strain.get(g)
         row[key] = np.nan if s is None else s
-    row["bump_contact_frac"] = float(scalars[kernel.M_CONTACT] / inp.n) if design.bumps else 0.0
-    row["stop_touched"] = bool(scalars[kernel.M_TOUCHED] > 0)  # at any RK4 stage, between samples too
+    row["bump_contact_frac"] = float(met["contact_samples"] / inp.n) if design.bumps else 0.0
+    row["stop_touched"] = bool(met["stop_touched"])  # at any RK4 stage, between samples too
     iso_db = (np.nan,) * 3 if isolation_db is None else np.asarray(isolation_db, dtype=float).tolist()
     row.update(zip(_ISOLATION_KEYS, iso_db))
     nan3 = (np.nan,) * 3
@@ -238,14 +244,14 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
 
 def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays) -> list:
     """Kernel runs of ``designs`` under ``inp``: vibration through :func:`vibration_results`,
-    shocks as one batch; per design (arrays, scalars, srs, pen_max, isolation_35hz_db, shared, stats)."""
+    shocks as one batch; per design (arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats)."""
     if not designs:
         return []
     if inp.kind == "vibration":
         return vibration_results(designs, sets, inp, [st.substeps for st in steps], reuse_vibration, keys, arrays)
     batch = make_batch(designs, sets, arrays=arrays, substeps=[st.substeps for st in steps])
     r = run_batch(batch, inp)
-    return [(batch.arrays[i], r.scalars[i], r.srs[i], r.pen_max[i, : batch.n_bump[i]], None, False, None)
+    return [(batch.arrays[i], r.metrics[i], r.srs_peak_g[i], r.pen_max_m[i, : batch.n_bump[i]], None, False, None)
             for i in range(len(designs))]
 
 

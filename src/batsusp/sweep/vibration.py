@@ -34,7 +34,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full):
     simulated with all its stops. ``full[i]`` is design i's compiled arrays, ``substeps[i]`` its
     RK4 steps per sample (runs are shared only at equal substeps, so sharing stays exact).
 
-    Returns per design ``(arrays, scalars, srs, pen_max, isolation_35hz_db, shared, stats)``,
+    Returns per design ``(arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats)``,
     ``stats`` the record's :func:`batsusp.frequency.record_statistics` (the expected peak over
     the input's full test) and ``isolation_db`` {Hz: (3,) dB} at the requirements' frequencies.
     """
@@ -63,34 +63,33 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full):
                 d0 = designs[members[0]]
                 reps.append(dataclasses.replace(d0, bumps={g: b for g, b in d0.bumps.items() if g in active[members[0]]}))
                 index: dict = {}
-                rows_pos, rows_as, member_map = [], [], []
+                rows, member_map = [], []
                 for m in members:
                     arr = full[m]
                     idle = [j for j, (face, _) in enumerate(arr.bump_labels) if _group_of(face) not in active[m]]
                     idx = []
                     for j in idle:
-                        r, a = arr.bump_pos[j], arr.bump_props[j, [kernel.B_AXIS, kernel.B_SIGMA]]
-                        k = (*r.tolist(), *a.tolist())
+                        b = arr.bumps[j]
+                        k = (b["x_m"], b["y_m"], b["z_m"], b["axis"], b["sigma"])  # a kernel.PROBE record
                         if k not in index:
-                            index[k] = len(rows_pos)
-                            rows_pos.append(r)
-                            rows_as.append(a)
+                            index[k] = len(rows)
+                            rows.append(k)
                         idx.append(index[k])
-                    member_map.append((np.array(idx, dtype=int), arr.bump_props[idle, kernel.B_ENGAGE],
+                    member_map.append((np.array(idx, dtype=int), arr.bumps["engage_m"][idle],
                                        [_group_of(arr.bump_labels[j][0]) for j in idle]))
-                probes.append((np.array(rows_pos).reshape(-1, 3), np.array(rows_as).reshape(-1, 2)))
+                probes.append(np.array(rows, dtype=kernel.PROBE))
                 maps.append(member_map)
             batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes,
                                substeps=[substeps[members[0]] for members in part])
             r = run_batch(batch, inp, keep_history=True)
             for k, members in enumerate(part):
                 with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
-                    iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist[k], inp.sample_rate_hz,
+                    iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
                                                                      input_psd=(f_in, p_in)).db, np.nan)
-                stats = _record_stats(r.hist[k], inp, (f_in, p_in), iso_hz, duration_s, sine)
-                rep_pen = dict(zip(batch.arrays[k].bump_labels, r.pen_max[k, : batch.n_bump[k]]))
+                stats = _record_stats(r.hist_g[k], inp, (f_in, p_in), iso_hz, duration_s, sine)
+                rep_pen = dict(zip(batch.arrays[k].bump_labels, r.pen_max_m[k, : batch.n_bump[k]]))
                 for m, (idx, eng, groups_of) in zip(members, maps[k]):
-                    reach = r.probe_max[k, idx] if idx.size else np.zeros(0)
+                    reach = r.probe_max_m[k, idx] if idx.size else np.zeros(0)
                     newly = {g for g, hit in zip(groups_of, reach > eng) if hit}
                     if newly:
                         active[m] |= newly
@@ -98,7 +97,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full):
                         continue
                     pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
                     shared = len(members) > 1 or active[m] != set(designs[m].bumps)
-                    results[m] = (full[m], r.scalars[k], r.srs[k], pen, iso_db, shared, stats)
+                    results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, stats)
         pending = still
     return results
 
