@@ -121,7 +121,7 @@ def test_shared_params_arrays_and_modes_equal_per_design(plan):
         arrays = compile_designs(designs, s)
         for d, a, m in zip(designs, arrays, stiffest_modes(designs, arrays)):
             ref = compile_design(d, s)
-            for field in ("params", "iso_pos", "iso_props", "bump_pos", "bump_props"):
+            for field in ("body", "isolators", "iso_pos_m", "bumps"):
                 x, y = getattr(a, field), getattr(ref, field)
                 assert x.dtype == y.dtype and np.array_equal(x, y), field
             assert a.bump_labels == ref.bump_labels and a.stiffness_set == ref.stiffness_set

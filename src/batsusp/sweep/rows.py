@@ -2,7 +2,7 @@
 
 :func:`evaluate_designs` is the work of one chunk: it compiles each design once per stiffness
 set, plans its steps, runs shock inputs as one batch and vibration inputs through
-:func:`batsusp.sweep.vibration.vibration_results`, turns the kernel's scalars into a row
+:func:`batsusp.sweep.vibration.vibration_results`, turns the kernel's metrics into a row
 (:func:`metric_row`, the same definitions as :func:`batsusp.simulation.summarize`) and re-runs
 feasible rows that touched a stop at a finer step (:func:`check_steps`).
 """
@@ -30,11 +30,16 @@ _ISO_KEYS = tuple(f"max_iso_{m}_frac" for m in ("shear", "roll", "comp", "tensio
 _CLEAR_KEYS = tuple((g, f"min_clearance_{g}_in") for g in geometry.GROUPS)
 _STRAIN_KEYS = tuple((g, f"max_bump_strain_{g}") for g in geometry.GROUPS)
 _ISOLATION_KEYS = tuple(f"isolation_35hz_{ax}_db" for ax in "xyz")
-_ISO_EXTREMES = [kernel.M_ISO_X, kernel.M_ISO_Y, kernel.M_ISO_COMP, kernel.M_ISO_TENS]
-_CORNER_EXTREMES = [kernel.M_CX_MAX, kernel.M_CX_MIN, kernel.M_CY_MAX, kernel.M_CY_MIN, kernel.M_CZ_MAX, kernel.M_CZ_MIN]
+_PEAK_FIELDS = ("peak_x_g", "peak_y_g", "peak_z_g")  # of kernel.METRICS
+_ISO_FIELDS = tuple(f"iso_{mode}_m" for mode in kernel.ISO_MODES)
+_CORNER_FIELDS = tuple(f"corner_{ax}_{end}_m" for ax in "xyz" for end in ("max", "min"))
 
 
-def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_max, isolation_db=None,
+def _fields(met, names) -> np.ndarray:
+    return np.array([met[f] for f in names], dtype=float)
+
+
+def metric_row(design: Design, arrays, inp: TrayInput, met, srs_peak, pen_max, isolation_db=None,
                peak_input_g=None, step=None, stats=None, linear_valid=None) -> dict:
     """The sweep metrics of one design under one input (the same definitions as :func:`batsusp.simulation.summarize`).
 
@@ -42,20 +47,20 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     columns; an explicit substeps too coarse for the design is a reason); ``stats``: a
     vibration record's RMS, expected peak and isolation at the requirements' frequencies
     (:func:`batsusp.sweep.vibration.vibration_results`); ``linear_valid``: the frequency
-    method's answer when method ``auto`` sent this design to the time domain.
+    method's answer when method ``auto`` sent this design to the time domain. ``met``: the
+    design's :data:`batsusp.kernel.METRICS` record.
 
-    One run at a time: the per-design reference of :func:`metric_rows` (``evaluate_designs(...,
-    shared=False)``); both read the kernel's arrays through :func:`kernel_columns`."""
-    thick = arrays.bump_props[:, kernel.B_THICK]
+    One run at a time: the per-design reference of :func:`metric_rows`
+    (``evaluate_designs(..., shared=False)``, which ``tests/test_rows_chunked.py`` holds equal)."""
+    thick = arrays.bumps["thickness_m"]
     strain = {}
     for g, b in design.bumps.items():
         idx = arrays.group_rows[g]
         strain[g] = None if b.is_linear else float((pen_max[idx] / thick[idx]).max())
-    k = {name: col[0] for name, col in kernel_columns(np.asarray(scalars)[None], np.asarray(srs_peak)[None]).items()}
-    diverged = k["diverged_step"] >= 0
-    peak = k["peak_g"]
-    v = verdict(design, k["iso_extremes"], k["corner_extremes"], strain,
-                diverged_at_s=float(k["diverged_step"]) * inp.dt_s if diverged else None, step=step,
+    diverged = met["diverged_at"] >= 0
+    peak = _fields(met, _PEAK_FIELDS)
+    v = verdict(design, _fields(met, _ISO_FIELDS), _fields(met, _CORNER_FIELDS), strain,
+                diverged_at_s=float(met["diverged_at"]) * inp.dt_s if diverged else None, step=step,
                 response=_time_response(design, inp, peak, srs_peak, stats))
     row = {"input": inp.name, "input_kind": inp.kind, "stiffness_set": arrays.stiffness_set,
            "d_static_in": design.d_static_m / IN_M,
@@ -68,8 +73,8 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
     for g, key in _STRAIN_KEYS:
         s = strain.get(g)
         row[key] = np.nan if s is None else s
-    row["bump_contact_frac"] = float(k["contact_samples"] / inp.n) if design.bumps else 0.0
-    row["stop_touched"] = bool(k["touched"])  # at any RK4 stage, between samples too
+    row["bump_contact_frac"] = float(met["contact_samples"] / inp.n) if design.bumps else 0.0
+    row["stop_touched"] = bool(met["stop_touched"])  # at any RK4 stage, between samples too
     iso_db = (np.nan,) * 3 if isolation_db is None else np.asarray(isolation_db, dtype=float).tolist()
     row.update(zip(_ISOLATION_KEYS, iso_db))
     nan3 = (np.nan,) * 3
@@ -78,55 +83,58 @@ def metric_row(design: Design, arrays, inp: TrayInput, scalars, srs_peak, pen_ma
                             nan3 if stats is None else stats["expected_peak_accel_g"])
 
 
-def kernel_columns(scalars: np.ndarray, srs: np.ndarray) -> dict:
-    """The kernel's metric arrays of many runs as columns: the one place the chunked rows read
-    the kernel's layout (:data:`batsusp.kernel.M_PEAK_X` and the other ``M_*``).
+def kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
+    """The kernel's metrics of many runs as columns: the one place the chunked rows read the
+    fields of :data:`batsusp.kernel.METRICS`.
 
     Parameters
     ----------
-    scalars : (n, N_SCALARS) array
-        :attr:`batsusp.sweep.batch.BatchResult.scalars` (or those rows of several batches).
+    metrics : (n,) array of kernel.METRICS
+        :attr:`batsusp.sweep.batch.BatchResult.metrics` (or those records of several batches).
     srs : (n, 3, nf) array
         The maximax SRS per axis (g).
 
     Returns
     -------
     dict
-        ``peak_g`` (n, 3), ``iso_extremes`` (n, 4), ``corner_extremes`` (n, 6), ``diverged_step``
-        (n,) (< 0: not diverged), ``contact_samples`` (n,), ``touched`` (n,) bool, ``srs_max_g`` (n, 3).
+        ``peak_g`` (n, 3), ``iso_extremes`` (n, 4), ``corner_extremes`` (n, 6), ``diverged_at``
+        (n,) (the sample it diverged at; < 0: it did not), ``contact_samples`` (n,),
+        ``stop_touched`` (n,) bool, ``srs_max_g`` (n, 3).
     """
-    return {"peak_g": scalars[:, kernel.M_PEAK_X:kernel.M_PEAK_X + 3], "iso_extremes": scalars[:, _ISO_EXTREMES],
-            "corner_extremes": scalars[:, _CORNER_EXTREMES], "diverged_step": scalars[:, kernel.M_DIVERGED],
-            "contact_samples": scalars[:, kernel.M_CONTACT], "touched": scalars[:, kernel.M_TOUCHED] > 0,
-            "srs_max_g": srs.max(axis=2)}
+    def stack(names):
+        return np.column_stack([metrics[f].astype(float) for f in names])
+
+    return {"peak_g": stack(_PEAK_FIELDS), "iso_extremes": stack(_ISO_FIELDS), "corner_extremes": stack(_CORNER_FIELDS),
+            "diverged_at": metrics["diverged_at"], "contact_samples": metrics["contact_samples"],
+            "stop_touched": metrics["stop_touched"].astype(bool), "srs_max_g": srs.max(axis=2)}
 
 
-def metric_rows(designs: list[Design], arrays: list, inp: TrayInput, scalars: np.ndarray, srs: np.ndarray,
+def metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: np.ndarray, srs: np.ndarray,
                 pen_max: list, isolation_db: list, peak_input_g, steps: list, stats: list, linear_valid: list) -> list[dict]:
     """:func:`metric_row` of many runs under one input, equal to calling it on each: the
     kernel's arrays are read as columns once (:func:`kernel_columns`), the input's peaks once;
     the verdict is still one call per design (:func:`batsusp.feasibility.verdict`).
 
-    ``scalars`` (n, N_SCALARS) and ``srs`` (n, 3, nf) stack the runs; the lists hold one entry
+    ``metrics`` (n,) :data:`batsusp.kernel.METRICS` and ``srs`` (n, 3, nf) stack the runs; the lists hold one entry
     per run (``pen_max[i]`` its stop elements' penetrations; ``isolation_db[i]``,
     ``stats[i]`` None for a shock; ``linear_valid[i]`` None unless method ``auto`` sent it here).
     """
     if not designs:
         return []
-    cols = kernel_columns(scalars, srs)
+    cols = kernel_columns(metrics, srs)
     peak, srs_max = cols["peak_g"].tolist(), cols["srs_max_g"].tolist()
-    contact, touched, diverged = cols["contact_samples"].tolist(), cols["touched"].tolist(), cols["diverged_step"].tolist()
+    contact, touched, diverged = cols["contact_samples"], cols["stop_touched"].tolist(), cols["diverged_at"]
     peak_in = _peak_input(inp, peak_input_g)
     nan3 = (np.nan,) * 3
     rows = []
     for i, (design, arr, step, st) in enumerate(zip(designs, arrays, steps, stats)):
-        thick = arr.bump_props[:, kernel.B_THICK]
+        thick = arr.bumps["thickness_m"]
         strain = {}
         for g, b in design.bumps.items():
             idx = arr.group_rows[g]
             strain[g] = None if b.is_linear else float((pen_max[i][idx] / thick[idx]).max())
         v = verdict(design, cols["iso_extremes"][i], cols["corner_extremes"][i], strain,
-                    diverged_at_s=diverged[i] * inp.dt_s if diverged[i] >= 0 else None, step=step,
+                    diverged_at_s=float(diverged[i]) * inp.dt_s if diverged[i] >= 0 else None, step=step,
                     response=_time_response(design, inp, cols["peak_g"][i], srs[i], st))
         row = {"input": inp.name, "input_kind": inp.kind, "stiffness_set": arr.stiffness_set,
                "d_static_in": design.d_static_m / IN_M,
@@ -139,7 +147,7 @@ def metric_rows(designs: list[Design], arrays: list, inp: TrayInput, scalars: np
         for g, key in _STRAIN_KEYS:
             s = strain.get(g)
             row[key] = np.nan if s is None else s
-        row["bump_contact_frac"] = contact[i] / inp.n if design.bumps else 0.0
+        row["bump_contact_frac"] = float(contact[i] / inp.n) if design.bumps else 0.0
         row["stop_touched"] = touched[i]  # at any RK4 stage, between samples too
         iso_db = nan3 if isolation_db[i] is None else np.asarray(isolation_db[i], dtype=float).tolist()
         row.update(zip(_ISOLATION_KEYS, iso_db))
@@ -342,14 +350,14 @@ def _compile(designs, todo, compiled, modes, shared):
 
 def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays) -> list:
     """Kernel runs of ``designs`` under ``inp``: vibration through :func:`vibration_results`,
-    shocks as one batch; per design (arrays, scalars, srs, pen_max, isolation_35hz_db, shared, stats)."""
+    shocks as one batch; per design (arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats)."""
     if not designs:
         return []
     if inp.kind == "vibration":
         return vibration_results(designs, sets, inp, [st.substeps for st in steps], reuse_vibration, keys, arrays)
     batch = make_batch(designs, sets, arrays=arrays, substeps=[st.substeps for st in steps])
     r = run_batch(batch, inp)
-    return [(batch.arrays[i], r.scalars[i], r.srs[i], r.pen_max[i, : batch.n_bump[i]], None, False, None)
+    return [(batch.arrays[i], r.metrics[i], r.srs_peak_g[i], r.pen_max_m[i, : batch.n_bump[i]], None, False, None)
             for i in range(len(designs))]
 
 
