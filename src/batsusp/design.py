@@ -509,12 +509,20 @@ def compile_designs(designs: list[Design], stiffness_set: str) -> list[DesignArr
                 elements = memo[key] = _group_elements(
                     g, tuple(b.points), d.engage_m(g), d.mass_kg, tuple(d.size_m), b.stiffness_n_m, b.zeta, b.material,
                     b.sheets, b.sheet_thickness_m, b.area_m2)
-            groups.append((g, elements))
-        bumps = np.concatenate([e[0] for _, e in groups]) if groups else np.zeros(0, kernel.BUMP)
-        rows, start = {}, 0
-        for g, (_, labels) in groups:  # a group's elements are contiguous (bump_elements)
-            rows[g] = np.arange(start, start + len(labels), dtype=np.int64)
-            start += len(labels)
-        out.append(DesignArrays(*iso, bumps, [label for _, e in groups for label in e[1]], stiffness_set, rows,
-                                estimates))
+            groups.append(elements)
+        # the labels and each group's rows depend on the groups' points alone (a group's
+        # elements are contiguous, as bump_elements lays them out)
+        key = ("layout", tuple((g, tuple(b.points)) for g, b in d.bumps.items()))
+        layout = memo.get(key)
+        if layout is None:
+            rows, start = {}, 0
+            for g, (_, labels) in zip(d.bumps, groups):
+                rows[g] = np.arange(start, start + len(labels), dtype=np.int64)
+                start += len(labels)
+            layout = memo[key] = ([label for _, labels in groups for label in labels], rows)
+        # the records' bytes end to end: np.concatenate of structured arrays promotes their
+        # dtypes field by field, 7× the time of the copy itself
+        bumps = (np.concatenate([e[0].view(np.uint8) for e in groups]).view(kernel.BUMP) if groups
+                 else np.zeros(0, kernel.BUMP))
+        out.append(DesignArrays(*iso, bumps, layout[0], stiffness_set, layout[1], estimates))
     return out

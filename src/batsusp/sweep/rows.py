@@ -310,7 +310,7 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
         if shared and timed:
             res = [results[i] for i in timed]
             timed_rows = dict(zip(timed, metric_rows(
-                [designs[i] for i in timed], [r[0] for r in res], inp, np.array([r[1] for r in res]),
+                [designs[i] for i in timed], [r[0] for r in res], inp, np.array([r[1] for r in res], dtype=kernel.METRICS),
                 np.array([r[2] for r in res]), [r[3] for r in res], [r[4] for r in res], peak_in,
                 [steps[i] for i in timed], [r[6] for r in res], [linear[i] for i in timed])))
         these = []
