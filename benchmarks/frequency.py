@@ -65,7 +65,7 @@ def main():
     numba.set_num_threads(2)
     res["assemble_s"] = best_of(lambda: frequency.linear_system(designs), 2)
     system = frequency.linear_system(designs)
-    first, _ = frequency._distinct(system)
+    first, _ = frequency.distinct_systems(system)
     res["distinct_systems"] = int(first.size)
     res["random_s"] = best_of(lambda: frequency.random_response(system, LINES_HZ, psd, duration))
     res["sine_s"] = best_of(lambda: frequency.sine_response(system, LINES_HZ, sine_g))

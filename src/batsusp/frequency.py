@@ -361,12 +361,24 @@ def _generalised_frf(system: LinearSystem, f: np.ndarray) -> np.ndarray:
     return re + 1j * im
 
 
-def _distinct(system: LinearSystem):
+def distinct_systems(system: LinearSystem):
     """Indices of the distinct (M, K, C) among the designs and, per design, which one it is.
 
     Designs that differ only in their stops (most of a sweep) share one linear system, so one
     solve serves them all: exact, since the stops add nothing below their engage distance (their
     points, and the isolators' and corners', enter afterwards, per design).
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The designs' linear systems (:func:`linear_system`).
+
+    Returns
+    -------
+    first : ndarray of int
+        The index of one design per distinct (M, K, C).
+    inverse : ndarray of int
+        Per design, which of ``first`` it shares.
     """
     key = np.concatenate([a.reshape(len(system), -1) for a in _matrices(system)], axis=1)
     _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
@@ -735,7 +747,7 @@ def random_response(designs_or_matrices, freq_hz, input_psd_g2_hz, duration_s: f
         raise BatsuspError("duration_s must be > 0")
     n = len(system)
     w0 = _trapezoid_weights(f)
-    first, inverse = _distinct(system)
+    first, inverse = distinct_systems(system)
     psd_u = np.empty((first.size, f.size, 3))
     q0, q2 = np.empty((first.size, 6, 6)), np.empty((first.size, 6, 6))
     _random_moments(*_matrices(system.take(first)), 2 * np.pi * f, s_in, w0[:, None] * s_in * G_M_S2**2,
