@@ -26,7 +26,7 @@ import functools
 
 import numpy as np
 
-FACES = ("front", "back", "right", "left", "top", "bottom")
+_FACES = ("front", "back", "right", "left", "top", "bottom")
 #: face -> (axis index, sign of the outward normal along that axis)
 FACE_NORMAL = {
     "front": (0, +1),
@@ -65,7 +65,7 @@ def face_points(face: str, size_m) -> np.ndarray:
 @functools.lru_cache(maxsize=256)
 def _face_points(face: str, size_m: tuple) -> np.ndarray:
     if face not in FACE_NORMAL:
-        raise ValueError(f"unknown face {face!r}; allowed: {', '.join(FACES)}")
+        raise ValueError(f"unknown face {face!r}; allowed: {', '.join(_FACES)}")
     lx, ly, lz = size_m
     a, d, f = _spacings(size_m)
     z_rows = np.array([-d, -d / 2, 0.0, d / 2, d])
@@ -110,7 +110,7 @@ def corners(size_m) -> np.ndarray:
     return np.array([(sx * lx, sy * ly, sz * lz) for sx, sy, sz in signs], dtype=float)
 
 
-def face_area_m2(face: str, size_m) -> float:
+def _face_area_m2(face: str, size_m) -> float:
     """Area of a face (m²)."""
     lx, ly, lz = size_m
     axis = FACE_NORMAL[face][0]
@@ -119,7 +119,7 @@ def face_area_m2(face: str, size_m) -> float:
 
 def max_area_per_point_m2(face: str, size_m) -> float:
     """Largest bump stop area one attachment point can carry (Eq 5-34)."""
-    return face_area_m2(face, size_m) / face_point_count(face)
+    return _face_area_m2(face, size_m) / face_point_count(face)
 
 
 def inertia_kg_m2(mass_kg: float, size_m) -> np.ndarray:

@@ -16,14 +16,14 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence  # noqa: F401
 
-GROUPS = ("x", "y", "top", "bottom")
-GROUP_FIELDS = ("material", "sheets", "sheet_thickness_in", "area_in2", "points", "engage_frac", "stiffness_n_m", "zeta")
+_GROUPS = ("x", "y", "top", "bottom")
+_GROUP_FIELDS = ("material", "sheets", "sheet_thickness_in", "area_in2", "points", "engage_frac", "stiffness_n_m", "zeta")
 #: the Damping defaults (thesis values): damping columns are named when they differ from these
-DAMPING_DEFAULTS = {"damping_zeta_low": 0.05, "damping_zeta_high": 0.15, "damping_breakpoint_frac": 0.5,
-                    "damping_extra_zeta": 0.0, "damping_constant_zeta": None}
-CLEARANCE_COLUMNS = tuple(f"clearance_{k}_in" for k in GROUPS)
+_DAMPING_DEFAULTS = {"damping_zeta_low": 0.05, "damping_zeta_high": 0.15, "damping_breakpoint_frac": 0.5,
+                     "damping_extra_zeta": 0.0, "damping_constant_zeta": None}
+_CLEARANCE_COLUMNS = tuple(f"clearance_{k}_in" for k in _GROUPS)
 #: columns named only when they vary across the set labelled (``vary``)
-CONTEXT_COLUMNS = CLEARANCE_COLUMNS + ("assembly", "battery_mass_kg", "battery_size_m", "stiffness", "substeps_setting")
+_CONTEXT_COLUMNS = _CLEARANCE_COLUMNS + ("assembly", "battery_mass_kg", "battery_size_m", "stiffness", "substeps_setting")
 
 
 def _missing(v) -> bool:
@@ -62,7 +62,7 @@ def _material_zeta(name: str) -> float | None:
         return None
 
 
-def group_label(params: Mapping, g: str) -> str | None:
+def _group_label(params: Mapping, g: str) -> str | None:
     """One stop group's part of the label, or None when the design has no stop there."""
     m = params.get(f"bump_{g}_material")
     if _missing(m) or m == "":
@@ -80,7 +80,7 @@ def group_label(params: Mapping, g: str) -> str | None:
 
 def _damping(params: Mapping, vary) -> list[str]:
     def shown(col):
-        v, default = params.get(col), DAMPING_DEFAULTS[col]
+        v, default = params.get(col), _DAMPING_DEFAULTS[col]
         differs = (not _missing(v)) if default is None else (_missing(v) or float(v) != default)
         return col in vary or differs
 
@@ -145,12 +145,12 @@ def design_label(params, vary: Iterable[str] = ()) -> str:
     head = f"{params['isolator_part']}×{int(params['isolator_count'])}"
     if "isolator_points" in params and not _standard_points(params):
         head += f" at {_points(params['isolator_points'])}"
-    parts = [head] + [s for g in GROUPS if (s := group_label(params, g)) is not None] + _damping(params, vary)
-    clear = [c for c in CLEARANCE_COLUMNS if c in vary]
+    parts = [head] + [s for g in _GROUPS if (s := _group_label(params, g)) is not None] + _damping(params, vary)
+    clear = [c for c in _CLEARANCE_COLUMNS if c in vary]
     if clear:
         parts.append("clearance " + ", ".join(f"{c.split('_')[1]} {_num(params[c])}" for c in clear) + " in")
-    for c in CONTEXT_COLUMNS:
-        if c in vary and c not in CLEARANCE_COLUMNS:
+    for c in _CONTEXT_COLUMNS:
+        if c in vary and c not in _CLEARANCE_COLUMNS:
             parts.append(f"{c} {params[c]}")
     return "; ".join(parts)
 
@@ -170,7 +170,7 @@ def varying_columns(rows: Sequence[Mapping] | object) -> set[str]:
     if hasattr(rows, "to_dict") and hasattr(rows, "columns"):
         rows = rows.to_dict("records")
     rows = list(rows)
-    cols = CONTEXT_COLUMNS + tuple(DAMPING_DEFAULTS)
+    cols = _CONTEXT_COLUMNS + tuple(_DAMPING_DEFAULTS)
     return {c for c in cols if len({_key(r.get(c)) for r in rows}) > 1}
 
 

@@ -34,7 +34,7 @@ import numpy as np
 from . import geometry
 from .units import IN_M
 
-AXES = ("x", "y", "z")
+_AXES = ("x", "y", "z")
 
 
 def silicone_area_in2(design) -> float:
@@ -67,14 +67,14 @@ class Requirements:
             return None
 
         def axes(block):
-            return {} if block is None else {a: float(getattr(block, a)) for a in AXES if getattr(block, a) is not None}
+            return {} if block is None else {a: float(getattr(block, a)) for a in _AXES if getattr(block, a) is not None}
 
         srs = cfg.srs_limit_g
         iso = cfg.min_isolation_db
         return cls(max_accel_g=axes(cfg.max_accel_g),
                    srs_freqs_hz=() if srs is None else tuple(float(f) for f in srs.freqs_hz),
                    srs_limit_g={} if srs is None else {a: tuple(float(g) for g in getattr(srs, a))
-                                                       for a in AXES if getattr(srs, a) is not None},
+                                                       for a in _AXES if getattr(srs, a) is not None},
                    isolation_hz=35.0 if iso is None else float(iso.at_hz),
                    min_isolation_db=axes(iso), max_response_grms_g=axes(cfg.max_response_grms),
                    max_silicone_area_in2=cfg.max_silicone_area_in2)
@@ -171,21 +171,21 @@ def evaluate(req: Requirements | None, response: Response, silicone_area_in2: fl
         if not shock or response.peak_accel_g is None:
             margins[col] = float("nan")
             continue
-        v = float(response.peak_accel_g[AXES.index(a)])
+        v = float(response.peak_accel_g[_AXES.index(a)])
         judge(col, f"max_accel_g.{a}", limit - v, f"peak {v:.3g} g > {limit:g} g")
     for a, curve in req.srs_limit_g.items():
         col = f"margin_srs_{a}_g"
         if not shock or response.srs_g is None:
             margins[col] = float("nan")
             continue
-        m, at = srs_margin(response.srs_freqs_hz, response.srs_g[AXES.index(a)], req.srs_freqs_hz, curve)
+        m, at = srs_margin(response.srs_freqs_hz, response.srs_g[_AXES.index(a)], req.srs_freqs_hz, curve)
         if not np.isfinite(at):  # no SRS frequency inside the limit's band: nothing to judge
             margins[col] = float("nan")
             continue
         judge(col, f"srs_limit_g.{a}", m, f"SRS above the limit by {-m:.3g} g at {at:.3g} Hz")
     for a, least in req.min_isolation_db.items():
         col = f"margin_min_isolation_{a}_db"
-        v = np.nan if response.isolation_db is None or shock else float(response.isolation_db[AXES.index(a)])
+        v = np.nan if response.isolation_db is None or shock else float(response.isolation_db[_AXES.index(a)])
         if np.isnan(v):  # a shock, or an axis the input does not excite
             margins[col] = float("nan")
             continue
@@ -196,7 +196,7 @@ def evaluate(req: Requirements | None, response: Response, silicone_area_in2: fl
         if not response.random or response.response_grms_g is None:
             margins[col] = float("nan")
             continue
-        v = float(response.response_grms_g[AXES.index(a)])
+        v = float(response.response_grms_g[_AXES.index(a)])
         judge(col, f"max_response_grms.{a}", limit - v, f"response {v:.3g} grms > {limit:g} grms")
     if req.max_silicone_area_in2 is not None:
         lim = req.max_silicone_area_in2

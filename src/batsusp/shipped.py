@@ -19,8 +19,8 @@ import yaml
 from .errors import BatsuspError
 from .paths import configs_dir
 
-SUFFIX = ".yaml"
-DESCRIPTION_CHARS = 90
+_SUFFIX = ".yaml"
+_DESCRIPTION_CHARS = 90
 
 
 @dataclass(frozen=True)
@@ -41,10 +41,10 @@ def shipped_key(path) -> str | None:
         return None
     if not (len(p.parts) == 1 or (len(p.parts) == 2 and p.parts[0] == "configs")):
         return None
-    if p.suffix not in ("", SUFFIX):
+    if p.suffix not in ("", _SUFFIX):
         return None
-    key = p.name[: -len(SUFFIX)] if p.suffix == SUFFIX else p.name
-    return key if (configs_dir() / f"{key}{SUFFIX}").is_file() else None
+    key = p.name[: -len(_SUFFIX)] if p.suffix == _SUFFIX else p.name
+    return key if (configs_dir() / f"{key}{_SUFFIX}").is_file() else None
 
 
 def resolve_config(path) -> Path:
@@ -54,7 +54,7 @@ def resolve_config(path) -> Path:
     if p.exists():
         return p
     key = shipped_key(p)
-    return configs_dir() / f"{key}{SUFFIX}" if key else p
+    return configs_dir() / f"{key}{_SUFFIX}" if key else p
 
 
 def _description(text: str) -> str:
@@ -68,8 +68,8 @@ def _description(text: str) -> str:
         if ch == "." and (i + 1 == len(para) or para[i + 1] == " "):
             para = para[: i + 1]
             break
-    if len(para) > DESCRIPTION_CHARS:
-        para = para[: DESCRIPTION_CHARS - 1].rsplit(" ", 1)[0].rstrip(",;:(") + "…"
+    if len(para) > _DESCRIPTION_CHARS:
+        para = para[: _DESCRIPTION_CHARS - 1].rsplit(" ", 1)[0].rstrip(",;:(") + "…"
     return para
 
 
@@ -79,7 +79,7 @@ def shipped_configs() -> list[ShippedConfig]:
     if not folder.is_dir():
         raise BatsuspError(f"no shipped configs: {folder} is not a folder (is BATSUSP_DATA right?)")
     out = []
-    for path in sorted(folder.glob(f"*{SUFFIX}")):
+    for path in sorted(folder.glob(f"*{_SUFFIX}")):
         text = path.read_text(encoding="utf-8")
         raw = yaml.safe_load(text) or {}
         out.append(ShippedConfig(path.stem, path, str(raw.get("name", path.stem)), str(raw.get("assembly", "?")),
@@ -87,7 +87,7 @@ def shipped_configs() -> list[ShippedConfig]:
     return out
 
 
-def shipped_config(name: str) -> ShippedConfig:
+def _shipped_config(name: str) -> ShippedConfig:
     key = shipped_key(name)
     for c in shipped_configs():
         if c.key == key:
@@ -117,7 +117,7 @@ def copy_config(name: str, dest: str | Path, force: bool = False) -> list[Path]:
     byte for byte with its comments, and the input files it names by relative path beside it
     at the same relative paths, so it runs from there. Refuses to overwrite unless ``force``.
     Returns the files written, the config first."""
-    cfg = shipped_config(name)
+    cfg = _shipped_config(name)
     folder = Path(dest).is_dir() or str(dest).endswith(("/", "\\"))  # Path() drops a trailing slash
     dest = Path(dest)
     target = dest / cfg.path.name if folder else dest

@@ -18,9 +18,9 @@ import numpy as np
 
 from .tables import Column, Table
 
-AXES = "xyz"
+_AXES = "xyz"
 #: the frequencies the PSD table prints (the whole spectrum goes to the CSV), besides ``at_hz``
-PSD_TABLE_HZ = (1.5, 2.5, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 300.0)
+_PSD_TABLE_HZ = (1.5, 2.5, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 300.0)
 
 
 @dataclass
@@ -44,9 +44,9 @@ def default_folder(file) -> Path:
 
 def _columns(freq_key: str, freq_head: str, unit: str, has_out: bool, kind: str, fmt: str) -> list:
     cols = [Column(freq_key, freq_head, "Hz", ".2f")]
-    cols += [Column(f"input_{a}_{kind}", f"in {a}", unit, fmt) for a in AXES]
+    cols += [Column(f"input_{a}_{kind}", f"in {a}", unit, fmt) for a in _AXES]
     if has_out:
-        cols += [Column(f"response_{a}_{kind}", f"out {a}", unit, fmt) for a in AXES]
+        cols += [Column(f"response_{a}_{kind}", f"out {a}", unit, fmt) for a in _AXES]
     return cols
 
 
@@ -70,9 +70,9 @@ def srs_spectrum(file, q: float = 10.0, f_min_hz: float = 1.0, f_max_hz: float =
     f = analysis.srs_freqs(f_min_hz, f_max_hz, per_octave)
     s_in = analysis.srs(gin, sr, f, q)
     s_out = None if gout is None else analysis.srs(gout, sr, f, q)
-    cols = {"f_n_hz": f, **{f"input_{a}_g": s_in[:, i] for i, a in enumerate(AXES)}}
+    cols = {"f_n_hz": f, **{f"input_{a}_g": s_in[:, i] for i, a in enumerate(_AXES)}}
     if s_out is not None:
-        cols.update({f"response_{a}_g": s_out[:, i] for i, a in enumerate(AXES)})
+        cols.update({f"response_{a}_g": s_out[:, i] for i, a in enumerate(_AXES)})
     frame = pd.DataFrame(cols)
     table = Table("srs", frame.to_dict("records"), _columns("f_n_hz", "f_n", "g", s_out is not None, "g", ".3f"),
                   title=f"SRS (maximax absolute acceleration, Q = {q:g}, {per_octave} per octave) of {name}")
@@ -84,7 +84,7 @@ def psd_spectrum(file, resolution_hz: float = 0.5, at_hz: float = 35.0) -> Spect
     """The power spectral density (Welch, Hann, 50 % overlap) of a time history, and the
     isolation at ``at_hz`` (1/3-octave band average) when it has a response.
 
-    The table holds the bins nearest :data:`PSD_TABLE_HZ` and ``at_hz`` inside the record's
+    The table holds the bins nearest :data:`_PSD_TABLE_HZ` and ``at_hz`` inside the record's
     band; the frame (CSV) every bin, columns ``f_hz``, ``input_{x,y,z}_g2_hz`` and
     ``response_{x,y,z}_g2_hz``.
     """
@@ -97,16 +97,16 @@ def psd_spectrum(file, resolution_hz: float = 0.5, at_hz: float = 35.0) -> Spect
     sr, gin, gout, name = read_history(file)
     f, p_in = analysis.psd(gin, sr, resolution_hz)
     p_out = None if gout is None else analysis.psd(gout, sr, resolution_hz)[1]
-    cols = {"f_hz": f, **{f"input_{a}_g2_hz": p_in[:, i] for i, a in enumerate(AXES)}}
+    cols = {"f_hz": f, **{f"input_{a}_g2_hz": p_in[:, i] for i, a in enumerate(_AXES)}}
     if p_out is not None:
-        cols.update({f"response_{a}_g2_hz": p_out[:, i] for i, a in enumerate(AXES)})
+        cols.update({f"response_{a}_g2_hz": p_out[:, i] for i, a in enumerate(_AXES)})
     frame = pd.DataFrame(cols)
-    picks = sorted({int(np.argmin(np.abs(f - t))) for t in (*PSD_TABLE_HZ, at_hz) if f[0] <= t <= f[-1]})
+    picks = sorted({int(np.argmin(np.abs(f - t))) for t in (*_PSD_TABLE_HZ, at_hz) if f[0] <= t <= f[-1]})
     iso = None
     notes = []
     if p_out is not None:
         res = analysis.isolation_at(at_hz, gin, gout, sr, resolution_hz=resolution_hz)
-        iso = {a: float(d) for a, d in zip(AXES, res.db)}
+        iso = {a: float(d) for a, d in zip(_AXES, res.db)}
         notes.append(f"isolation at {at_hz:g} Hz (1/3-octave band average): "
                      + ", ".join(f"{a} {d:+.1f} dB" for a, d in iso.items()))
     table = Table("psd", frame.iloc[picks].to_dict("records"),

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 
 from . import standards  # noqa: E402
 
-EXAMPLE_MASSES_KG = (5.0, 12.0, 100.0, 724.0)  # drawn for a mass rule when no mass is given
+_EXAMPLE_MASSES_KG = (5.0, 12.0, 100.0, 724.0)  # drawn for a mass rule when no mass is given
 
 
 def _title(prof) -> str:
@@ -40,7 +40,7 @@ def plot_profile(prof):
     fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
     if not prof.resolved:
         opts = {k: v for k, v in prof.choice.items() if k in prof.options and k not in ("axis", "name", "sample_rate_hz", "length_s", "seed")}
-        for m in EXAMPLE_MASSES_KG:
+        for m in _EXAMPLE_MASSES_KG:
             try:
                 sub = standards.profile(prof.name, mass_kg=m, **opts)
             except standards.ConfigError:

@@ -20,7 +20,7 @@ import numpy as np
 from .inputs import TrayInput, psd_noise
 from .units import G_M_S2
 
-SAMPLE_RATE_HZ = 2000.0
+_SAMPLE_RATE_HZ = 2000.0
 
 
 def _narrowband(fc_hz, rms_g, n, fs, rng):
@@ -29,7 +29,7 @@ def _narrowband(fc_hz, rms_g, n, fs, rng):
     return x * (rms_g / x.std())
 
 
-def vibration(seed: int = 20131, length_s: float = 60.0, fs: float = SAMPLE_RATE_HZ) -> TrayInput:
+def _vibration(seed: int = 20131, length_s: float = 60.0, fs: float = _SAMPLE_RATE_HZ) -> TrayInput:
     """The vibration stand-in (section 6.2)."""
     rng = np.random.default_rng(seed)
     n = int(round(length_s * fs))
@@ -76,7 +76,7 @@ def _event(t, t_impact, peak_g, rng, ring_hz=(45.0, 110.0), pulse_ms=(1.0, 2.0))
     return x / np.abs(x).max() * peak_g
 
 
-HIGHPASS_HZ = 5.0
+_HIGHPASS_HZ = 5.0
 
 
 def _highpass(x, fs):
@@ -85,7 +85,7 @@ def _highpass(x, fs):
     not isolator-limited, under the severe shock; see inputs/README.md)."""
     from scipy.signal import butter, sosfiltfilt
 
-    return sosfiltfilt(butter(2, HIGHPASS_HZ, "highpass", fs=fs, output="sos"), x)
+    return sosfiltfilt(butter(2, _HIGHPASS_HZ, "highpass", fs=fs, output="sos"), x)
 
 
 def _taper(t, start, end, ramp=0.1):
@@ -100,7 +100,7 @@ def _taper(t, start, end, ramp=0.1):
     return w
 
 
-def _shock(name, description, seed, length_s, events, fs=SAMPLE_RATE_HZ) -> TrayInput:
+def _shock(name, description, seed, length_s, events, fs=_SAMPLE_RATE_HZ) -> TrayInput:
     """events: list of (start_s, end_s, t_impact_s, (peak_x_g, peak_y_g, peak_z_g))."""
     rng = np.random.default_rng(seed)
     n = int(round(length_s * fs))
@@ -116,21 +116,21 @@ def _shock(name, description, seed, length_s, events, fs=SAMPLE_RATE_HZ) -> Tray
                      meta={"seed": seed})
 
 
-def typical_shock(seed: int = 20132) -> TrayInput:
+def _typical_shock(seed: int = 20132) -> TrayInput:
     """The typical shock stand-in (section 6.3): 4 s, two 2-s events, ~10 g then ~28 g."""
     return _shock("typical_shock",
                   "synthetic stand-in for the thesis' 4 s typical shock record (section 6.3)", seed, 4.0,
                   [(0.0, 2.0, 0.4, (7.5, 3.0, 10.0)), (2.0, 4.0, 2.4, (21.0, 6.0, 28.0))])
 
 
-def severe_shock(seed: int = 20133) -> TrayInput:
+def _severe_shock(seed: int = 20133) -> TrayInput:
     """The severe shock stand-in (section 6.4): 2.5 s, two events with |Z| > 50 g, 0.5 s of zeros."""
     return _shock("severe_shock",
                   "synthetic stand-in for the thesis' 2.5 s severe shock record (section 6.4)", seed, 2.5,
                   [(0.0, 1.0, 0.2, (30.0, 12.0, 62.0)), (1.5, 2.5, 1.65, (25.0, 10.0, 55.0))])
 
 
-MAKERS = {"vibration": vibration, "typical_shock": typical_shock, "severe_shock": severe_shock}
+MAKERS = {"vibration": _vibration, "typical_shock": _typical_shock, "severe_shock": _severe_shock}
 
 
 def summary(inp: TrayInput) -> dict:

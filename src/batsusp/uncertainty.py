@@ -13,7 +13,7 @@ ones). Each is drawn uniformly in [1 − tol, 1 + tol].
 The tolerance of a parameter is the config's ``uncertainty.tolerance`` value when given, else
 the largest tolerance of the catalogue values it scales (each value's explicit ``tolerance``
 or its source tag's, :data:`batsusp.catalog.SOURCE_TOLERANCE`); the damping ratios are config
-values without a catalogue source and take :data:`ZETA_TOLERANCE`.
+values without a catalogue source and take :data:`_ZETA_TOLERANCE`.
 
 The factors are applied to the :class:`batsusp.design.Design` (a scaled isolator, damping and
 material, and :attr:`~batsusp.design.Design.travel_scale`) before
@@ -34,7 +34,7 @@ PARAMS = ("k_shear", "k_roll", "k_comp", "k_tension", "zeta", "travel", "silicon
 MODES = ("shear", "roll", "comp", "tension")
 #: ± fraction of the isolator damping ratios: the thesis takes ζ = 0.05/0.15 from the
 #: literature for every part (section 4.3.2), with no measurement behind it: an estimate
-ZETA_TOLERANCE = 0.30
+_ZETA_TOLERANCE = 0.30
 
 
 def _factor(scale, key):
@@ -90,7 +90,7 @@ def default_tolerances(design: Design, stiffness_sets=("vibration", "shock")) ->
     iso = design.isolator
     kinds = ["kv" if s == "vibration" else "ks" for s in stiffness_sets]
     out = {f"k_{m}": max(iso.tolerance(f"{k}_{m}_n_m") for k in kinds) for m in MODES}
-    out["zeta"] = ZETA_TOLERANCE
+    out["zeta"] = _ZETA_TOLERANCE
     out["travel"] = {m: iso.tolerance(f"max_{m}_m") for m in MODES}
     out["silicone_pressure"] = {b.material.name: b.material.tolerance("c_psi") for b in design.bumps.values()
                                 if not b.is_linear}
@@ -115,7 +115,7 @@ def largest(tol) -> float:
     return float(tol)
 
 
-def sample_seed(seed: int, key: str) -> int:
+def _sample_seed(seed: int, key: str) -> int:
     """The generator seed of one design's draws: a hash of the config's seed and ``key``,
     so draws depend on neither the chunk nor the worker that evaluates the design."""
     return int.from_bytes(hashlib.sha256(f"{int(seed)}:{key}".encode()).digest()[:8], "little")
@@ -125,7 +125,7 @@ def draw_unit(n_samples: int, seed: int, key: str) -> np.ndarray:
     """(n_samples, len(PARAMS)) Latin hypercube points (scipy.stats.qmc) mapped to [−1, 1)."""
     from scipy.stats import qmc
 
-    u = qmc.LatinHypercube(d=len(PARAMS), seed=np.random.default_rng(sample_seed(seed, key))).random(n_samples)
+    u = qmc.LatinHypercube(d=len(PARAMS), seed=np.random.default_rng(_sample_seed(seed, key))).random(n_samples)
     return 2.0 * u - 1.0
 
 
