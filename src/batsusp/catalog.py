@@ -22,7 +22,7 @@ from .paths import catalog_dir
 from .units import DAN_N, IN_M, LBF_IN_N_M, LBF_N, PSI_PA
 
 #: isolator fields, SI, in display order
-ISO_FIELDS = (
+_ISO_FIELDS = (
     "load_min_n", "load_max_n",
     "kv_comp_n_m", "ks_comp_n_m", "kv_tension_n_m", "ks_tension_n_m",
     "kv_shear_n_m", "ks_shear_n_m", "kv_roll_n_m", "ks_roll_n_m",
@@ -30,7 +30,7 @@ ISO_FIELDS = (
     "height_m", "width_m",
 )
 #: the fields a simulation needs
-ISO_REQUIRED = (
+_ISO_REQUIRED = (
     "load_min_n", "load_max_n", "kv_comp_n_m", "ks_comp_n_m", "kv_tension_n_m", "ks_tension_n_m",
     "kv_shear_n_m", "ks_shear_n_m", "kv_roll_n_m", "ks_roll_n_m",
     "max_comp_m", "max_tension_m", "max_shear_m", "max_roll_m",
@@ -68,10 +68,10 @@ class Isolator:
 
     @property
     def complete(self) -> bool:
-        return all(self.values.get(f) is not None for f in ISO_REQUIRED if f != "load_min_n")
+        return all(self.values.get(f) is not None for f in _ISO_REQUIRED if f != "load_min_n")
 
     def missing(self) -> list[str]:
-        return [f for f in ISO_REQUIRED if f != "load_min_n" and self.values.get(f) is None]
+        return [f for f in _ISO_REQUIRED if f != "load_min_n" and self.values.get(f) is None]
 
     def uses_estimates(self, names) -> bool:
         return any(str(self.sources.get(n, "")).startswith("estimate") for n in names)
@@ -197,7 +197,7 @@ def _read_vendor(path: Path) -> list[Isolator]:
                 if v is not None:
                     sources[name] = "vendor"
             _tension_equals_compression(values, sources)
-            for f in ISO_FIELDS:
+            for f in _ISO_FIELDS:
                 values.setdefault(f, None)
             out.append(Isolator(part=row[spec["part"]].strip(), family=spec["family"],
                                 values=values, sources=sources, note=(row.get("remark") or "").strip()))
@@ -233,7 +233,7 @@ def _read_idc(path: Path) -> list[Isolator]:
     rows = _enidine_rows()
     parts: dict[str, Isolator] = {}
     for part, raw in doc["parts"].items():
-        values = {f: None for f in ISO_FIELDS}
+        values = {f: None for f in _ISO_FIELDS}
         sources = {}
         tolerances = {}
         for key, item in (raw or {}).items():
@@ -316,7 +316,7 @@ def _lookup(name: str, names) -> str | None:
     return folded.get(str(name).casefold())
 
 
-def did_you_mean(name: str, names, n: int = 3) -> str:
+def _did_you_mean(name: str, names, n: int = 3) -> str:
     """``" (did you mean A, B?)"`` for the names nearest ``name`` (difflib, case-insensitive), or ``""``."""
     import difflib
 
@@ -336,13 +336,13 @@ def isolator(part: str) -> Isolator:
             raise BatsuspError(f"isolator {name!r} lacks {', '.join(iso.missing())} in its catalogue; "
                                "give them inline under isolator.part")
         return iso
-    raise BatsuspError(f"isolator.part: {part!r} is in no catalogue{did_you_mean(part, allp)}; "
+    raise BatsuspError(f"isolator.part: {part!r} is in no catalogue{_did_you_mean(part, allp)}; "
                        "see `batsusp catalog list --kind isolator`")
 
 
 def inline_isolator(mapping: dict, name: str = "inline") -> Isolator:
     """An isolator given inline in a config, keys with units (``kv_comp_lbf_in``, ``max_shear_in``)."""
-    values = {f: None for f in ISO_FIELDS}
+    values = {f: None for f in _ISO_FIELDS}
     sources = {}
     for key, value in mapping.items():
         if key == "name":
@@ -354,7 +354,7 @@ def inline_isolator(mapping: dict, name: str = "inline") -> Isolator:
             raise BatsuspError(f"isolator.part.{key}: {exc}") from None
         if si not in values:
             raise BatsuspError(f"isolator.part.{key}: unknown field; allowed: "
-                               + ", ".join(f.rsplit('_', 2)[0] + "_<unit>" for f in ISO_FIELDS[::2]))
+                               + ", ".join(f.rsplit('_', 2)[0] + "_<unit>" for f in _ISO_FIELDS[::2]))
         values[si] = float(value) * factor
         sources[si] = "user"
     _tension_equals_compression(values, sources)
@@ -394,10 +394,10 @@ def neo_hookean_pressure_pa(strain_frac, modulus_pa: float):
     return modulus_pa / 3.0 * (lam**-2 - lam)
 
 
-SOLID_FIT_MAX_STRAIN = 0.40  # the fit range 0–40 % of docs/model.md §11
+_SOLID_FIT_MAX_STRAIN = 0.40  # the fit range 0–40 % of docs/model.md §11
 #: rated compression of the solid pads (no source gives one): the strain the thesis' own
 #: Table 7-2/7-4 stacks reach when the isolators use their rated travel is 55–75 %; 60 % is taken
-SOLID_RATED_STRAIN = 0.60
+_SOLID_RATED_STRAIN = 0.60
 
 
 @functools.lru_cache(maxsize=None)
@@ -421,11 +421,11 @@ def _silicones_cached(root: str) -> dict[str, Silicone]:
                 sources["max_strain_frac"] = "estimate:largest-tabulated-compression"
             else:
                 shore = float(row["durometer_shore_a"])
-                eps = np.linspace(0.0, SOLID_FIT_MAX_STRAIN, 41)
+                eps = np.linspace(0.0, _SOLID_FIT_MAX_STRAIN, 41)
                 p_psi = neo_hookean_pressure_pa(eps, gent_modulus_pa(shore)) / PSI_PA
                 coef = fit_cubic_psi(eps * 100.0, p_psi)
                 sources["c_psi"] = f"estimate:neo-hookean-gent(Shore A {shore:g} from the part name)"
-                max_strain = SOLID_RATED_STRAIN
+                max_strain = _SOLID_RATED_STRAIN
                 sources["max_strain_frac"] = "estimate:solid-rated-compression"
             sources["zeta"] = "thesis"
             out[name] = Silicone(name=name, kind=row["kind"], c_psi=coef, max_strain_frac=max_strain,
@@ -445,7 +445,7 @@ def silicone(name: str) -> Silicone:
     allm = silicones()
     found = _lookup(name, allm)
     if found is None:
-        raise BatsuspError(f"material {name!r} is in no catalogue{did_you_mean(name, allm)}; allowed: linear, "
+        raise BatsuspError(f"material {name!r} is in no catalogue{_did_you_mean(name, allm)}; allowed: linear, "
                            + ", ".join(allm) + ", or an inline {c1_psi, c2_psi, c3_psi, max_strain_frac}")
     return allm[found]
 
@@ -462,24 +462,24 @@ def inline_silicone(mapping: dict, name: str = "inline") -> Silicone:
 
 _DISPLAY = {"n_m": ("lbf_in", 1 / LBF_IN_N_M), "n": ("lbf", 1 / LBF_N), "m": ("in", 1 / IN_M)}
 #: the unit symbols of the display (SI: N, N/m, m; inch-pound: lbf, lbf/in, in)
-UNIT_SYMBOLS = {"n_m": "N/m", "n": "N", "m": "m", "lbf_in": "lbf/in", "lbf": "lbf", "in": "in"}
+_UNIT_SYMBOLS = {"n_m": "N/m", "n": "N", "m": "m", "lbf_in": "lbf/in", "lbf": "lbf", "in": "in"}
 
 
-def describe_isolator(iso: Isolator) -> list[tuple[str, str, str, str]]:
+def _describe_isolator(iso: Isolator) -> list[tuple[str, str, str, str]]:
     """Rows (field, SI value, inch-pound value, source) for display."""
     rows = []
-    for f in ISO_FIELDS:
+    for f in _ISO_FIELDS:
         v = iso.values.get(f)
         unit = f.rsplit("_", 1)[1] if not f.endswith("_n_m") else "n_m"
         base = f[: -len(unit) - 1]
         ip_unit, ip_factor = _DISPLAY[unit]
-        si_txt = "—" if v is None else f"{v:.6g} {UNIT_SYMBOLS[unit]}"
-        ip_txt = "—" if v is None else f"{v * ip_factor:.4g} {UNIT_SYMBOLS[ip_unit]}"
+        si_txt = "—" if v is None else f"{v:.6g} {_UNIT_SYMBOLS[unit]}"
+        ip_txt = "—" if v is None else f"{v * ip_factor:.4g} {_UNIT_SYMBOLS[ip_unit]}"
         rows.append((base, si_txt, ip_txt, iso.sources.get(f, "not published" if v is None else "")))
     return rows
 
 
-def describe_silicone(mat: Silicone) -> list[tuple[str, str, str]]:
+def _describe_silicone(mat: Silicone) -> list[tuple[str, str, str]]:
     c1, c2, c3 = mat.c_psi
     p40 = float(mat.pressure_pa(0.40)) / PSI_PA
     return [
@@ -514,11 +514,11 @@ def source_tolerance(source: str) -> float:
 
 
 #: the keys of a silicone entry in an overlay
-OVERLAY_SILICONE_KEYS = ("c1_psi", "c2_psi", "c3_psi", "max_strain_frac", "zeta")
+_OVERLAY_SILICONE_KEYS = ("c1_psi", "c2_psi", "c3_psi", "max_strain_frac", "zeta")
 
 
 @dataclass(frozen=True)
-class Overlay:
+class _Overlay:
     """One catalogue overlay file (``catalogs: [path, ...]`` in a config): per part or material,
     field -> (value or None, source, tolerance or None); SI field names for isolators."""
 
@@ -542,7 +542,7 @@ def _overlay_item(where: str, item, default_source: str, signed: bool = False):
 
 
 @functools.lru_cache(maxsize=64)
-def _overlay_cached(path: str, mtime_ns: int) -> Overlay:
+def _overlay_cached(path: str, mtime_ns: int) -> _Overlay:
     where = Path(path).name
     try:
         doc = yaml.safe_load(Path(path).read_text())
@@ -559,8 +559,8 @@ def _overlay_cached(path: str, mtime_ns: int) -> Overlay:
                 si, factor, _ = _split_native_key(key)
             except BatsuspError as exc:
                 raise BatsuspError(f"{k}: {exc}") from None
-            if si not in ISO_FIELDS:
-                raise BatsuspError(f"{k}: unknown field; allowed: " + ", ".join(f.rsplit('_', 2)[0] + "_<unit>" for f in ISO_FIELDS[::2]))
+            if si not in _ISO_FIELDS:
+                raise BatsuspError(f"{k}: unknown field; allowed: " + ", ".join(f.rsplit('_', 2)[0] + "_<unit>" for f in _ISO_FIELDS[::2]))
             value, source, tol = _overlay_item(k, item, "user")
             out[si] = (None if value is None else value * factor, source, tol)
         isos[str(part)] = out
@@ -568,14 +568,14 @@ def _overlay_cached(path: str, mtime_ns: int) -> Overlay:
         out = {}
         for key, item in (entries or {}).items():
             k = f"catalogs: {where}: silicones.{name}.{key}"
-            if key not in OVERLAY_SILICONE_KEYS:
-                raise BatsuspError(f"{k}: unknown key; allowed: {', '.join(OVERLAY_SILICONE_KEYS)}")
+            if key not in _OVERLAY_SILICONE_KEYS:
+                raise BatsuspError(f"{k}: unknown key; allowed: {', '.join(_OVERLAY_SILICONE_KEYS)}")
             out[key] = _overlay_item(k, item, "user", signed=key.startswith("c"))
         sils[str(name)] = out
-    return Overlay(path, isos, sils)
+    return _Overlay(path, isos, sils)
 
 
-def load_overlay(path) -> Overlay:
+def _load_overlay(path) -> _Overlay:
     """Read a catalogue overlay file (cached while the file is unchanged)."""
     p = Path(path)
     if not p.is_file():
@@ -587,12 +587,12 @@ def overlaid_isolator(part: str, overlays=()) -> Isolator:
     """Part ``part`` with every overlay's values on top, later overlays last; a part no shipped
     catalogue holds must be complete in the overlays. Without overlays: :func:`isolator`."""
     entries = {}
-    for ov in (load_overlay(p) for p in overlays):
+    for ov in (_load_overlay(p) for p in overlays):
         entries.update(ov.isolators.get(part, {}))
     if not entries:
         return isolator(part)
     base = isolators().get(part)
-    values = dict(base.values) if base else {f: None for f in ISO_FIELDS}
+    values = dict(base.values) if base else {f: None for f in _ISO_FIELDS}
     sources = dict(base.sources) if base else {}
     tolerances = dict(base.tolerances) if base else {}
     for name, (value, source, tol) in entries.items():
@@ -615,7 +615,7 @@ def overlaid_silicone(name: str, overlays=()) -> Silicone:
     """Material ``name`` with the overlays' values on top (c1..c3_psi, max_strain_frac, zeta);
     the sources of c1..c3 are the curve's, ``c_psi``."""
     entries = {}
-    for ov in (load_overlay(p) for p in overlays):
+    for ov in (_load_overlay(p) for p in overlays):
         entries.update(ov.silicones.get(name, {}))
     if not entries:
         return silicone(name)
@@ -639,7 +639,7 @@ def overlaid_silicone(name: str, overlays=()) -> Silicone:
 
 # --------------------------------------------------------------------------- the tables the CLI prints
 
-KINDS = ("isolator", "silicone")
+_KINDS = ("isolator", "silicone")
 
 
 def list_tables(kind: str | None = None, family: str | None = None) -> list:
@@ -649,8 +649,8 @@ def list_tables(kind: str | None = None, family: str | None = None) -> list:
     column counts values that are estimates."""
     from .tables import Column, Table
 
-    if kind is not None and kind not in KINDS:
-        raise BatsuspError(f"--kind: {kind!r}; allowed: {', '.join(KINDS)}")
+    if kind is not None and kind not in _KINDS:
+        raise BatsuspError(f"--kind: {kind!r}; allowed: {', '.join(_KINDS)}")
     fam = None if family is None else family.casefold()
     out = []
     if kind in (None, "isolator"):
@@ -686,7 +686,7 @@ def list_tables(kind: str | None = None, family: str | None = None) -> list:
     return out
 
 
-def find_part(name: str) -> Isolator | Silicone:
+def _find_part(name: str) -> Isolator | Silicone:
     """An isolator or silicone by name, case-insensitive; unknown names get a "did you mean"."""
     iso = _lookup(name, isolators())
     if iso is not None:
@@ -695,7 +695,7 @@ def find_part(name: str) -> Isolator | Silicone:
     if mat is not None:
         return silicones()[mat]
     names = list(isolators()) + list(silicones())
-    raise BatsuspError(f"PART: {name!r} is in no catalogue{did_you_mean(name, names)}; see `batsusp catalog list`")
+    raise BatsuspError(f"PART: {name!r} is in no catalogue{_did_you_mean(name, names)}; see `batsusp catalog list`")
 
 
 def show_table(name: str):
@@ -703,13 +703,13 @@ def show_table(name: str):
     :class:`batsusp.tables.Table` named ``values``)."""
     from .tables import Column, Table
 
-    part = find_part(name)
+    part = _find_part(name)
     if isinstance(part, Isolator):
-        rows = [{"field": f, "si": si, "inch_pound": ip, "source": src} for f, si, ip, src in describe_isolator(part)]
+        rows = [{"field": f, "si": si, "inch_pound": ip, "source": src} for f, si, ip, src in _describe_isolator(part)]
         title = f"{part.part}  ({part.family})" + (f"  analogue for estimates: {part.analogue}" if part.analogue else "")
         return Table("values", rows, [Column("field", align="<"), Column("si", "SI"), Column("inch_pound", "inch-pound"),
                                       Column("source", align="<")],
                      title=title, notes=[f"note: {part.note}"] if part.note else [])
-    rows = [{"field": f, "value": v, "source": src} for f, v, src in describe_silicone(part)]
+    rows = [{"field": f, "value": v, "source": src} for f, v, src in _describe_silicone(part)]
     title = f"{part.name}  (BISCO silicone {part.kind}); p(ε%) = C1·ε + C2·ε² + C3·ε³ psi (Eq 4-7)"
     return Table("values", rows, [Column("field", align="<"), Column("value"), Column("source", align="<")], title=title)

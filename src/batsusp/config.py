@@ -75,7 +75,7 @@ class BumpStopConfig(_Strict):
     zeta: float | None = Field(default=None, ge=0)
 
 
-GroupName = Literal["x", "y", "top", "bottom"]
+_GroupName = Literal["x", "y", "top", "bottom"]
 
 
 class ToleranceConfig(_Strict):
@@ -174,12 +174,12 @@ class DesignConfig(_Strict):
     isolator: IsolatorConfig
     damping: DampingConfig = DampingConfig()
     stiffness: Literal["auto", "vibration", "shock"] = "auto"
-    bump_stops: dict[GroupName, BumpStopConfig] = {}
+    bump_stops: dict[_GroupName, BumpStopConfig] = {}
     inputs: list[Union[str, dict[str, Any]]] = ["severe_shock"]
     initial_state: list[float] | None = None
     substeps: Union[Literal["auto"], Annotated[int, Field(ge=1)]] = "auto"
     step_check: bool = True  # rerun feasible rows that touched a stop at 4x the substeps (batsusp.steps)
-    catalogs: list[str] = []  # catalogue overlay files on top of the shipped ones (batsusp.catalog.load_overlay)
+    catalogs: list[str] = []  # catalogue overlay files on top of the shipped ones (batsusp.catalog.overlaid_isolator and overlaid_silicone)
     uncertainty: UncertaintyConfig | None = None  # feasibility under tolerances (batsusp.uncertainty)
 
 
@@ -300,10 +300,10 @@ def load_yaml(path) -> dict:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark else ""
         raise ConfigError(f"{path.name}: not valid YAML{where}") from None
-    return resolve_catalog_paths(data, path.resolve().parent)
+    return _resolve_catalog_paths(data, path.resolve().parent)
 
 
-def resolve_catalog_paths(data, base_dir) -> dict:
+def _resolve_catalog_paths(data, base_dir) -> dict:
     """``catalogs:`` paths relative to the config file made absolute (other values untouched)."""
     from pathlib import Path
 
