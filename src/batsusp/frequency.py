@@ -30,7 +30,7 @@ costs two quadratic forms each) and solves each distinct linear system once (des
 only in their stops share one); :func:`sine_response` keeps the running maxima over points.
 :func:`frf` returns the full complex FRFs, for inspection of a modest batch.
 
-Whether the linear answer holds is :func:`linear_valid`'s question; it says so per design.
+Whether the linear answer holds is :func:`_linear_valid`'s question; it says so per design.
 """
 
 from __future__ import annotations
@@ -47,11 +47,11 @@ from .geometry import GROUPS
 from .tray import psd_at
 from .units import G_M_S2, IN_M
 
-AXES = ("x", "y", "z")
+_AXES = ("x", "y", "z")
 #: Euler–Mascheroni constant, the second term of Davenport's expected maximum
-EULER_GAMMA = 0.5772156649015329
+_EULER_GAMMA = 0.5772156649015329
 #: walls of the clearance margins and the corner axis each is measured along
-WALLS = (("x", 0), ("y", 1), ("top", 2), ("bottom", 2))
+_WALLS = (("x", 0), ("y", 1), ("top", 2), ("bottom", 2))
 
 
 @dataclass
@@ -126,7 +126,7 @@ def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     ----------
     designs : Design or sequence of Design
         Bump stops add no force in the linear regime; their element points and engage
-        distances are kept for :func:`linear_valid`.
+        distances are kept for :func:`_linear_valid`.
     stiffness_set : {'vibration', 'shock'}
         Isolator stiffness set (k_v for vibration tests, docs/model.md §3).
 
@@ -172,7 +172,7 @@ def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
         props[:, :, kernel.I_TRAVEL],
         np.array([a.params[kernel.P_DSTATIC] for a in arrays]),
         np.array([a.params[kernel.P_BREAK] for a in arrays]),
-        np.array([[d.clearance_m[w] for w, _ in WALLS] for d in designs]),
+        np.array([[d.clearance_m[w] for w, _ in _WALLS] for d in designs]),
         _padded([a.bump_pos for a in arrays], b, 0.0, (3,)),
         _padded([a.bump_props[:, kernel.B_AXIS] for a in arrays], b, 0).astype(np.int64),
         _padded([a.bump_props[:, kernel.B_ENGAGE] for a in arrays], b, np.inf),
@@ -451,7 +451,7 @@ def frf(designs_or_matrices, freq_hz) -> dict:
 
 # --------------------------------------------------------------------------- peaks and limits
 
-def peak_factor(nu0_hz, duration_s):
+def _peak_factor(nu0_hz, duration_s):
     """Expected largest |x| over ``duration_s`` of a stationary Gaussian process, in units of σ.
 
     Parameters
@@ -487,14 +487,14 @@ def peak_factor(nu0_hz, duration_s):
 
     Examples
     --------
-    >>> from batsusp.frequency import peak_factor
-    >>> round(float(peak_factor(35.0, 3 * 3600.0)), 2)
+    >>> from batsusp.frequency import _peak_factor
+    >>> round(float(_peak_factor(35.0, 3 * 3600.0)), 2)
     5.31
     """
     nu0 = np.asarray(nu0_hz, dtype=float)
     n = np.maximum(2.0 * nu0 * duration_s, np.e)
     root = np.sqrt(2.0 * np.log(n))
-    return np.where(nu0 > 0, root + EULER_GAMMA / root, 0.0)
+    return np.where(nu0 > 0, root + _EULER_GAMMA / root, 0.0)
 
 
 def _mode_values(system: LinearSystem, axis_peak_m: np.ndarray) -> dict:
@@ -526,10 +526,10 @@ def _limits(system: LinearSystem, stat: str, iso_axis_peak_m, corner_axis_peak_m
         # the kernel's breakpoints (kernel.rhs_core): |δ| and s against breakpoint_frac × travel
         out[f"iso_{mode}_{stat}_over_breakpoint"] = value / (system.breakpoint_frac * travel)
     out[f"iso_z_{stat}_over_d_static"] = iso_axis_peak_m[:, 2] / system.d_static_m
-    for a, ax in enumerate(AXES):
+    for a, ax in enumerate(_AXES):
         out[f"corner_{stat}_{ax}_m"] = corner_axis_peak_m[:, a]
     prefix = "expected_" if stat == "expected_peak" else ""
-    for w, (wall, a) in enumerate(WALLS):
+    for w, (wall, a) in enumerate(_WALLS):
         out[f"{prefix}min_clearance_{wall}_in"] = (system.clearance_m[:, w] - corner_axis_peak_m[:, a]) / IN_M
     ratio = bump_peak_m / system.bump_engage_m
     for g, group in enumerate(GROUPS):
@@ -537,11 +537,11 @@ def _limits(system: LinearSystem, stat: str, iso_axis_peak_m, corner_axis_peak_m
         out[f"bump_{group}_{stat}_over_engage"] = np.where(mine.any(axis=1),
                                                            np.where(mine, ratio, -np.inf).max(axis=1, initial=-np.inf),
                                                            np.nan)
-    out["linear_valid"] = linear_valid(out)
+    out["linear_valid"] = _linear_valid(out)
     return out
 
 
-def linear_valid(response: dict, peak_margin: float = 1.0) -> np.ndarray:
+def _linear_valid(response: dict, peak_margin: float = 1.0) -> np.ndarray:
     """Whether each design's linear answer holds: (n_design,) bool.
 
     Parameters
@@ -588,7 +588,7 @@ def linear_valid(response: dict, peak_margin: float = 1.0) -> np.ndarray:
     >>> e = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
     >>> f = np.geomspace(5, 200, 300)
     >>> res = [random_response(e, f, psd_lines(f, [5, 200], [level] * 2), 3600.0) for level in (1e-5, 1e-3)]
-    >>> [bool(linear_valid(r)[0]) for r in res], [bool(linear_valid(r, 1.5)[0]) for r in res]
+    >>> [bool(_linear_valid(r)[0]) for r in res], [bool(_linear_valid(r, 1.5)[0]) for r in res]
     ([True, False], [True, False])
     """
     stat = "expected_peak" if "iso_comp_expected_peak_over_breakpoint" in response else "max_amplitude"
@@ -678,7 +678,7 @@ def _expected_peaks(var, m2, duration_s):
     sigma = np.sqrt(np.maximum(var, 0.0))
     with np.errstate(divide="ignore", invalid="ignore"):
         nu0 = np.where(var > 0, np.sqrt(np.maximum(m2, 0.0) / var), 0.0)
-    return sigma, nu0, sigma * peak_factor(nu0, duration_s)
+    return sigma, nu0, sigma * _peak_factor(nu0, duration_s)
 
 
 def random_response(designs_or_matrices, freq_hz, input_psd_g2_hz, duration_s: float) -> dict:
@@ -707,13 +707,13 @@ def random_response(designs_or_matrices, freq_hz, input_psd_g2_hz, duration_s: f
         ``iso_<mode>_expected_peak_frac`` (of rated travel), ``iso_<mode>_expected_peak_over_breakpoint``;
         ``iso_z_expected_peak_over_d_static``; ``corner_expected_peak_{x,y,z}_m``,
         ``expected_min_clearance_{x,y,top,bottom}_in``; ``bump_<group>_expected_peak_over_engage``
-        (NaN without that group); ``linear_valid`` (:func:`linear_valid`).
+        (NaN without that group); ``linear_valid`` (:func:`_linear_valid`).
 
     Notes
     -----
     Response PSD of output o: S_o(f) = Σ_a |H_oa(f)|²·S_a(f) (uncorrelated inputs). Spectral
     moments m_k = ∫ f^k S_o(f) df (trapezoid on the lines), RMS σ = √m₀, zero up-crossing
-    rate ν₀ = √(m₂/m₀) (Rice [1]_), expected largest |x| over T: σ·:func:`peak_factor`(ν₀, T)
+    rate ν₀ = √(m₂/m₀) (Rice [1]_), expected largest |x| over T: σ·:func:`_peak_factor`(ν₀, T)
     (Davenport [2]_). For points (isolators, corners, stops) the moments come from the 6×6
     spectral moment matrices of q, Q_k = ∫ f^k Re(H_q S H_qᴴ) df: σ² = cᵀQ₀c for the row
     c = T(r)_axis, so any number of points costs two quadratic forms.
@@ -758,7 +758,7 @@ def random_response(designs_or_matrices, freq_hz, input_psd_g2_hz, duration_s: f
     out = {"freq_hz": f, "response_psd_g2_hz": psd_u[inverse]}
     sigma, nu0, peak = _expected_peaks(m0, m2, duration_s)
     in_grms = np.sqrt(s_in.T @ w0)
-    for a, ax in enumerate(AXES):
+    for a, ax in enumerate(_AXES):
         out[f"input_grms_{ax}"] = np.full(n, in_grms[a])
         out[f"response_grms_{ax}"] = sigma[:, a]
         out[f"accel_m0_g2_{ax}"] = m0[:, a]
@@ -838,7 +838,7 @@ def sine_response(designs_or_matrices, freq_hz, peak_g) -> dict:
                      system.iso_mask.sum(axis=1), system.corner_pos_m, system.bump_pos_m, system.bump_axis,
                      acc, iso, corner, bump)
     out = {"freq_hz": f, "accel_amplitude_g": acc}
-    for a, ax in enumerate(AXES):
+    for a, ax in enumerate(_AXES):
         out[f"max_accel_amplitude_{ax}_g"] = acc[:, :, a].max(axis=1)
     if not system.has_geometry:
         return out
@@ -853,9 +853,9 @@ def sine_response(designs_or_matrices, freq_hz, peak_g) -> dict:
 
 #: analysis lines per octave of the frequency method (a 5 % damped mode's half-power band 2ζf
 #: spans 14 of them)
-LINES_PER_OCTAVE = 96
+_LINES_PER_OCTAVE = 96
 #: the 1/3-octave band of the isolation metric (as :func:`batsusp.analysis.isolation_at`)
-ISOLATION_BAND_OCTAVE = 1 / 3
+_ISOLATION_BAND_OCTAVE = 1 / 3
 
 
 @dataclass
@@ -877,9 +877,9 @@ class Spectrum:
     bp_level: np.ndarray
 
 
-def analysis_lines(f_lo_hz: float, f_hi_hz: float, extra_hz=()) -> np.ndarray:
-    """:data:`LINES_PER_OCTAVE` geometric lines over [f_lo, f_hi], with ``extra_hz`` (breakpoints) added."""
-    n = max(2, int(np.ceil(LINES_PER_OCTAVE * np.log2(f_hi_hz / f_lo_hz))) + 1)
+def _analysis_lines(f_lo_hz: float, f_hi_hz: float, extra_hz=()) -> np.ndarray:
+    """:data:`_LINES_PER_OCTAVE` geometric lines over [f_lo, f_hi], with ``extra_hz`` (breakpoints) added."""
+    n = max(2, int(np.ceil(_LINES_PER_OCTAVE * np.log2(f_hi_hz / f_lo_hz))) + 1)
     f = np.concatenate([np.geomspace(f_lo_hz, f_hi_hz, n), [x for x in extra_hz if f_lo_hz < x < f_hi_hz]])
     return np.unique(f)
 
@@ -919,14 +919,14 @@ def input_spectrum(inp) -> Spectrum | None:
         cols = _axis_columns(axis)
         if prof.psd is not None:
             p = prof.psd[axis]
-            f = analysis_lines(p.freq_hz[0], p.freq_hz[-1], p.freq_hz)
+            f = _analysis_lines(p.freq_hz[0], p.freq_hz[-1], p.freq_hz)
             out = Spectrum("random", f, np.zeros((f.size, 3)), p.duration_s, p.freq_hz, p.psd_g2_hz * scale**2)
             out.level[:, cols] = (psd_at(f, p.freq_hz, p.psd_g2_hz) * scale**2)[:, None]
             return out
         if prof.sweep is not None:
             sw = prof.sweep
             sc = sw.schedule
-            f = analysis_lines(sw.f_start_hz, sw.f_end_hz, np.concatenate([sc.freq_lo_hz, sc.freq_hi_hz]))
+            f = _analysis_lines(sw.f_start_hz, sw.f_end_hz, np.concatenate([sc.freq_lo_hz, sc.freq_hi_hz]))
             out = Spectrum("sine", f, np.zeros((f.size, 3)), sw.duration_per_axis_s, f, sc.peak_g(f) * scale)
             out.level[:, cols] = out.bp_level[:, None]
             return out
@@ -943,13 +943,13 @@ def input_spectrum(inp) -> Spectrum | None:
     cols = _axis_columns(gen["axis"])
     if gen["type"] == "random":
         fb, pb = np.asarray(gen["freq_hz"], dtype=float), np.asarray(gen["psd_g2_hz"], dtype=float) * scale**2
-        f = analysis_lines(fb[0], fb[-1], fb)
+        f = _analysis_lines(fb[0], fb[-1], fb)
         level = np.zeros((f.size, 3))
         level[:, cols] = psd_at(f, fb, pb)[:, None]
         return Spectrum("random", f, level, float(gen["length_s"]), fb, pb)
     if gen["type"] in ("sine", "swept_sine"):
         f = (np.array([float(gen["freq_hz"])]) if gen["type"] == "sine"
-             else analysis_lines(float(gen["f_start_hz"]), float(gen["f_end_hz"])))
+             else _analysis_lines(float(gen["f_start_hz"]), float(gen["f_end_hz"])))
         level = np.zeros((f.size, 3))
         level[:, cols] = abs(float(gen["amplitude_g"])) * scale
         return Spectrum("sine", f, level, float(gen["length_s"]), f, level[:, cols[0]])
@@ -972,7 +972,7 @@ def record_statistics(accel_g, sample_rate_hz: float, duration_s: float) -> dict
     dict
         ``response_grms_g`` (3,) the record's RMS about its mean; ``nu0_hz`` (3,) from the RMS
         of the first difference (ν₀ = σ_ẋ/(2πσ), Rice); ``expected_peak_accel_g`` (3,)
-        σ·:func:`peak_factor`(ν₀, ``duration_s``).
+        σ·:func:`_peak_factor`(ν₀, ``duration_s``).
     """
     x = np.asarray(accel_g, dtype=float)
     x = x - x.mean(axis=0)
@@ -980,7 +980,7 @@ def record_statistics(accel_g, sample_rate_hz: float, duration_s: float) -> dict
     rate = np.sqrt((np.diff(x, axis=0) ** 2).mean(axis=0)) * sample_rate_hz
     with np.errstate(divide="ignore", invalid="ignore"):
         nu0 = np.where(sigma > 0, rate / (2 * np.pi * sigma), 0.0)
-    return {"response_grms_g": sigma, "nu0_hz": nu0, "expected_peak_accel_g": sigma * peak_factor(nu0, duration_s)}
+    return {"response_grms_g": sigma, "nu0_hz": nu0, "expected_peak_accel_g": sigma * _peak_factor(nu0, duration_s)}
 
 
 def _band_ratio_db(f, s_out, s_in, at_hz: float):
@@ -989,7 +989,7 @@ def _band_ratio_db(f, s_out, s_in, at_hz: float):
     ``s_out`` (n, nf, 3), ``s_in`` (nf, 3): (n, 3) dB; NaN where the input has no power there.
     For a single line (a dwell) its own ratio, if it lies in the band.
     """
-    lo, hi = at_hz * 2 ** (-ISOLATION_BAND_OCTAVE / 2), at_hz * 2 ** (ISOLATION_BAND_OCTAVE / 2)
+    lo, hi = at_hz * 2 ** (-_ISOLATION_BAND_OCTAVE / 2), at_hz * 2 ** (_ISOLATION_BAND_OCTAVE / 2)
     band = (f >= lo) & (f <= hi)
     if not band.any():
         return np.full((s_out.shape[0], 3), np.nan)
@@ -1021,7 +1021,7 @@ def verdicts(designs, inp, spectrum: Spectrum | None = None, isolation_hz: float
     list of dict, one per design, with
         ``verdict`` (:func:`batsusp.feasibility.verdict` of the expected peaks, random, or the
         largest steady-state amplitudes, sine, with the design's requirements); ``method``
-        ``'frequency'``; ``linear_valid`` (:func:`linear_valid`); per axis (3,) arrays
+        ``'frequency'``; ``linear_valid`` (:func:`_linear_valid`); per axis (3,) arrays
         ``peak_accel_g`` (the expected peak or the largest amplitude), ``expected_peak_accel_g``,
         ``response_grms_g`` (NaN for a sine), ``isolation_db`` at ``isolation_hz``.
 
@@ -1029,7 +1029,7 @@ def verdicts(designs, inp, spectrum: Spectrum | None = None, isolation_hz: float
     -----
     The expected peaks enter the verdict as symmetric extremes: an isolator's ±peak along x
     and y, s = D_static ± peak in z, a corner's ±peak along each axis; stops stay unengaged,
-    so silicone strain is 0. Where :func:`linear_valid` is false the linear answer does not
+    so silicone strain is 0. Where :func:`_linear_valid` is false the linear answer does not
     hold and the verdict says so as a reason ("frequency method: not linear …"); method
     ``auto`` runs the time domain for exactly those designs instead.
 
@@ -1065,12 +1065,12 @@ def verdicts(designs, inp, spectrum: Spectrum | None = None, isolation_hz: float
     if spectrum.kind == "random":
         res = random_response(system, spectrum.freq_hz, spectrum.level, spectrum.duration_s)
         stat, s_out, s_in = "expected_peak", res["response_psd_g2_hz"], spectrum.level
-        peak = np.column_stack([res[f"expected_peak_accel_{a}_g"] for a in AXES])
-        grms = np.column_stack([res[f"response_grms_{a}"] for a in AXES])
+        peak = np.column_stack([res[f"expected_peak_accel_{a}_g"] for a in _AXES])
+        grms = np.column_stack([res[f"response_grms_{a}"] for a in _AXES])
     else:
         res = sine_response(system, spectrum.freq_hz, spectrum.level)
         stat, s_out, s_in = "max_amplitude", res["accel_amplitude_g"] ** 2, spectrum.level**2
-        peak = np.column_stack([res[f"max_accel_amplitude_{a}_g"] for a in AXES])
+        peak = np.column_stack([res[f"max_accel_amplitude_{a}_g"] for a in _AXES])
         grms = np.full_like(peak, np.nan)
     iso_db = _band_ratio_db(spectrum.freq_hz, s_out, s_in, isolation_hz)
     at_hz = {d.requirements.isolation_hz for d in designs if d.requirements is not None} - {isolation_hz}
@@ -1081,7 +1081,7 @@ def verdicts(designs, inp, spectrum: Spectrum | None = None, isolation_hz: float
     ax_y = np.where(sh, res[f"iso_roll_{stat}_m"], res[f"iso_shear_{stat}_m"])
     comp = res[f"iso_comp_{stat}_m"]
     tens = res[f"iso_tension_{stat}_m"]
-    corner = np.column_stack([res[f"corner_{stat}_{a}_m"] for a in AXES])
+    corner = np.column_stack([res[f"corner_{stat}_{a}_m"] for a in _AXES])
     valid = res["linear_valid"]
     out = []
     for i, d in enumerate(designs):

@@ -22,13 +22,13 @@ import numpy as np  # noqa: E402
 from . import analysis  # noqa: E402
 from .units import G_M_S2, IN_M  # noqa: E402
 
-AXES = ("X", "Y", "Z")
-ISOLATION_HZ = 35.0
+_AXES = ("X", "Y", "Z")
+_ISOLATION_HZ = 35.0
 #: isolation (transmissibility < 1) starts above √2·f_n: modes below this isolate the cells at 35 Hz
-ISOLATED_BELOW_HZ = ISOLATION_HZ / np.sqrt(2.0)
+_ISOLATED_BELOW_HZ = _ISOLATION_HZ / np.sqrt(2.0)
 #: walls each axis' positive and negative corner deflection approach, with their clearance key
-WALLS = {0: (("front", "x"), ("back", "x")), 1: (("right", "y"), ("left", "y")), 2: (("bottom", "bottom"), ("top", "top"))}
-OUTSIDE = dict(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7)
+_WALLS = {0: (("front", "x"), ("back", "x")), 1: (("right", "y"), ("left", "y")), 2: (("bottom", "bottom"), ("top", "top"))}
+_OUTSIDE = dict(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7)
 
 
 def _title(res, what: str) -> str:
@@ -42,7 +42,7 @@ def _figure(nrows: int, title: str, ncols: int = 1, sharex=True, figsize=(9, 7))
     return fig, axes
 
 
-def time_series(t, columns, labels, ylabel: str, title: str, legends=None):
+def _time_series(t, columns, labels, ylabel: str, title: str, legends=None):
     """One subplot per entry of ``columns``, sharing the time axis.
 
     Parameters
@@ -72,12 +72,12 @@ def time_series(t, columns, labels, ylabel: str, title: str, legends=None):
         if legends is not None and np.ndim(col) == 2:
             for line, name in zip(lines, legends[i]):
                 line.set_label(name)
-            ax.legend(**OUTSIDE)
+            ax.legend(**_OUTSIDE)
     axes[-1, 0].set_xlabel("time [s]")
     return fig
 
 
-def plot_tray_accel(res):
+def _plot_tray_accel(res):
     """1. Tray accelerations (the input), g per axis.
 
     Returns
@@ -85,7 +85,7 @@ def plot_tray_accel(res):
     matplotlib.figure.Figure
     """
     g = res.input.accel_g
-    return time_series(res.t_s, [g[:, i] for i in range(3)], [f"tray {a}" for a in AXES], "g", _title(res, "Tray accelerations"))
+    return _time_series(res.t_s, [g[:, i] for i in range(3)], [f"tray {a}" for a in _AXES], "g", _title(res, "Tray accelerations"))
 
 
 def plot_states(res):
@@ -97,10 +97,10 @@ def plot_states(res):
     matplotlib.figure.Figure
     """
     s = res.states
-    return time_series(res.t_s, [s[:, 0:3] / IN_M, s[:, 6:9] / IN_M, np.degrees(s[:, 3:6]), np.degrees(s[:, 9:12])],
-                       ["displacement [in]", "velocity [in/s]", "angle [deg]", "angular rate [deg/s]"], "",
-                       _title(res, "States"),
-                       legends=[("Dx", "Dy", "Dz"), ("vx", "vy", "vz"), ("φ roll", "θ pitch", "ψ yaw"), ("p", "q", "r")])
+    return _time_series(res.t_s, [s[:, 0:3] / IN_M, s[:, 6:9] / IN_M, np.degrees(s[:, 3:6]), np.degrees(s[:, 9:12])],
+                        ["displacement [in]", "velocity [in/s]", "angle [deg]", "angular rate [deg/s]"], "",
+                        _title(res, "States"),
+                        legends=[("Dx", "Dy", "Dz"), ("vx", "vy", "vz"), ("φ roll", "θ pitch", "ψ yaw"), ("p", "q", "r")])
 
 
 def plot_battery_accel(res):
@@ -111,8 +111,8 @@ def plot_battery_accel(res):
     matplotlib.figure.Figure
     """
     g = res.accel_body_m_s2 / G_M_S2
-    return time_series(res.t_s, [g[:, i] for i in range(3)], [f"battery {a}" for a in AXES], "g",
-                       _title(res, "Battery CG accelerations"))
+    return _time_series(res.t_s, [g[:, i] for i in range(3)], [f"battery {a}" for a in _AXES], "g",
+                        _title(res, "Battery CG accelerations"))
 
 
 def distinct_curves(curves: np.ndarray, tol_frac: float = 0.02) -> list[list[int]]:
@@ -155,9 +155,9 @@ def plot_corner_deflections(res, axis: int):
     d = res.corner_defl_m[:, :, axis] / IN_M
     t = res.t_s
     cl = res.design.clearance_m
-    (pos_wall, pos_key), (neg_wall, neg_key) = WALLS[axis]
+    (pos_wall, pos_key), (neg_wall, neg_key) = _WALLS[axis]
     hi, lo = cl[pos_key] / IN_M, -cl[neg_key] / IN_M
-    fig, axes = _figure(1, _title(res, f"{AXES[axis]} corner displacements"), figsize=(9, 4))
+    fig, axes = _figure(1, _title(res, f"{_AXES[axis]} corner displacements"), figsize=(9, 4))
     ax = axes[0, 0]
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, grp in enumerate(distinct_curves(d)):
@@ -175,10 +175,10 @@ def plot_corner_deflections(res, axis: int):
         gap = min(hi - d.max(), d.min() - lo)
         wall = pos_wall if hi - d.max() <= d.min() - lo else neg_wall
         ax.set_title(f"no wall crossing; closest approach {gap:.3f} in to the {wall} wall", fontsize=9)
-    ax.set_ylabel(f"{AXES[axis]} displacement [in]")
+    ax.set_ylabel(f"{_AXES[axis]} displacement [in]")
     ax.set_xlabel("time [s]")
     ax.grid(True, alpha=0.3)
-    ax.legend(**OUTSIDE)
+    ax.legend(**_OUTSIDE)
     return fig
 
 
@@ -242,14 +242,14 @@ def plot_isolator_deflections(res, index: int | None = None):
             faces = [f for f in faces_of_axis[a] if any((res.bump_pen_m[:, j] > 0).any() for j in idx if bump_faces[j] == f)]
             ax.fill_between(res.t_s, 0, 1, where=contact, color="r", alpha=0.2, lw=0,
                             transform=ax.get_xaxis_transform(), label=f"{'/'.join(faces)} stop contact")
-        ax.set_ylabel(f"{AXES[a]}: {modes[a] if a < 2 else 'comp (+) / tension (−)'} [in]")
+        ax.set_ylabel(f"{_AXES[a]}: {modes[a] if a < 2 else 'comp (+) / tension (−)'} [in]")
         ax.grid(True, alpha=0.3)
-        ax.legend(**OUTSIDE)
+        ax.legend(**_OUTSIDE)
     axes[-1, 0].set_xlabel("time [s]")
     return fig
 
 
-def plot_fft(res, axis: int):
+def _plot_fft(res, axis: int):
     """8–10. Input and response in time [g], and their FFT amplitude spectra [g] (FFTEval).
 
     Returns
@@ -260,13 +260,13 @@ def plot_fft(res, axis: int):
     gout = res.accel_body_m_s2[:, axis] / G_M_S2
     f, a_in = analysis.fft_amplitude(gin, res.input.sample_rate_hz)
     _, a_out = analysis.fft_amplitude(gout, res.input.sample_rate_hz)
-    fig, axes = _figure(3, _title(res, f"FFT — {AXES[axis]} direction"), sharex=False)
+    fig, axes = _figure(3, _title(res, f"FFT — {_AXES[axis]} direction"), sharex=False)
     axes = axes[:, 0]
     axes[0].plot(res.t_s, gin, lw=0.7, label="input")
     axes[0].plot(res.t_s, gout, lw=0.7, label="response")
     axes[0].set_xlabel("time [s]")
     axes[0].set_ylabel("acceleration [g]")
-    axes[0].legend(**OUTSIDE)
+    axes[0].legend(**_OUTSIDE)
     fmax = min(200.0, f[-1])
     for ax, amp, lab in ((axes[1], a_in, "input"), (axes[2], a_out, "response")):
         sel = f <= fmax
@@ -327,7 +327,7 @@ def _spectra(x, spec_input, responses: dict, title: str, input_label: str, xlabe
             bottom = max(vals.min(), top * 10.0 ** -decades)
             ax.set_ylim(bottom, top * (top / bottom) ** 0.05)  # 5 % headroom on the log scale
         ax.set_xlim(x[sel][0], x[sel][-1])
-        ax.set_title(f"{AXES[a]} axis" + ("" if notes is None else "\n" + "\n".join(textwrap.wrap(notes[a], 48))),
+        ax.set_title(f"{_AXES[a]} axis" + ("" if notes is None else "\n" + "\n".join(textwrap.wrap(notes[a], 48))),
                      fontsize=9)
         ax.set_xlabel(xlabel)
         ax.grid(True, which="both", alpha=0.3)
@@ -411,17 +411,17 @@ def plot_psd(freq_hz, psd_input, psd_response, title: str, labels=("input", "res
     f = np.asarray(freq_hz)
     responses = _as_responses(psd_response, labels[1])
     xlim = input_band(f, psd_input)
-    iso = {k: analysis.isolation_from_psd(ISOLATION_HZ, f, psd_input, p).db for k, p in responses.items()}
+    iso = {k: analysis.isolation_from_psd(_ISOLATION_HZ, f, psd_input, p).db for k, p in responses.items()}
     single = len(responses) == 1
-    notes = [f"response/input at {ISOLATION_HZ:g} Hz: {next(iter(iso.values()))[a]:+.1f} dB" if single else
-             f"response/input at {ISOLATION_HZ:g} Hz [dB]: " + ", ".join(f"{k}\u00a0{v[a]:+.1f}" for k, v in iso.items())  # key and value kept on one line
+    notes = [f"response/input at {_ISOLATION_HZ:g} Hz: {next(iter(iso.values()))[a]:+.1f} dB" if single else
+             f"response/input at {_ISOLATION_HZ:g} Hz [dB]: " + ", ".join(f"{k}\u00a0{v[a]:+.1f}" for k, v in iso.items())  # key and value kept on one line
              for a in range(3)]
     return _spectra(f, psd_input, responses, title, labels[0], "frequency [Hz]", "PSD [g²/Hz]", key_table,
-                    xlim=xlim, decades=decades, vlines=[(ISOLATION_HZ, f"{ISOLATION_HZ:g} Hz cell resonance")],
+                    xlim=xlim, decades=decades, vlines=[(_ISOLATION_HZ, f"{_ISOLATION_HZ:g} Hz cell resonance")],
                     notes=notes)
 
 
-def modes_by_direction(m) -> np.ndarray:
+def _modes_by_direction(m) -> np.ndarray:
     """Frequencies ordered x, y, z, roll, pitch, yaw: each the lowest mode that DOF dominates (NaN if none)."""
     out = np.full(6, np.nan)
     for f, d in sorted(zip(m.freqs_hz, m.direction)):
@@ -447,20 +447,20 @@ def plot_modes(modes_by_design: dict, title: str = "Natural frequencies"):
         One axes; the legend (designs, reference lines) outside on the right.
     """
     names = list(modes_by_design)
-    freqs = np.array([modes_by_direction(modes_by_design[n]) for n in names])  # (designs, 6)
+    freqs = np.array([_modes_by_direction(modes_by_design[n]) for n in names])  # (designs, 6)
     fig, axes = _figure(1, title, figsize=(11, 4.5))
     ax = axes[0, 0]
     width = 0.8 / len(names)
     x = np.arange(6)
     for i, name in enumerate(names):
         ax.bar(x + (i - (len(names) - 1) / 2) * width, freqs[i], width, label=name)
-    ax.axhline(ISOLATION_HZ, color="r", ls="--", lw=1.2, label=f"{ISOLATION_HZ:g} Hz cell resonance")
-    ax.axhline(ISOLATED_BELOW_HZ, color="k", ls=":", lw=1.2,
-               label=f"35/√2 = {ISOLATED_BELOW_HZ:.1f} Hz: modes below\nisolate the cells at 35 Hz")
+    ax.axhline(_ISOLATION_HZ, color="r", ls="--", lw=1.2, label=f"{_ISOLATION_HZ:g} Hz cell resonance")
+    ax.axhline(_ISOLATED_BELOW_HZ, color="k", ls=":", lw=1.2,
+               label=f"35/√2 = {_ISOLATED_BELOW_HZ:.1f} Hz: modes below\nisolate the cells at 35 Hz")
     ax.set_xticks(x, [f"{d} mode" for d in analysis.DOF_NAMES])
     ax.set_ylabel("natural frequency [Hz]")
     ax.grid(True, axis="y", alpha=0.3)
-    ax.legend(**OUTSIDE)
+    ax.legend(**_OUTSIDE)
     return fig
 
 
@@ -473,16 +473,16 @@ def simulation_figures(res) -> dict:
         ``"<nn>_<name>"`` → Figure.
     """
     figs = {
-        "01_tray_accel": plot_tray_accel(res),
+        "01_tray_accel": _plot_tray_accel(res),
         "02_states": plot_states(res),
         "03_battery_accel": plot_battery_accel(res),
         "04_corners_x": plot_corner_deflections(res, 0),
         "05_corners_y": plot_corner_deflections(res, 1),
         "06_corners_z": plot_corner_deflections(res, 2),
         "07_isolator": plot_isolator_deflections(res),
-        "08_fft_x": plot_fft(res, 0),
-        "09_fft_y": plot_fft(res, 1),
-        "10_fft_z": plot_fft(res, 2),
+        "08_fft_x": _plot_fft(res, 0),
+        "09_fft_y": _plot_fft(res, 1),
+        "10_fft_z": _plot_fft(res, 2),
     }
     gin = res.input.accel_g
     gout = res.accel_body_m_s2 / G_M_S2

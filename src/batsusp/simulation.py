@@ -19,9 +19,9 @@ from .steps import StepPlan, plan_steps
 from .units import G_M_S2, IN_M, LBF_N
 
 #: the cells' resonance (section 1.2): the vibration metric is the isolation there
-ISOLATION_HZ = 35.0
+_ISOLATION_HZ = 35.0
 #: the response SRS a requirement's limit is judged on: the sweep's grid (1–200 Hz, 1/12 octave, Q = 10)
-SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE, SRS_Q = 1.0, 200.0, 12, 10.0
+_SRS_F_MIN_HZ, _SRS_F_MAX_HZ, _SRS_PER_OCTAVE, _SRS_Q = 1.0, 200.0, 12, 10.0
 
 
 
@@ -159,7 +159,7 @@ def warm_up(echo=None) -> None:
     _WARM = True
 
 
-def bump_strain(res: SimResult) -> np.ndarray:
+def _bump_strain(res: SimResult) -> np.ndarray:
     """Silicone strain (fraction) per element; NaN for linear stops, which have no thickness."""
     thick = res.arrays.bump_props[:, kernel.B_THICK]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -200,7 +200,7 @@ def _timeseries_frame(res: SimResult):
     for c in range(8):
         for i, ax in enumerate("xyz"):
             cols[f"corner_{c + 1}_{ax}_m"] = res.corner_defl_m[:, c, i]
-    strain = bump_strain(res)
+    strain = _bump_strain(res)
     for j, (face, point) in enumerate(res.arrays.bump_labels):
         if res.arrays.bump_props[j, kernel.B_THICK] > 0:
             cols[f"bump_{face}_{point}_strain"] = strain[:, j]
@@ -234,7 +234,7 @@ def summarize(res: SimResult) -> dict:
     ok = slice(0, res.input.n if res.n_ok is None else max(res.n_ok, 1))  # the samples before any divergence
     iso = res.iso_defl_m[ok]
     c = res.corner_defl_m[ok]
-    strain = bump_strain(res)[ok]
+    strain = _bump_strain(res)[ok]
     max_strain, contact = {}, np.zeros(iso.shape[0], dtype=bool)
     for g, b in d.bumps.items():
         idx = [i for i, (f, _) in enumerate(res.arrays.bump_labels) if f in geometry.GROUP_FACES[g]]
@@ -260,7 +260,7 @@ def summarize(res: SimResult) -> dict:
         from .analysis import isolation_at
 
         with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
-            iso35 = isolation_at(ISOLATION_HZ, g_in, g_out, res.input.sample_rate_hz)
+            iso35 = isolation_at(_ISOLATION_HZ, g_in, g_out, res.input.sample_rate_hz)
         excited = np.abs(g_in).max(axis=0) > 0
         isolation = {ax: float(iso35.db[i]) if excited[i] else float("nan") for i, ax in enumerate("xyz")}
     summary = {
@@ -304,8 +304,8 @@ def _time_response(res: SimResult, g_in, g_out, spectrum, stats) -> Response:
     if kind == "shock" and req.needs_srs:
         from .analysis import srs, srs_freqs
 
-        out.srs_freqs_hz = srs_freqs(SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE)
-        out.srs_g = srs(g_out, fs, out.srs_freqs_hz, q=SRS_Q).T
+        out.srs_freqs_hz = srs_freqs(_SRS_F_MIN_HZ, _SRS_F_MAX_HZ, _SRS_PER_OCTAVE)
+        out.srs_g = srs(g_out, fs, out.srs_freqs_hz, q=_SRS_Q).T
     if kind == "vibration" and req.needs_isolation:
         from .analysis import isolation_at
 
@@ -325,7 +325,7 @@ def _method_verdict(res: SimResult, spectrum):
     asked = res.input.meta.get("method", DEFAULT_METHOD)
     if spectrum is None or asked == "time":
         return "time", None
-    fv = verdicts([res.design], res.input, spectrum, isolation_hz=ISOLATION_HZ)[0]
+    fv = verdicts([res.design], res.input, spectrum, isolation_hz=_ISOLATION_HZ)[0]
     if asked == "frequency" or fv["linear_valid"]:
         return "frequency", fv
     return "time", fv

@@ -29,13 +29,13 @@ from .errors import ConfigError
 from .paths import data_root
 from .units import G_M_S2
 
-STATUS_LABEL = {"R": "read in the standard", "S": "secondary source", "D": "derived"}
-KINDS = ("random", "sine_sweep", "sine_dwell", "shock")
-MIN_SAMPLE_RATE_HZ = 2000.0  # floor of the automatic rate (the shipped inputs' rate)
-SAMPLES_PER_PULSE = 20  # at least this many samples per shock pulse
-RATE_PER_TOP_FREQ = 10  # sample rate at least this multiple of a sweep's or PSD's top frequency
-DECAY_S = 0.5  # a shock record runs at least this long after the pulse ends
-DEFAULT_LENGTH_S = {"random": 60.0, "sine_dwell": 10.0, "shock": 1.0}
+_STATUS_LABEL = {"R": "read in the standard", "S": "secondary source", "D": "derived"}
+_KINDS = ("random", "sine_sweep", "sine_dwell", "shock")
+_MIN_SAMPLE_RATE_HZ = 2000.0  # floor of the automatic rate (the shipped inputs' rate)
+_SAMPLES_PER_PULSE = 20  # at least this many samples per shock pulse
+_RATE_PER_TOP_FREQ = 10  # sample rate at least this multiple of a sweep's or PSD's top frequency
+_DECAY_S = 0.5  # a shock record runs at least this long after the pulse ends
+_DEFAULT_LENGTH_S = {"random": 60.0, "sine_dwell": 10.0, "shock": 1.0}
 
 
 def _data() -> dict:
@@ -63,7 +63,7 @@ class Provenance:
 
     @property
     def status_label(self) -> str:
-        return STATUS_LABEL[self.status]
+        return _STATUS_LABEL[self.status]
 
 
 @dataclass(frozen=True)
@@ -83,11 +83,11 @@ class PsdAxis:
     @property
     def grms_g(self) -> float:
         """Overall RMS (g) of the breakpoints by exact log-log integration."""
-        return grms_loglog(self.freq_hz, self.psd_g2_hz)
+        return _grms_loglog(self.freq_hz, self.psd_g2_hz)
 
     def psd_at(self, freq_hz) -> np.ndarray:
         """The PSD (g²/Hz) at ``freq_hz``, log-log interpolated; 0 outside the breakpoints."""
-        return psd_loglog(self.freq_hz, self.psd_g2_hz, freq_hz)
+        return _psd_loglog(self.freq_hz, self.psd_g2_hz, freq_hz)
 
 
 @dataclass(frozen=True)
@@ -224,7 +224,7 @@ class Profile:
 
     @property
     def status_label(self) -> str:
-        return STATUS_LABEL[self.status]
+        return _STATUS_LABEL[self.status]
 
     @property
     def resolved(self) -> bool:
@@ -244,7 +244,7 @@ class Profile:
 
 # --------------------------------------------------------------------------- numerics
 
-def psd_loglog(freq_bp_hz, psd_bp, freq_hz) -> np.ndarray:
+def _psd_loglog(freq_bp_hz, psd_bp, freq_hz) -> np.ndarray:
     """PSD breakpoints log-log interpolated at ``freq_hz``; zero outside the breakpoints.
 
     Parameters
@@ -263,7 +263,7 @@ def psd_loglog(freq_bp_hz, psd_bp, freq_hz) -> np.ndarray:
 
     Examples
     --------
-    >>> round(float(psd_loglog([10, 40], [1.0, 1.0 / 16], [20])[0]), 12)
+    >>> round(float(_psd_loglog([10, 40], [1.0, 1.0 / 16], [20])[0]), 12)
     0.25
     """
     f = np.asarray(freq_hz, dtype=float)
@@ -274,7 +274,7 @@ def psd_loglog(freq_bp_hz, psd_bp, freq_hz) -> np.ndarray:
     return out
 
 
-def grms_loglog(freq_hz, psd_g2_hz) -> float:
+def _grms_loglog(freq_hz, psd_g2_hz) -> float:
     """Overall RMS of PSD breakpoints joined by straight lines on log-log axes (exact integral).
 
     On each segment PSD = W1·(f/f1)^b with b = log(W2/W1)/log(f2/f1); its area is
@@ -294,7 +294,7 @@ def grms_loglog(freq_hz, psd_g2_hz) -> float:
 
     Examples
     --------
-    >>> round(grms_loglog([20, 2000], [0.04, 0.04]), 3)
+    >>> round(_grms_loglog([20, 2000], [0.04, 0.04]), 3)
     8.899
     """
     f = np.asarray(freq_hz, dtype=float)
@@ -309,7 +309,7 @@ def grms_loglog(freq_hz, psd_g2_hz) -> float:
     return math.sqrt(area)
 
 
-def log_sweep_phase(t_s, f_start_hz: float, f_end_hz: float, cycle_s: float):
+def _log_sweep_phase(t_s, f_start_hz: float, f_end_hz: float, cycle_s: float):
     """Frequency (Hz) and phase (rad) of an up-and-down logarithmic sweep at ``t_s``.
 
     Up for ``cycle_s/2`` (f = f_start·e^(k t), k = ln(f_end/f_start)/(cycle_s/2)), then down
@@ -340,7 +340,7 @@ def log_sweep_phase(t_s, f_start_hz: float, f_end_hz: float, cycle_s: float):
     return freq, phase
 
 
-def corridor_trapezoid(lower_ms_g, upper_ms_g):
+def _corridor_trapezoid(lower_ms_g, upper_ms_g):
     """The trapezoid in the middle of an acceleration corridor (corners ``(t_ms, g)``).
 
     Lower curve A-B-C-D and upper curve E-F-G-H (four points each, as R100 Annex 8C and
@@ -399,8 +399,8 @@ def _common_options(kind: str, raw: dict) -> dict:
             "name": {"type": "string", "default": None, "what": "input name [default: standard-axis-options]"},
             "sample_rate_hz": {"type": "number", "default": None, "min_exclusive": 0,
                                "what": "record sample rate [default: automatic, see docs/standards.md]"}}
-    if kind in DEFAULT_LENGTH_S:
-        opts["length_s"] = {"type": "number", "default": None if kind == "shock" else DEFAULT_LENGTH_S[kind],
+    if kind in _DEFAULT_LENGTH_S:
+        opts["length_s"] = {"type": "number", "default": None if kind == "shock" else _DEFAULT_LENGTH_S[kind],
                             "min_exclusive": 0, "what": "record length (s)"}
     if kind == "random":
         opts["seed"] = {"type": "integer", "default": 0, "what": "random-phase seed"}
@@ -654,7 +654,7 @@ def _psd(psd: dict, raw: dict, prov: list) -> dict:
             printed = float(ax["grms_printed"])
             prov += [_prov(f"{key}: breakpoints (Hz, g2/Hz)", list(zip(ax["freq_hz"], ax["psd_g2_hz"])), psd["ref"]),
                      _prov(f"{key}: printed grms", ax["grms_printed"], psd["ref"])]
-        prov.append(_derived(f"{key}: grms by log-log integration", f"{grms_loglog(f, p):.4f}", "exact integral of the breakpoints"))
+        prov.append(_derived(f"{key}: grms by log-log integration", f"{_grms_loglog(f, p):.4f}", "exact integral of the breakpoints"))
         axes = list(raw["axes"]) if key == "all" else [key]
         for a in axes:
             out[a] = PsdAxis(a, f, p, printed, hours * 3600.0)
@@ -666,7 +666,7 @@ def _pulse(case: dict, mass_kg, prov: list) -> Pulse:
     shape = p["shape"]
     if shape == "corridor_trapezoid":
         c = case["corridor"]
-        t, g = corridor_trapezoid(c["lower_ms_g"], c["upper_ms_g"])
+        t, g = _corridor_trapezoid(c["lower_ms_g"], c["upper_ms_g"])
         prov += [_prov("corridor lower (ms, g)", c["lower_ms_g"], c["ref"]), _prov("corridor upper (ms, g)", c["upper_ms_g"], c["ref"]),
                  _derived("trapezoid corners (ms, g)", [[float(a), float(b)] for a, b in zip(t, g)], "middle of the corridor")]
         return Pulse("trapezoid", float(g[1]), float(t[-1] - t[0]), t, g, *_corridor_arrays(c))
@@ -718,32 +718,32 @@ def list_standards():
     for name, raw in _data()["profiles"].items():
         refs = _refs_of(raw)
         status = "S" if any(_ref(r)["status"] == "S" for r in refs) else "R"
-        rows.append({"name": name, "what": raw["what"], "kind": raw["kind"], "status": STATUS_LABEL[status],
+        rows.append({"name": name, "what": raw["what"], "kind": raw["kind"], "status": _STATUS_LABEL[status],
                      "source": "; ".join(dict.fromkeys(_ref(r)["document"] for r in refs))})
     return pd.DataFrame(rows, columns=["name", "what", "kind", "status", "source"])
 
 
-def not_shipped() -> dict:
+def _not_shipped() -> dict:
     """Profiles and options batsusp does not ship, each with the reason (name → reason)."""
     return dict(_data()["not_shipped"])
 
 
 # --------------------------------------------------------------------------- records
 
-def min_sample_rate_hz(prof: Profile) -> float:
+def _min_sample_rate_hz(prof: Profile) -> float:
     """The lowest sample rate a record of ``prof`` may use (Hz).
 
-    At least ``SAMPLES_PER_PULSE`` (20) samples per shock pulse and ``RATE_PER_TOP_FREQ``
+    At least ``_SAMPLES_PER_PULSE`` (20) samples per shock pulse and ``_RATE_PER_TOP_FREQ``
     (10) times the top frequency of a sweep, dwell or PSD.
     """
     if prof.pulse is not None:
-        return SAMPLES_PER_PULSE / (prof.pulse.duration_ms * 1e-3)
-    return RATE_PER_TOP_FREQ * prof.top_freq_hz
+        return _SAMPLES_PER_PULSE / (prof.pulse.duration_ms * 1e-3)
+    return _RATE_PER_TOP_FREQ * prof.top_freq_hz
 
 
-def default_sample_rate_hz(prof: Profile) -> float:
+def _default_sample_rate_hz(prof: Profile) -> float:
     """The automatic sample rate (Hz): the minimum rounded up to 1 kHz, and at least 2 kHz."""
-    return max(MIN_SAMPLE_RATE_HZ, 1000.0 * math.ceil(min_sample_rate_hz(prof) / 1000.0 - 1e-9))
+    return max(_MIN_SAMPLE_RATE_HZ, 1000.0 * math.ceil(_min_sample_rate_hz(prof) / 1000.0 - 1e-9))
 
 
 def standard_input(spec: Mapping, mass_kg: float | None = None, sample_rate_hz: float | None = None):
@@ -762,8 +762,8 @@ def standard_input(spec: Mapping, mass_kg: float | None = None, sample_rate_hz: 
     mass_kg : float, optional
         Battery mass (kg, the config's ``battery.mass_kg``); needed by the mass rules.
     sample_rate_hz : float, optional
-        Record sample rate (Hz). Default automatic: :func:`default_sample_rate_hz`. A rate
-        below :func:`min_sample_rate_hz` is refused.
+        Record sample rate (Hz). Default automatic: :func:`_default_sample_rate_hz`. A rate
+        below :func:`_min_sample_rate_hz` is refused.
 
     Returns
     -------
@@ -804,18 +804,18 @@ def standard_input(spec: Mapping, mass_kg: float | None = None, sample_rate_hz: 
     i_axis = "xyz".index(axis)
     rate = choice["sample_rate_hz"] or sample_rate_hz
     if rate is None:
-        rate = default_sample_rate_hz(prof)
-    elif rate < min_sample_rate_hz(prof) - 1e-9:
-        raise _err("sample_rate_hz", f"{rate:g} is too low for {name}; allowed: >= {min_sample_rate_hz(prof):g} Hz "
+        rate = _default_sample_rate_hz(prof)
+    elif rate < _min_sample_rate_hz(prof) - 1e-9:
+        raise _err("sample_rate_hz", f"{rate:g} is too low for {name}; allowed: >= {_min_sample_rate_hz(prof):g} Hz "
                                      f"({'20 samples per pulse' if prof.pulse else '10 x the top frequency'})")
     rate = float(rate)
 
     if prof.kind == "shock":
         end_s = prof.pulse.end_ms * 1e-3
-        length = choice["length_s"] if choice["length_s"] is not None else max(DEFAULT_LENGTH_S["shock"], end_s + DECAY_S)
-        if length < end_s + DECAY_S - 1e-12:
-            raise _err("length_s", f"{length:g} is too short for {name}; allowed: >= {end_s + DECAY_S:g} s "
-                                   f"(the pulse plus {DECAY_S} s for the response to decay)")
+        length = choice["length_s"] if choice["length_s"] is not None else max(_DEFAULT_LENGTH_S["shock"], end_s + _DECAY_S)
+        if length < end_s + _DECAY_S - 1e-12:
+            raise _err("length_s", f"{length:g} is too short for {name}; allowed: >= {end_s + _DECAY_S:g} s "
+                                   f"(the pulse plus {_DECAY_S} s for the response to decay)")
         t = np.arange(int(round(length * rate))) / rate
         sign = -1.0 if "-" in (choice.get("direction"), choice.get("sign")) else 1.0
         trace_g = sign * prof.pulse.accel_g(t)
@@ -837,7 +837,7 @@ def standard_input(spec: Mapping, mass_kg: float | None = None, sample_rate_hz: 
     else:
         sw = prof.sweep
         t = np.arange(int(round(sw.cycle_s * rate))) / rate
-        freq, phase = log_sweep_phase(t, sw.f_start_hz, sw.f_end_hz, sw.cycle_s)
+        freq, phase = _log_sweep_phase(t, sw.f_start_hz, sw.f_end_hz, sw.cycle_s)
         trace_g = sw.schedule.peak_g(np.clip(freq, sw.f_start_hz, sw.f_end_hz)) * np.sin(phase)
         full_s = sw.duration_per_axis_s
         how = f"log sweep {sw.f_start_hz:g}-{sw.f_end_hz:g}-{sw.f_start_hz:g} Hz in {sw.cycle_s / 60:g} min (one cycle)"
@@ -918,4 +918,4 @@ def standards_table():
 
     return Table("standards", list_standards().to_dict("records"),
                  [Column("name", align="<"), Column("kind", align="<"), Column("status", align="<"), Column("what", align="<")],
-                 notes=["", "not shipped: " + ", ".join(not_shipped()) + " (see docs/standards.md)"])
+                 notes=["", "not shipped: " + ", ".join(_not_shipped()) + " (see docs/standards.md)"])
