@@ -3,7 +3,7 @@ and damping ratios that make the model reproduce a recorded drop or shake.
 
 A record holds the tray input (``t_s, x_g, y_g, z_g``) and the battery's measured acceleration
 in body axes, as batsusp outputs it (``resp_x_g, resp_y_g, resp_z_g``; optional
-``iso_<point>_{x,y,z}_m`` deflections, compared after the fit). :func:`calibrate` fits, by
+``iso_<point>_{x,y,z}_m`` deflections, compared after the fit). :func:`_calibrate` fits, by
 :func:`scipy.optimize.least_squares`, the per-mode stiffness scale factors (shear, roll, comp,
 tension) of the stiffness set the record's kind uses, the damping ratios (ζ_low and ζ_high, or
 the one constant ζ), and a silicone pressure scale when the record engages silicone stops.
@@ -31,13 +31,13 @@ from .steps import plan_steps
 from .uncertainty import MODES, default_tolerances, perturbed_design
 from .units import G_M_S2
 
-RESP_COLUMNS = ("resp_x_g", "resp_y_g", "resp_z_g")
+_RESP_COLUMNS = ("resp_x_g", "resp_y_g", "resp_z_g")
 #: bounds of the fitted parameters: scale factors, damping ratios
-SCALE_BOUNDS = (0.05, 20.0)
-ZETA_BOUNDS = (1e-4, 0.95)
-#: forward-difference step, relative to max(|θ|, FD_FLOOR)
-FD_REL, FD_FLOOR = 1e-6, 1e-2
-Z95 = 1.959963984540054
+_SCALE_BOUNDS = (0.05, 20.0)
+_ZETA_BOUNDS = (1e-4, 0.95)
+#: forward-difference step, relative to max(|θ|, _FD_FLOOR)
+_FD_REL, _FD_FLOOR = 1e-6, 1e-2
+_Z95 = 1.959963984540054
 
 
 @dataclass
@@ -60,7 +60,7 @@ def read_calibration_record(path, kind: str = "shock") -> Record:
     if path.suffix.lower() not in (".csv", ".parquet"):
         raise BatsuspError(f"RECORD: {path.name}: suffix {path.suffix!r} not allowed; allowed: .csv, .parquet")
     inp = read_record(path, columns=["x_g", "y_g", "z_g"], kind=kind, name=path.stem)
-    resp = read_record(path, columns=list(RESP_COLUMNS), kind=kind)
+    resp = read_record(path, columns=list(_RESP_COLUMNS), kind=kind)
     import pandas as pd
 
     df = pd.read_parquet(path) if path.suffix.lower() == ".parquet" else pd.read_csv(path)
@@ -72,7 +72,7 @@ def read_calibration_record(path, kind: str = "shock") -> Record:
 
 
 @dataclass
-class CalibrationResult:
+class _CalibrationResult:
     """The fit: values per parameter, their 95 % intervals and identifiability, the residual."""
 
     names: list  # fitted parameter names: shear, roll, comp, tension, zeta_low, zeta_high | zeta, [silicone]
@@ -143,7 +143,7 @@ class _Model:
         theta = np.asarray(theta, dtype=float)
         steps, points = [], [theta]
         for i in free:
-            h = FD_REL * max(abs(theta[i]), FD_FLOOR)
+            h = _FD_REL * max(abs(theta[i]), _FD_FLOOR)
             if theta[i] + h > hi[i]:
                 h = -h  # backward at an upper bound
             p = theta.copy()
@@ -172,11 +172,11 @@ def _intervals(r, jac, free):
         jn = jac[:, live] / norms[live]
         cov_n = np.linalg.pinv(jn.T @ jn, rcond=1e-12, hermitian=True)
         var = np.diag(cov_n) * s2 / norms[live] ** 2
-        hw[live] = Z95 * np.sqrt(np.maximum(var, 0.0))
+        hw[live] = _Z95 * np.sqrt(np.maximum(var, 0.0))
     return hw
 
 
-def calibrate(design: Design, record: Record, fit_silicone: bool | None = None, max_rounds: int = 4) -> CalibrationResult:
+def _calibrate(design: Design, record: Record, fit_silicone: bool | None = None, max_rounds: int = 4) -> _CalibrationResult:
     """Fit ``design``'s stiffness scales and damping to ``record`` (docs/model.md §16.3).
 
     Parameters
@@ -193,7 +193,7 @@ def calibrate(design: Design, record: Record, fit_silicone: bool | None = None, 
 
     Returns
     -------
-    CalibrationResult
+    _CalibrationResult
         Values (fitted, or the catalogue's where not identifiable), 95 % intervals,
         identifiability, the RMS residual (g) and the fitted design.
     """
@@ -226,8 +226,8 @@ def calibrate(design: Design, record: Record, fit_silicone: bool | None = None, 
         prior["silicone"] = 1.0
         tol["silicone"] = tol_all["silicone_pressure"]
     model.names = names
-    lo = np.array([ZETA_BOUNDS[0] if n.startswith("zeta") else SCALE_BOUNDS[0] for n in names])
-    hi = np.array([ZETA_BOUNDS[1] if n.startswith("zeta") else SCALE_BOUNDS[1] for n in names])
+    lo = np.array([_ZETA_BOUNDS[0] if n.startswith("zeta") else _SCALE_BOUNDS[0] for n in names])
+    hi = np.array([_ZETA_BOUNDS[1] if n.startswith("zeta") else _SCALE_BOUNDS[1] for n in names])
     theta0 = np.clip(np.array([prior[n] for n in names]), lo, hi)
     ref = np.array([prior[n] for n in names])
 
@@ -273,8 +273,8 @@ def calibrate(design: Design, record: Record, fit_silicone: bool | None = None, 
     interval = {n: [float(theta[i] - hw[i]), float(theta[i] + hw[i])] if np.isfinite(hw[i]) else [None, None]
                 for i, n in enumerate(names)}
     ident = {n: i not in fixed for i, n in enumerate(names)}
-    out = CalibrationResult(names, {n: float(prior[n]) for n in names}, value, interval, ident,
-                            {n: float(tol[n]) for n in names}, rms, rms_prior, sset, fitted, design, record, hist[0], nfev)
+    out = _CalibrationResult(names, {n: float(prior[n]) for n in names}, value, interval, ident,
+                             {n: float(tol[n]) for n in names}, rms, rms_prior, sset, fitted, design, record, hist[0], nfev)
     if record.iso_m:
         out.iso_rms_residual_m = _iso_residual(fitted, record)
     return out
@@ -294,7 +294,7 @@ def _iso_residual(design: Design, record: Record) -> float | None:
 
 # --------------------------------------------------------------------------- outputs
 
-def overlay_dict(result: CalibrationResult) -> dict:
+def _overlay_dict(result: _CalibrationResult) -> dict:
     """``fitted_catalog.yaml``: the identifiable stiffness values (and silicone curves) of the
     fitted design, tagged ``fitted:<record file name>``, each with its 95 % interval as tolerance."""
     source = f"fitted:{result.record.path.name}"
@@ -332,7 +332,7 @@ def _rebased_inputs(inputs: list, base_dir: Path) -> list:
     return out
 
 
-def calibrated_config(result: CalibrationResult, raw: dict, base_dir: Path, overlay_name: str) -> dict:
+def _calibrated_config(result: _CalibrationResult, raw: dict, base_dir: Path, overlay_name: str) -> dict:
     """``calibrated.yaml``: the config with the overlay added to ``catalogs:`` and the fitted
     damping ratios (those the record identified)."""
     out = {k: v for k, v in raw.items() if k != "sweep"}
@@ -357,7 +357,7 @@ def calibrated_config(result: CalibrationResult, raw: dict, base_dir: Path, over
     return out
 
 
-def plot_fit(result: CalibrationResult, path: Path) -> Path:
+def _plot_fit(result: _CalibrationResult, path: Path) -> Path:
     """Measured vs fitted (and catalogue) battery acceleration per axis."""
     import matplotlib
 
@@ -395,7 +395,7 @@ def run_calibrate(config, record, out_dir, kind: str = "shock", fit_silicone: bo
     kind : {"shock", "vibration"}
         The test's kind, which picks the stiffness set (unless the config fixes ``stiffness:``).
     fit_silicone : bool, optional
-        See :func:`calibrate`.
+        See :func:`_calibrate`.
 
     Returns
     -------
@@ -414,17 +414,17 @@ def run_calibrate(config, record, out_dir, kind: str = "shock", fit_silicone: bo
         raise BatsuspError("isolator.part: calibrate writes a catalogue overlay, so it needs a catalogued part "
                            "(not an inline one)")
     rec = read_calibration_record(record, kind=kind)
-    result = calibrate(design, rec, fit_silicone=fit_silicone)
+    result = _calibrate(design, rec, fit_silicone=fit_silicone)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     doc = result.to_json()
     files = {"calibration": out / "calibration.json", "overlay": out / "fitted_catalog.yaml",
              "config": out / "calibrated.yaml", "figure": out / "fit.png"}
     files["calibration"].write_text(json.dumps(doc, indent=2))
-    files["overlay"].write_text(yaml.safe_dump(overlay_dict(result), sort_keys=False, allow_unicode=True))
-    cfg = calibrated_config(result, raw, resolve_config(config).resolve().parent, files["overlay"].name)
+    files["overlay"].write_text(yaml.safe_dump(_overlay_dict(result), sort_keys=False, allow_unicode=True))
+    cfg = _calibrated_config(result, raw, resolve_config(config).resolve().parent, files["overlay"].name)
     files["config"].write_text(yaml.safe_dump(cfg, sort_keys=False, allow_unicode=True))
-    plot_fit(result, files["figure"])
+    _plot_fit(result, files["figure"])
     doc["files"] = {k: str(v) for k, v in files.items()}
     return doc
 

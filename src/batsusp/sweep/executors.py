@@ -19,7 +19,7 @@ from typing import Callable, Iterable, Protocol
 from ..errors import BatsuspError
 
 #: seconds to wait for a Dask scheduler given by --scheduler before giving up
-CONNECT_TIMEOUT_S = 5
+_CONNECT_TIMEOUT_S = 5
 
 
 class ChunkTask:
@@ -106,7 +106,7 @@ class DaskExecutor:
     client : distributed.Client, optional
         A ready client (yours: it is not closed here).
     scheduler : str, optional
-        Without ``client``: a scheduler address to connect to, within :data:`CONNECT_TIMEOUT_S`.
+        Without ``client``: a scheduler address to connect to, within :data:`_CONNECT_TIMEOUT_S`.
         Without either, a ``LocalCluster`` of ``workers`` processes is started (and closed by
         :meth:`close`).
     workers : int, optional
@@ -128,11 +128,11 @@ class DaskExecutor:
             self.client = client
         elif scheduler:
             try:
-                self.client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+                self.client = Client(scheduler, timeout=_CONNECT_TIMEOUT_S)
             except (OSError, TimeoutError, ValueError) as exc:
                 why = "" if isinstance(exc, (OSError, TimeoutError)) else \
                     f" ({str(exc).splitlines()[0] if str(exc) else 'bad address'})"
-                raise BatsuspError(f"--scheduler: cannot reach {scheduler} within {CONNECT_TIMEOUT_S} s{why}; "
+                raise BatsuspError(f"--scheduler: cannot reach {scheduler} within {_CONNECT_TIMEOUT_S} s{why}; "
                                    "start a scheduler there, or leave --scheduler out for a LocalCluster") from None
         else:
             self.cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1, processes=True,

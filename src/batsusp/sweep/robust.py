@@ -5,7 +5,7 @@ so the vibration reuse and the step check apply to the samples as they do to the
 each nominal row gains the robust columns (:data:`ROBUST_COLUMNS`).
 
 The draws of a design are seeded by the config's seed and its *isolator design* (the design
-parameters without the stops, :func:`isolator_key`): the stop variants of one isolator design
+parameters without the stops, :func:`_isolator_key`): the stop variants of one isolator design
 see the same draws (common random numbers), so their samples share vibration runs exactly as
 the nominal variants do, the cost stays within ``samples`` × the nominal sweep, and the draws
 depend on neither the chunk nor the worker.
@@ -25,14 +25,14 @@ from ..space import design_params
 from ..uncertainty import PARAMS, draw_unit, largest, sample_design, tolerances_for
 from .rows import evaluate_designs
 
-MODES = ("shear", "roll", "comp", "tension")
+_MODES = ("shear", "roll", "comp", "tension")
 #: the columns every row gains under ``uncertainty:``
 ROBUST_COLUMNS = ("p_feasible", "p_feasible_all_inputs", "feasible_robust", "robust_samples",
-                  *(f"worst_iso_{m}_frac" for m in MODES), *(f"worst_clearance_{g}_in" for g in GROUPS),
+                  *(f"worst_iso_{m}_frac" for m in _MODES), *(f"worst_clearance_{g}_in" for g in GROUPS),
                   *(f"worst_bump_strain_{g}" for g in GROUPS), "fragile_to", "tolerances")
 
 
-def isolator_key(design: Design) -> str:
+def _isolator_key(design: Design) -> str:
     """The design's parameters without its stops, hashed: what its draws are seeded by."""
     p = {k: v for k, v in design_params(design).items() if not k.startswith("bump_")}
     return hashlib.sha256(json.dumps(p, sort_keys=True, default=str).encode()).hexdigest()[:16]
@@ -43,7 +43,7 @@ def sample_designs(design: Design, unc, stiffness_sets) -> tuple[list, np.ndarra
     tolerances they were drawn with. Each sample's isolator is named ``<part>~<k>``, so that
     only samples of equal draws can share a vibration run."""
     tol = tolerances_for(design, unc.tolerance, stiffness_sets)
-    z = draw_unit(unc.samples, unc.seed, isolator_key(design))
+    z = draw_unit(unc.samples, unc.seed, _isolator_key(design))
     out = []
     for k, row in enumerate(z):
         d = sample_design(design, row, tol)
@@ -121,7 +121,7 @@ def robust_columns(designs: list[Design], inputs, unc, step_check: bool = True, 
         p = float(ok.mean())
         c = {"p_feasible": p, "p_feasible_all_inputs": float(feasible_all[start].mean()),
              "feasible_robust": bool(p >= unc.p_required), "robust_samples": int(unc.samples)}
-        for m in MODES:
+        for m in _MODES:
             c[f"worst_iso_{m}_frac"] = _worst([r[f"max_iso_{m}_frac"] for r in sr], "max")
         for g in GROUPS:
             c[f"worst_clearance_{g}_in"] = _worst([r[f"min_clearance_{g}_in"] for r in sr], "min")
