@@ -21,11 +21,11 @@ from .tray import KINDS, TrayInput, psd_at, psd_noise  # noqa: F401 (psd_at: par
 from .units import G_M_S2
 
 SHIPPED = ("vibration", "typical_shock", "severe_shock")
-AXES = ("x", "y", "z")
+_AXES = ("x", "y", "z")
 #: the key prefix of errors when the loader does not know the input's place in the config
-NO_KEY = "inputs[]"
+_NO_KEY = "inputs[]"
 #: a generated pulse needs at least this many samples over its duration
-MIN_PULSE_SAMPLES = 10
+_MIN_PULSE_SAMPLES = 10
 
 
 # --------------------------------------------------------------------------- checks
@@ -69,11 +69,11 @@ def _check_name(key: str, name):
         _fail(key, "must be a non-empty text", name)
 
 
-def check_generator(type_: str, params: dict, key: str = NO_KEY) -> None:
+def _check_generator(type_: str, params: dict, key: str = _NO_KEY) -> None:
     """Check a generator's full parameters (defaults filled in); errors name ``key.<parameter>``.
 
     Lengths, sample rates, durations and frequencies must be > 0, peaks and amplitudes non-zero,
-    a pulse must end inside its record and span at least :data:`MIN_PULSE_SAMPLES` samples, a
+    a pulse must end inside its record and span at least :data:`_MIN_PULSE_SAMPLES` samples, a
     sweep must rise (f_end_hz > f_start_hz), and no frequency may pass the Nyquist frequency.
     """
     k = lambda name: f"{key}.{name}"  # noqa: E731
@@ -95,9 +95,9 @@ def check_generator(type_: str, params: dict, key: str = NO_KEY) -> None:
             _fail(k("duration_ms"), f"the pulse (start_s {start:g} s + {dur_ms:g} ms) runs past the record's "
                   f"length_s {length:g} s; allowed: start_s + duration ≤ length_s", params["duration_ms"])
         per_pulse = dur_ms * 1e-3 * fs
-        if per_pulse < MIN_PULSE_SAMPLES:
-            _fail(k("sample_rate_hz"), f"{per_pulse:.3g} samples per {dur_ms:g} ms pulse; needs ≥ {MIN_PULSE_SAMPLES}, "
-                  f"i.e. ≥ {MIN_PULSE_SAMPLES / (dur_ms * 1e-3):.4g} Hz", params["sample_rate_hz"])
+        if per_pulse < _MIN_PULSE_SAMPLES:
+            _fail(k("sample_rate_hz"), f"{per_pulse:.3g} samples per {dur_ms:g} ms pulse; needs ≥ {_MIN_PULSE_SAMPLES}, "
+                  f"i.e. ≥ {_MIN_PULSE_SAMPLES / (dur_ms * 1e-3):.4g} Hz", params["sample_rate_hz"])
     elif type_ == "sine":
         _number(k("amplitude_g"), params["amplitude_g"], nonzero=True)
         f = _number(k("freq_hz"), params["freq_hz"], gt=0)
@@ -134,7 +134,7 @@ def check_generator(type_: str, params: dict, key: str = NO_KEY) -> None:
 
 def _checked(type_: str, frame_locals: dict) -> None:
     """A generator's own check when it is called directly (``generate`` has checked with its key)."""
-    check_generator(type_, {p: frame_locals[p] for p in inspect.signature(GENERATORS[type_]).parameters}, NO_KEY)
+    _check_generator(type_, {p: frame_locals[p] for p in inspect.signature(_GENERATORS[type_]).parameters}, _NO_KEY)
 
 
 # --------------------------------------------------------------------------- generators
@@ -229,20 +229,20 @@ def random_from_psd(freq_hz, psd_g2_hz, length_s=10.0, sample_rate_hz=2000.0, ax
     return TrayInput(name, acc, sample_rate_hz, kind, description=f"random vibration from PSD breakpoints on {axis}")
 
 
-GENERATORS = {"half_sine": half_sine, "sawtooth": sawtooth, "sine": sine, "swept_sine": swept_sine,
-              "zero": zero, "random": random_from_psd}
+_GENERATORS = {"half_sine": half_sine, "sawtooth": sawtooth, "sine": sine, "swept_sine": swept_sine,
+               "zero": zero, "random": random_from_psd}
 
 
-def generate(spec: dict, key: str = NO_KEY) -> TrayInput:
+def generate(spec: dict, key: str = _NO_KEY) -> TrayInput:
     """Build an input from an inline mapping ``{type: half_sine, axis: z, peak_g: 50, ...}``.
 
     Errors name ``key.<parameter>`` (``key`` is the input's place in the config, ``inputs[2]``).
     """
     spec = dict(spec)
     kind_of = spec.pop("type", None)
-    if not isinstance(kind_of, str) or kind_of not in GENERATORS:
-        _fail(f"{key}.type", f"allowed: {', '.join(GENERATORS)}", kind_of)
-    fn = GENERATORS[kind_of]
+    if not isinstance(kind_of, str) or kind_of not in _GENERATORS:
+        _fail(f"{key}.type", f"allowed: {', '.join(_GENERATORS)}", kind_of)
+    fn = _GENERATORS[kind_of]
     sig = inspect.signature(fn).parameters
     allowed = list(sig)
     for name in spec:
@@ -253,7 +253,7 @@ def generate(spec: dict, key: str = NO_KEY) -> TrayInput:
     if missing:
         _fail(f"{key}.{missing[0]}", f"required key is missing for type {kind_of}")
     full = {p: spec.get(p, v.default) for p, v in sig.items()}
-    check_generator(kind_of, full, key)
+    _check_generator(kind_of, full, key)
     inp = fn(**spec)
     inp.meta["generator"] = {"type": kind_of, **full}  # what the frequency method reads (batsusp.frequency)
     return inp
@@ -299,12 +299,12 @@ def read_record(path, *, columns=None, units=None, sample_rate_hz=None, kind=Non
     Every value used must be a finite number and the record needs at least 2 rows; a bad file
     raises :class:`ConfigError` naming the file, the column and the first bad row.
     """
-    return _read_record(Path(path), NO_KEY, False, columns=columns, units=units, sample_rate_hz=sample_rate_hz,
+    return _read_record(Path(path), _NO_KEY, False, columns=columns, units=units, sample_rate_hz=sample_rate_hz,
                         kind=kind, axis_map=axis_map, signs=signs, name=name, mat_variable=mat_variable)
 
 
 #: the keys of a file mapping ``{path: rec.csv, columns: [...], ...}``: read_record's parameters and scale
-RECORD_KEYS = ("path", *[p for p in inspect.signature(read_record).parameters if p != "path"], "scale")
+_RECORD_KEYS = ("path", *[p for p in inspect.signature(read_record).parameters if p != "path"], "scale")
 
 
 def _first_line(exc: Exception) -> str:
@@ -325,8 +325,8 @@ def _check_record_options(key: str, opts: dict) -> None:
         _number(k("sample_rate_hz"), opts["sample_rate_hz"], gt=0)
     if opts.get("kind") is not None:
         _check_kind(k("kind"), opts["kind"])
-    amap = opts.get("axis_map", AXES)
-    if not isinstance(amap, (list, tuple)) or sorted(amap, key=str) != list(AXES):
+    amap = opts.get("axis_map", _AXES)
+    if not isinstance(amap, (list, tuple)) or sorted(amap, key=str) != list(_AXES):
         _fail(k("axis_map"), "needs each of x, y, z once (recorded axis i becomes tray axis axis_map[i])", amap)
     signs = opts.get("signs", (1, 1, 1))
     if not isinstance(signs, (list, tuple)) or len(signs) != 3 or any(isinstance(v, bool) or v not in (1, -1) for v in signs):
@@ -444,7 +444,7 @@ def _read_record(path: Path, key: str, mapping: bool, *, columns=None, units=Non
     scale = G_M_S2 if units == "g" else 1.0
     tray = np.zeros_like(rec)
     for i, (ax, sign) in enumerate(zip(axis_map, signs)):
-        tray[:, AXES.index(ax)] = sign * rec[:, i] * scale  # Eq 6-1 in general form
+        tray[:, _AXES.index(ax)] = sign * rec[:, i] * scale  # Eq 6-1 in general form
     kind = kind or meta.get("kind") or "shock"
     _check_kind(k("kind"), kind)
     return TrayInput(name or meta.get("name") or path.stem, tray, sample_rate_hz, kind,
@@ -453,7 +453,7 @@ def _read_record(path: Path, key: str, mapping: bool, *, columns=None, units=Non
 
 
 #: the keys of a mapping that scales a shipped input or a file: ``{input: severe_shock, scale: 1.3}``
-INPUT_KEYS = ("input", "scale", "name")
+_INPUT_KEYS = ("input", "scale", "name")
 #: how a vibration input is judged (``method:`` of any mapping input): the linearised model in the
 #: frequency domain, the RK4 kernel on the record, or the frequency domain first and the kernel
 #: where the linear answer does not hold (batsusp.frequency)
@@ -471,7 +471,7 @@ def _method_of(spec, key: str) -> str:
 
 
 #: the generators whose vibration the frequency method reads from their parameters
-SPECTRAL_GENERATORS = ("random", "sine", "swept_sine")
+_SPECTRAL_GENERATORS = ("random", "sine", "swept_sine")
 
 
 def has_spectrum(inp: TrayInput) -> bool:
@@ -479,7 +479,7 @@ def has_spectrum(inp: TrayInput) -> bool:
     standard's random, sine sweep or dwell profile, or a random, sine or swept_sine generator),
     not a shock or a record (:func:`batsusp.frequency.input_spectrum`)."""
     gen = inp.meta.get("generator") or {}
-    return inp.kind == "vibration" and ("standard" in inp.meta or gen.get("type") in SPECTRAL_GENERATORS)
+    return inp.kind == "vibration" and ("standard" in inp.meta or gen.get("type") in _SPECTRAL_GENERATORS)
 
 
 def _apply_method(inp: TrayInput, method: str, key: str) -> TrayInput:
@@ -511,7 +511,7 @@ def _apply_scale(inp: TrayInput, scale: float) -> TrayInput:
                      inp.kind, inp.provenance, f"{inp.description} × {scale:g}".strip(), meta)
 
 
-def load_input(spec, base_dir: Path | None = None, key: str = NO_KEY, mass_kg: float | None = None) -> TrayInput:
+def load_input(spec, base_dir: Path | None = None, key: str = _NO_KEY, mass_kg: float | None = None) -> TrayInput:
     """An input from a shipped name, a file path, or a mapping (file, generator, named standard
     or scaled input).
 
@@ -568,8 +568,8 @@ def load_input(spec, base_dir: Path | None = None, key: str = NO_KEY, mass_kg: f
             inp = standard_input(body, mass_kg)
         elif "path" in body:
             for kk in body:
-                if kk not in RECORD_KEYS:
-                    _fail(f"{key}.{kk}", f"unknown key for a file input; allowed: {', '.join(RECORD_KEYS)}")
+                if kk not in _RECORD_KEYS:
+                    _fail(f"{key}.{kk}", f"unknown key for a file input; allowed: {', '.join(_RECORD_KEYS)}")
             path = body.pop("path")
             if not isinstance(path, str) or not path:
                 _fail(f"{key}.path", "must be a file path (.csv, .parquet, .mat)", path)
@@ -579,8 +579,8 @@ def load_input(spec, base_dir: Path | None = None, key: str = NO_KEY, mass_kg: f
             inp = _read_record(path, key, True, **body)
         elif "input" in body:
             for kk in body:
-                if kk not in INPUT_KEYS:
-                    _fail(f"{key}.{kk}", f"unknown key for a scaled input; allowed: {', '.join(INPUT_KEYS)}")
+                if kk not in _INPUT_KEYS:
+                    _fail(f"{key}.{kk}", f"unknown key for a scaled input; allowed: {', '.join(_INPUT_KEYS)}")
             inner = body["input"]
             if not isinstance(inner, str) or not inner:
                 _fail(f"{key}.input", f"must be a shipped input ({', '.join(SHIPPED)}) or a file path", inner)
@@ -616,7 +616,7 @@ def input_spec_with_scale(spec, scale: float, key: str = "scale"):
     scale = _number(key, scale, gt=0, what="a factor > 0 on the accelerations")
     if isinstance(spec, dict):
         out = dict(spec)
-        total = _scale_of(spec, NO_KEY) * scale
+        total = _scale_of(spec, _NO_KEY) * scale
         if total == 1.0:
             out.pop("scale", None)
         else:
@@ -642,8 +642,8 @@ def read_history(path):
         if {"input_x_g", "accel_x_g", "t_s"} <= set(df.columns):
             t = df["t_s"].to_numpy()
             sr = 1.0 / float(np.mean(np.diff(t)))
-            gin = df[[f"input_{a}_g" for a in AXES]].to_numpy()
-            gout = df[[f"accel_{a}_g" for a in AXES]].to_numpy()
+            gin = df[[f"input_{a}_g" for a in _AXES]].to_numpy()
+            gout = df[[f"accel_{a}_g" for a in _AXES]].to_numpy()
             return sr, gin, gout, path.parent.name or path.stem
     inp = load_input(str(path), key="FILE") if path.stem in SHIPPED and not path.exists() else _read_record(path, "FILE", False)
     return inp.sample_rate_hz, inp.accel_g, None, inp.name
