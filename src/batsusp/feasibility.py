@@ -27,7 +27,7 @@ def load_ok(iso: Isolator, mass_kg: float, count: int) -> bool:
     return (hi is None or per <= hi) and (lo is None or per >= lo)
 
 
-def geometry_rule(assembly: str, iso: Isolator, bay_m: float | None, clearance_x_m: float) -> tuple[str, str]:
+def _geometry_rule(assembly: str, iso: Isolator, bay_m: float | None, clearance_x_m: float) -> tuple[str, str]:
     """(status, text): status ``pass``, ``fail`` or ``not checked`` for Eq 7-1 (stacked) / Eq 7-3 (single)."""
     v = iso.values
     if assembly == "stacked":
@@ -81,7 +81,7 @@ def static_designs(assembly: str, parts: list[Isolator], mass_kg: float, bay_m: 
     out = StaticResult()
     w = weight_n(mass_kg)
     for iso in parts:
-        status, text = geometry_rule(assembly, iso, bay_m, clearance_x_m)
+        status, text = _geometry_rule(assembly, iso, bay_m, clearance_x_m)
         if status == "fail":
             out.rejected.append(Rejection(iso.part, None, text))
             continue
@@ -101,12 +101,12 @@ def static_designs(assembly: str, parts: list[Isolator], mass_kg: float, bay_m: 
                 load_min_lbf=None if lo is None else lo / LBF_N, load_max_lbf=hi / LBF_N,
                 geometry="pass" if status == "pass" else "not checked",
                 sim_points=layout_points(assembly, count)))
-    label_designs(assembly, out.feasible)
+    _label_designs(assembly, out.feasible)
     return out
 
 
 #: the thesis' design letters: Table 7-1 (stacked) and Table 7-3 (single), by (part, count)
-THESIS_DESIGNS = {
+_THESIS_DESIGNS = {
     "stacked": {("M6-120-10", 6): "A", ("M6-130-10", 6): "B", ("M6-130-10", 8): "C", ("M6-140-10", 8): "D",
                 ("M6-140-10", 10): "E", ("M6-140-10", 12): "F"},
     "single": {("M6-120-10", 4): "A", ("M6-130-10", 4): "B", ("M6-140-10", 6): "C", ("M6-150-10", 6): "D",
@@ -114,11 +114,11 @@ THESIS_DESIGNS = {
 }
 
 
-def label_designs(assembly: str, designs: list) -> None:
+def _label_designs(assembly: str, designs: list) -> None:
     """Name each static design (in place) by its letter in the thesis' table, so Design F is F
     whichever parts a config lists; a design the thesis does not have takes the next letter
     the table leaves free (G, H, …), in order."""
-    thesis = THESIS_DESIGNS[assembly]
+    thesis = _THESIS_DESIGNS[assembly]
     free = (chr(c) for c in range(ord("A"), ord("Z") + 1) if chr(c) not in thesis.values())
     for i, d in enumerate(designs):
         d.label = thesis.get((d.part, d.count)) or next(free, str(i + 1))
@@ -129,9 +129,9 @@ def label_designs(assembly: str, designs: list) -> None:
 #: the rules of :func:`static_rules`, in the order they are tried (also the sweep's pruning labels)
 RULE_LOAD = "static load range (Eq 7-2)"
 RULE_GEOMETRY = "isolator geometry (Eq 7-1 / 7-3)"
-RULE_ENGAGE = "bump stop engage fraction outside (0, 1]"
-RULE_AREA = "bump stop area per point (Eq 5-34)"
-RULE_STACK = "bump stop stack + engage gap > clearance"
+_RULE_ENGAGE = "bump stop engage fraction outside (0, 1]"
+_RULE_AREA = "bump stop area per point (Eq 5-34)"
+_RULE_STACK = "bump stop stack + engage gap > clearance"
 
 
 def static_rules(design) -> list[tuple[str, str]]:
@@ -173,32 +173,32 @@ def static_rules(design) -> list[tuple[str, str]]:
         lo, hi = design.isolator.values.get("load_min_n"), design.isolator.values.get("load_max_n")
         rng = f"{'' if lo is None else f'{lo / LBF_N:.0f}'}–{'' if hi is None else f'{hi / LBF_N:.0f}'} lbf"
         out.append((RULE_LOAD, f"static load {per / LBF_N:.1f} lbf per isolator outside the rated range {rng} (Eq 7-2)"))
-    status, text = geometry_rule(design.assembly, design.isolator, design.isolator_bay_m, design.clearance_m["x"])
+    status, text = _geometry_rule(design.assembly, design.isolator, design.isolator_bay_m, design.clearance_m["x"])
     if status == "fail":
         out.append((RULE_GEOMETRY, text))
     for g, b in design.bumps.items():
         if not 0.0 < b.engage_frac <= 1.0:
-            out.append((RULE_ENGAGE, f"bump stop {g}: engage_frac {b.engage_frac:g} outside (0, 1] "
+            out.append((_RULE_ENGAGE, f"bump stop {g}: engage_frac {b.engage_frac:g} outside (0, 1] "
                                      "(a fraction of the rated isolator travel)"))
         if not b.is_linear:
             face = geometry.GROUP_FACES[g][0]
             amax = geometry.max_area_per_point_m2(face, design.size_m)
             if b.area_m2 > amax * (1 + 1e-9):
-                out.append((RULE_AREA, f"bump stop {g}: {b.area_m2 / IN2_M2:g} in² per point exceeds the {face} face's "
+                out.append((_RULE_AREA, f"bump stop {g}: {b.area_m2 / IN2_M2:g} in² per point exceeds the {face} face's "
                                        f"{amax / IN2_M2:.2f} in² over {geometry.face_point_count(face)} points (Eq 5-34)"))
         gap = design.engage_m(g)
         depth = gap + (0.0 if b.is_linear else b.stack_thickness_m)
         wall = design.clearance_m[g]
         if depth > wall * (1 + 1e-12):
             what = "engage gap" if b.is_linear else f"stack {b.stack_thickness_m / IN_M:.3f} in + engage gap"
-            out.append((RULE_STACK, f"bump stop {g}: {what} {gap / IN_M:.3f} in = {depth / IN_M:.3f} in > "
+            out.append((_RULE_STACK, f"bump stop {g}: {what} {gap / IN_M:.3f} in = {depth / IN_M:.3f} in > "
                                     f"clearance {wall / IN_M:.3f} in"))
     return out
 
 
 # --------------------------------------------------------------------------- dynamic
 
-WALL_GROUP = {"front": "x", "back": "x", "right": "y", "left": "y", "top": "top", "bottom": "bottom"}
+_WALL_GROUP = {"front": "x", "back": "x", "right": "y", "left": "y", "top": "top", "bottom": "bottom"}
 
 
 def verdict(design, iso_extremes, corner_extremes, strain_by_group: dict, *, diverged_at_s: float | None = None,
@@ -270,7 +270,7 @@ def verdict(design, iso_extremes, corner_extremes, strain_by_group: dict, *, div
         ("front", cl["x"] - cxmax), ("back", cl["x"] + cxmin), ("right", cl["y"] - cymax), ("left", cl["y"] + cymin),
         ("bottom", cl["bottom"] - czmax), ("top", cl["top"] + czmin))}
     by_group: dict = {}
-    for w, g in WALL_GROUP.items():
+    for w, g in _WALL_GROUP.items():
         by_group[g] = min(by_group.get(g, float("inf")), by_wall[w])
     limits = {g: b.material.max_strain_frac for g, b in design.bumps.items() if not b.is_linear}
     static = static_rules(design)
@@ -293,7 +293,7 @@ def verdict(design, iso_extremes, corner_extremes, strain_by_group: dict, *, div
         bad = [k for k, v in values.items() if not np.isfinite(v)]
         if bad:
             reasons.append(f"non-finite metric: {', '.join(bad)}")
-        reasons += dynamic_reasons(out)
+        reasons += _dynamic_reasons(out)
         collision = any(m <= 0 for m in by_wall.values())
         bottom_out = any(f >= 1.0 for f in modes.values())
     if step is not None and step.warning:
@@ -310,7 +310,7 @@ def verdict(design, iso_extremes, corner_extremes, strain_by_group: dict, *, div
     return out
 
 
-def dynamic_reasons(summary: dict) -> list[str]:
+def _dynamic_reasons(summary: dict) -> list[str]:
     """The reasons a simulated design is dynamically infeasible (§7.2, docs/model.md §8)."""
     reasons = []
     for mode, frac in summary["max_iso_frac"].items():
