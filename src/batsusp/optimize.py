@@ -22,14 +22,14 @@ from .units import IN2_M2, IN_M
 
 DIRECTIONS = ("x", "y", "top", "bottom")
 #: symmetric attachment point sets, fewest first (the front/back faces have 15 points)
-POINT_SETS = {
+_POINT_SETS = {
     "x": [[3, 13], [5, 10, 15], [1, 5, 11, 15], [1, 3, 5, 11, 13, 15]],
     "y": [[1, 26], [1, 5, 26, 30], [1, 3, 5, 26, 28, 30], [1, 5, 6, 10, 21, 25, 26, 30]],
     "top": [[1, 5, 26, 30], [1, 3, 5, 26, 28, 30], [1, 5, 6, 10, 21, 25, 26, 30]],
     "bottom": [[1, 5, 26, 30], [1, 3, 5, 26, 28, 30], [1, 5, 6, 10, 21, 25, 26, 30]],
 }
-AREAS_IN2 = (6.0, 12.0, 18.0)
-DEFAULT_LINEAR_POINTS = {"x": [1, 5, 11, 15], "y": [1, 5, 26, 30], "top": [1, 5, 26, 30], "bottom": [1, 5, 26, 30]}
+_AREAS_IN2 = (6.0, 12.0, 18.0)
+_DEFAULT_LINEAR_POINTS = {"x": [1, 5, 11, 15], "y": [1, 5, 26, 30], "top": [1, 5, 26, 30], "bottom": [1, 5, 26, 30]}
 
 
 def mode_of(design: Design, direction: str) -> str:
@@ -58,7 +58,7 @@ class TuneResult:
         return bool(self.row.get("feasible"))
 
 
-def limit_use(row: dict, design: Design, direction: str) -> tuple[float, str]:
+def _limit_use(row: dict, design: Design, direction: str) -> tuple[float, str]:
     """How much of its first limit a direction uses in a metric row, and which limit: the rated
     isolator travel of the mode it loads, or its wall clearance (1 − margin / clearance),
     whichever is nearer (1.0 = the limit is reached)."""
@@ -74,7 +74,7 @@ def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = No
                 k_min: float = 1e3, k_max: float = 1e10, candidates: int = 8, passes: int = 6) -> TuneResult:
     """Linear stop stiffness per direction so that each direction uses its first limit — the
     rated isolator travel of the mode it loads, or its wall clearance, whichever it reaches
-    first — to within ``tol`` below it (section 7.1, :func:`limit_use`).
+    first — to within ``tol`` below it (section 7.1, :func:`_limit_use`).
 
     Bracketing on log k with the batched kernel: each call evaluates ``candidates`` stiffnesses
     across the current bracket, which then shrinks to the sign change of (use − target), the
@@ -141,7 +141,7 @@ def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = No
             raise BatsuspError(f"tune-linear: {g}: an engage gap of {engage[g]:g} × the {travel / IN_M:.3f} in rated "
                                f"{mode_of(design, g)} travel = {engage[g] * travel / IN_M:.3f} in does not fit the "
                                f"{design.clearance_m[g] / IN_M:.3f} in clearance; use --engage {g}=<{fit:.2f}")
-    points = {g: design.bumps[g].points if g in design.bumps else DEFAULT_LINEAR_POINTS[g] for g in DIRECTIONS}
+    points = {g: design.bumps[g].points if g in design.bumps else _DEFAULT_LINEAR_POINTS[g] for g in DIRECTIONS}
     ks: dict = {g: None for g in DIRECTIONS}
     sims = 0
     target = 1.0 - tol / 2
@@ -157,7 +157,7 @@ def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = No
         return rows
 
     def uses(kmaps):
-        return [{g: limit_use(r, design, g) for g in DIRECTIONS} for r in evaluate(kmaps)]
+        return [{g: _limit_use(r, design, g) for g in DIRECTIONS} for r in evaluate(kmaps)]
 
     for _ in range(passes):
         base = {g: u[0] for g, u in uses([ks])[0].items()}
@@ -200,7 +200,7 @@ def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = No
                 lo, hi = np.log(grid[j]), np.log(grid[min(j + 1, len(grid) - 1)])
             ks[g] = best[0]
     row = evaluate([ks])[0]
-    use = {g: limit_use(row, design, g) for g in DIRECTIONS}
+    use = {g: _limit_use(row, design, g) for g in DIRECTIONS}
     final = {g: row[f"max_iso_{mode_of(design, g)}_frac"] for g in DIRECTIONS}
     notes = [f"{g}: needs no stop (its {use[g][1]} peaks at {100 * use[g][0]:.0f} % without one)"
              for g in DIRECTIONS if ks[g] is None]
@@ -214,7 +214,7 @@ def materials_soft_to_hard() -> list:
     return sorted(catalog.silicones().values(), key=lambda m: float(m.pressure_pa(0.40)))
 
 
-def fewest_sheets(design: Design, direction: str, material, engage_frac: float) -> tuple[int, float] | None:
+def _fewest_sheets(design: Design, direction: str, material, engage_frac: float) -> tuple[int, float] | None:
     """(sheets, sheet thickness m) for a direction's stack.
 
     The fewest sheets whose rated compression absorbs the isolator travel left after engage,
@@ -232,27 +232,27 @@ def fewest_sheets(design: Design, direction: str, material, engage_frac: float) 
     return max(1, min(need, fit)), t
 
 
-def direction_options(design: Design, direction: str, engage_frac: float, materials=None, areas_in2=AREAS_IN2,
-                      point_sets=None) -> list:
+def _direction_options(design: Design, direction: str, engage_frac: float, materials=None, areas_in2=_AREAS_IN2,
+                       point_sets=None) -> list:
     """The flow chart's candidates for one direction, in its order: fewest points and least area
     first, within each area level every material from softest to hardest."""
     face = geometry.GROUP_FACES[direction][0]
     amax = geometry.max_area_per_point_m2(face, design.size_m) / IN2_M2
-    levels = sorted(((len(p), a, p) for p in (point_sets or POINT_SETS[direction]) for a in areas_in2 if a <= amax),
+    levels = sorted(((len(p), a, p) for p in (point_sets or _POINT_SETS[direction]) for a in areas_in2 if a <= amax),
                     key=lambda t: (t[0] * t[1], t[0]))
     out = [None]  # first: no stop at all (Table 7-4 has none in Y)
     for _, area, pts in levels:
         for mat in materials or materials_soft_to_hard():
-            fit = fewest_sheets(design, direction, mat, engage_frac)
+            fit = _fewest_sheets(design, direction, mat, engage_frac)
             if fit is None:
-                continue  # option_limits says why
+                continue  # _option_limits says why
             n, t = fit
             out.append(BumpGroup(direction, list(pts), engage_frac, material=mat, sheets=n, sheet_thickness_m=t,
                                  area_m2=area * IN2_M2, zeta=mat.zeta))
     return out
 
 
-def option_limits(design: Design, direction: str, engage_frac: float, materials=None, areas_in2=AREAS_IN2) -> list[str]:
+def _option_limits(design: Design, direction: str, engage_frac: float, materials=None, areas_in2=_AREAS_IN2) -> list[str]:
     """Why the flow chart has fewer options for a direction than materials × areas × point
     sets, each limit with its numbers: areas over the largest area one point carries (Eq 5-34),
     materials of which not one sheet fits between the engage gap and the wall's clearance.
@@ -263,7 +263,7 @@ def option_limits(design: Design, direction: str, engage_frac: float, materials=
     >>> from batsusp.design import design_from_config
     >>> d = design_from_config(load_config("stacked_E"))
     >>> d.clearance_m["bottom"] = 0.45 * 0.0254
-    >>> print(option_limits(d, "bottom", 0.8, [catalog.silicone("HT-1250")], (12.0,))[0])
+    >>> print(_option_limits(d, "bottom", 0.8, [catalog.silicone("HT-1250")], (12.0,))[0])
     bottom: engage gap 0.440 in + one 0.125 in sheet of HT-1250 = 0.565 in > clearance 0.450 in
     """
     face = geometry.GROUP_FACES[direction][0]
@@ -277,7 +277,7 @@ def option_limits(design: Design, direction: str, engage_frac: float, materials=
     clear = design.clearance_m[direction]
     by_sheet: dict = {}  # sheet thickness -> materials of which not one sheet fits
     for mat in materials or materials_soft_to_hard():
-        if fewest_sheets(design, direction, mat, engage_frac) is None:
+        if _fewest_sheets(design, direction, mat, engage_frac) is None:
             by_sheet.setdefault(mat.default_sheet_thickness_in * IN_M, []).append(mat.name)
     for t, names in by_sheet.items():
         out.append(f"{direction}: engage gap {gap / IN_M:.3f} in + one {t / IN_M:.3f} in sheet of {', '.join(names)} = "
@@ -285,7 +285,7 @@ def option_limits(design: Design, direction: str, engage_frac: float, materials=
     return out
 
 
-def failing_directions(row: dict, design: Design) -> set:
+def _failing_directions(row: dict, design: Design) -> set:
     """Directions whose constraint a severe-shock row of ``design`` breaks: its mode bottoms out,
     its wall is hit, or its stop is over-compressed."""
     bad = set()
@@ -298,7 +298,7 @@ def failing_directions(row: dict, design: Design) -> set:
     return bad
 
 
-def closest_failure(row: dict) -> str:
+def _closest_failure(row: dict) -> str:
     """The constraint a design misses by the least, in words (wall margins relative to the clearance)."""
     margins = []
     for mode in ("shear", "roll", "comp", "tension"):
@@ -331,7 +331,7 @@ def _option_key(b, rank) -> tuple:
     return (round(_area_in2(b), 9), len(b.points), rank[b.material.name] + 1)
 
 
-def in_flow_order(option_lists: list, rank) -> "itertools.Iterator":
+def _in_flow_order(option_lists: list, rank) -> "itertools.Iterator":
     """Joint options (one per direction) in order of the summed keys of :func:`_option_key`
     (total area, then total points, then summed softness rank), generated lazily best-first,
     so the product of the lists is never built."""
@@ -357,7 +357,7 @@ def in_flow_order(option_lists: list, rank) -> "itertools.Iterator":
 
 
 def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, materials=None,
-               areas_in2=AREAS_IN2, max_rounds: int = 200, batch: int = 128, robust=None) -> FlowResult:
+               areas_in2=_AREAS_IN2, max_rounds: int = 200, batch: int = 128, robust=None) -> FlowResult:
     """The bump stop flow chart of Fig 7-1.
 
     1. Which directions need a stop: every direction starts with none; after each severe-shock
@@ -366,7 +366,7 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
        softest material first). Directions that never fail get no stop (as Y in Table 7-4).
     2. The design: the joint options of the directions that need a stop, in the flow chart's
        order (least total silicone area, then fewest points, then softest materials; generated
-       lazily by :func:`in_flow_order`), are
+       lazily by :func:`_in_flow_order`), are
        simulated in batches until the first one feasible under the severe shock and then under
        every other input; so no design of those options feasible under all inputs uses less
        silicone. With a ``requirements:`` block "feasible" includes them (the verdict's rule):
@@ -423,7 +423,7 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
         return all(r["feasible_robust"] for r in rows)
 
     severe = inputs[0]
-    options = {g: direction_options(design, g, engage_frac[g], materials, areas_in2) for g in DIRECTIONS}
+    options = {g: _direction_options(design, g, engage_frac[g], materials, areas_in2) for g in DIRECTIONS}
     idx = {g: 0 for g in DIRECTIONS}
     trail = []
     last = None
@@ -436,7 +436,7 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
         if row["feasible"]:
             found = cand
             break
-        bad = failing_directions(row, cand)
+        bad = _failing_directions(row, cand)
         if not bad and row.get("meets_requirements") is False:
             found = cand  # the stops hold the pack; the battery's requirements are step 2's to meet
             break
@@ -445,18 +445,18 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
         exhausted = [g for g in bad if idx[g] + 1 >= len(options[g])]
         if exhausted:
             why = [f"{g}: all {len(options[g]) - 1} options tried" if len(options[g]) > 1 else
-                   "; ".join(option_limits(design, g, engage_frac[g], materials, areas_in2)) or f"{g}: no option"
+                   "; ".join(_option_limits(design, g, engage_frac[g], materials, areas_in2)) or f"{g}: no option"
                    for g in sorted(exhausted)]
             return FlowResult(None, {severe.name: row}, len(trail), trail,
                               reason=f"no option left for {', '.join(sorted(exhausted))} ({'; '.join(why)}); "
-                                     f"closest constraint: {closest_failure(row)}")
+                                     f"closest constraint: {_closest_failure(row)}")
         for g in bad:
             idx[g] += 1
     if found is None:
         return FlowResult(None, {severe.name: last}, len(trail), trail, reason="round limit reached")
     needed = [g for g in DIRECTIONS if g in found.bumps]
     rank = {m.name: i for i, m in enumerate(materials or materials_soft_to_hard())}
-    combos = in_flow_order([options[g] for g in needed], rank)
+    combos = _in_flow_order([options[g] for g in needed], rank)
     n_eval = len(trail)
     pick = None
     first_failure, severe_ok = None, 0
@@ -493,7 +493,7 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
 
 # --------------------------------------------------------------------------- exhaustive + Pareto
 
-def exhaustive(design: Design, inputs: list[TrayInput], engage_frac: dict, materials=None, areas_in2=AREAS_IN2,
+def exhaustive(design: Design, inputs: list[TrayInput], engage_frac: dict, materials=None, areas_in2=_AREAS_IN2,
                point_sets=None, skip=(), chunk: int = 512):
     """Every combination of the per-direction options (no stop, or materials × point sets ×
     areas; the directions in ``skip`` get none), simulated under the severe and typical shocks.
@@ -502,7 +502,7 @@ def exhaustive(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
     both shocks and on the front of severe peak, typical peak and silicone area."""
     import pandas as pd
 
-    opts = {g: ([None] if g in skip else direction_options(design, g, engage_frac[g], materials, areas_in2,
+    opts = {g: ([None] if g in skip else _direction_options(design, g, engage_frac[g], materials, areas_in2,
                                                             (point_sets or {}).get(g))) for g in DIRECTIONS}
     combos = list(itertools.product(*[range(len(opts[g])) for g in DIRECTIONS]))
     frames = []
@@ -519,7 +519,7 @@ def exhaustive(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
     return out.reset_index()
 
 
-def table_rows(design: Design) -> list[dict]:
+def _table_rows(design: Design) -> list[dict]:
     """The chosen design in the form of Tables 7-2/7-4."""
     rows = []
     for g in DIRECTIONS:
@@ -586,7 +586,7 @@ def flow_table(res: FlowResult, name: str):
     """The flow chart's design as Tables 7-2/7-4, and its verdict per input in the notes."""
     from .tables import Column, Table
 
-    rows = table_rows(res.design)
+    rows = _table_rows(res.design)
     notes = []
     for inp, row in res.rows.items():
         peak = max(row[f"peak_accel_{a}_g"] for a in "xyz")
