@@ -16,10 +16,10 @@ import numpy as np
 from .errors import BatsuspError
 from .labels import design_label, varying_columns
 
-TOP = 5
+_TOP = 5
 
 
-def top_designs(df, n: int = TOP) -> list[str]:
+def top_designs(df, n: int = _TOP) -> list[str]:
     """All designs when there are few (a trade study); else the n designs feasible under every
     input with the lowest severe (else first shock) peak acceleration. A design that fails any
     input is never a top design; with none feasible under all inputs there are none."""
@@ -39,10 +39,10 @@ def top_designs(df, n: int = TOP) -> list[str]:
     return list(sev.sort_values("peak")["design_id"].head(n))
 
 
-REPORT_DIR = "_report"  # the leading underscore keeps pandas.read_parquet(OUT) reading only the dataset
+_REPORT_DIR = "_report"  # the leading underscore keeps pandas.read_parquet(OUT) reading only the dataset
 
 
-def write_report(out_dir, top: int = TOP) -> Path:
+def write_report(out_dir, top: int = _TOP) -> Path:
     """Write ``OUT/_report/report.md`` and its PNG figures; returns the report's path.
 
     Parameters
@@ -88,7 +88,7 @@ def write_report(out_dir, top: int = TOP) -> Path:
         raise BatsuspError(f"{out}: the sweep has no designs left after static pruning "
                            f"({', '.join(f'{v} by {k}' for k, v in manifest['pruned'].items())}); nothing to report")
     df = pd.read_parquet(out)
-    rep = out / REPORT_DIR
+    rep = out / _REPORT_DIR
     rep.mkdir(exist_ok=True)
     freqs = np.array(manifest["srs_freqs_hz"])
     name = manifest["config"].get("name", out.name)
