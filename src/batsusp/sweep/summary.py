@@ -15,12 +15,12 @@ BEST_METRICS = ("peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g", "srs_max_z
 
 
 #: the battery's peak acceleration per body axis (g), one column each in a sweep's rows
-PEAK_ACCEL_COLUMNS = ["peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g"]
+_PEAK_ACCEL_COLUMNS = ["peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g"]
 
 
 def peak_accel_g(rows):
     """The largest of the three axes' peak acceleration (g), per row of ``rows``."""
-    return rows[PEAK_ACCEL_COLUMNS].max(axis=1)
+    return rows[_PEAK_ACCEL_COLUMNS].max(axis=1)
 
 
 def feasible_all_inputs(df, column: str = "feasible"):
