@@ -17,11 +17,11 @@ from .errors import BatsuspError
 from .shipped import resolve_config
 
 
-class UserError(click.ClickException):
+class _UserError(click.ClickException):
     exit_code = 2
 
 
-class BatsuspGroup(click.Group):
+class _BatsuspGroup(click.Group):
     """A click group whose commands' :class:`~batsusp.errors.BatsuspError` ends as one line
     ``Error: …`` with exit code 2 (1 for :class:`~batsusp.errors.EmptyResultError`: the input
     was fine, the result is empty), never a traceback. Sub-groups are of this class too."""
@@ -30,17 +30,17 @@ class BatsuspGroup(click.Group):
         try:
             return super().invoke(ctx)
         except BatsuspError as exc:
-            err = UserError(" ".join(str(exc).split("\n")))
-            err.exit_code = getattr(exc, "exit_code", UserError.exit_code)
+            err = _UserError(" ".join(str(exc).split("\n")))
+            err.exit_code = getattr(exc, "exit_code", _UserError.exit_code)
             raise err from None
 
 
-BatsuspGroup.group_class = BatsuspGroup
+_BatsuspGroup.group_class = _BatsuspGroup
 
 
 # --------------------------------------------------------------------------- option types
 
-class EngageType(click.ParamType):
+class _EngageType(click.ParamType):
     """``x=0.5,top=0.75``: engage fractions (0..1 of rated travel) by direction; the directions
     not given keep their defaults (the config's, else 0.5)."""
 
@@ -66,7 +66,7 @@ class EngageType(click.ParamType):
         return out
 
 
-class MaterialsType(click.ParamType):
+class _MaterialsType(click.ParamType):
     """``HT-1250,HT-1260``: catalogue silicones (case-insensitive), softest first in the result."""
 
     name = "MATERIAL,…"
@@ -86,7 +86,7 @@ class MaterialsType(click.ParamType):
         return [m for m in materials_soft_to_hard() if m.name in names]
 
 
-class NumbersType(click.ParamType):
+class _NumbersType(click.ParamType):
     """``6,12,18``: a comma-separated list of positive numbers."""
 
     name = "N,…"
@@ -105,7 +105,7 @@ class NumbersType(click.ParamType):
 
 # --------------------------------------------------------------------------- output helpers
 
-def format_option(fn):
+def _format_option(fn):
     """``--format table|csv|json`` (:func:`batsusp.tables.render`)."""
     from .tables import FORMATS
 
@@ -114,19 +114,19 @@ def format_option(fn):
                              "(status lines then go to stderr).")(fn)
 
 
-def emit(tables, fmt: str) -> None:
+def _emit(tables, fmt: str) -> None:
     """Print tables (one :class:`~batsusp.tables.Table` or a list) in the format asked."""
     from .tables import render
 
     click.echo(render(tables, fmt), nl=fmt != "csv")
 
 
-def say(text: str, fmt: str = "table") -> None:
+def _say(text: str, fmt: str = "table") -> None:
     """A status line: on stdout beside a table, on stderr when stdout carries csv or json."""
     click.echo(text, err=fmt != "table")
 
 
-class Progress:
+class _Progress:
     """One progress bar (stderr) for long runs: ``progress(done, total)`` callbacks.
 
     The bar appears once the run is seen to need more than ``delay_s`` seconds more (0: at the
@@ -170,7 +170,7 @@ class Progress:
             self.bar = None
 
 
-@click.group(cls=BatsuspGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=_BatsuspGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="batsusp")
 def main():
     """Battery-pack suspension design: simulate one design, or sweep them all."""
@@ -210,7 +210,7 @@ def simulate(config, input_names, out_dir, plots, decimate):
     loaded = [load_input(spec, base_dir=base, key=key, mass_kg=cfg.battery.mass_kg) for key, spec in specs]  # every input checked before any run
     warm_up(echo=lambda text: click.echo(text, err=True))  # compile (or load) before any timing
     for inp in loaded:
-        bar = Progress(f"{design.name} / {inp.name}", "samples", delay_s=1.0)
+        bar = _Progress(f"{design.name} / {inp.name}", "samples", delay_s=1.0)
         try:
             res = run(design, inp, progress=bar)
         finally:
@@ -244,14 +244,14 @@ def simulate(config, input_names, out_dir, plots, decimate):
 
 @main.command()
 @click.argument("config", type=click.Path(dir_okay=False))
-@format_option
+@_format_option
 def designs(config, fmt):
     """The statically feasible isolator designs (Tables 7-1 / 7-3) for the parts a config lists."""
     from .config import load_config
     from .space import static_tables
 
     tables = static_tables(load_config(config))
-    emit(tables if fmt != "csv" else tables[0], fmt)  # csv: the feasible designs (json keeps both)
+    _emit(tables if fmt != "csv" else tables[0], fmt)  # csv: the feasible designs (json keeps both)
 
 
 # --------------------------------------------------------------------------- sweep
@@ -291,7 +291,7 @@ def sweep(config, out_dir, dry_run, chunk_size, workers, executor, scheduler, ov
     # Dask workers compile in their own processes, and an unreachable scheduler must stay one line
     if executor == "local" and not kernel.cache_is_warm(kernel.sweep_batch):
         click.echo("compiling the kernels (first run only, ~30 s)…", err=True)
-    bar = Progress("designs", "designs")
+    bar = _Progress("designs", "designs")
     t0 = time.perf_counter()
     try:
         manifest = run_sweep(config, out_dir, chunk_size=chunk, workers=workers, executor=executor,
@@ -336,11 +336,11 @@ _ENGAGE_HELP = "Engage fractions, e.g. x=0.5,y=0.5,top=0.5,bottom=0.5 [default: 
 @main.command("tune-linear")
 @click.argument("config", type=click.Path(dir_okay=False))
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True)
-@click.option("--engage", type=EngageType(), default=None, help=_ENGAGE_HELP)
+@click.option("--engage", type=_EngageType(), default=None, help=_ENGAGE_HELP)
 @click.option("--input", "input_name", default="severe_shock", show_default=True, help="The shock to tune against.")
 @click.option("--input-scale", type=click.FloatRange(min=0, min_open=True), default=1.0, show_default=True,
               help="Multiply that input (a stress case).")
-@format_option
+@_format_option
 def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
     """Linear stop stiffness per direction so that the isolators use exactly their rated travel (section 7.1)."""
     from .config import load_config, load_yaml
@@ -355,11 +355,11 @@ def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
     inp = load_input(spec, base_dir=resolve_config(config).resolve().parent, key="--input",
                      mass_kg=cfg.battery.mass_kg)
     res = tune_linear(design, inp, {**engage_defaults(design), **(engage or {})})
-    emit(tune_table(res, design, inp.name), fmt)
+    _emit(tune_table(res, design, inp.name), fmt)
     out = Path(out_dir)
     _write_config(out / "tuned.yaml", tuned_config(res.design, {**load_yaml(config), "name": f"{cfg.name}-tuned"},
                                                    input_name, spec))
-    say(f"wrote {out / 'tuned.yaml'}", fmt)
+    _say(f"wrote {out / 'tuned.yaml'}", fmt)
     if not res.feasible:
         raise EmptyResultError(f"the tuned design is not feasible under {inp.name}: {res.row['reasons']}")
 
@@ -367,15 +367,15 @@ def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
 @main.command("optimize-bumpstop")
 @click.argument("config", type=click.Path(dir_okay=False))
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True)
-@click.option("--engage", type=EngageType(), default=None, help=_ENGAGE_HELP)
+@click.option("--engage", type=_EngageType(), default=None, help=_ENGAGE_HELP)
 @click.option("--exhaustive", is_flag=True, help="Also search the whole discrete stop space and report its Pareto front.")
-@click.option("--materials", type=MaterialsType(), default=None,
+@click.option("--materials", type=_MaterialsType(), default=None,
               help="Comma-separated materials to consider [default: the whole catalogue].")
-@click.option("--areas-in2", type=NumbersType(), default="6,12,18", show_default=True,
+@click.option("--areas-in2", type=_NumbersType(), default="6,12,18", show_default=True,
               help="Areas per attachment point to consider.")
 @click.option("--robust", is_flag=True,
               help="Pick by feasible_robust under the config's uncertainty: block (default: 64 samples, p 0.95).")
-@format_option
+@_format_option
 def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_in2, robust, fmt):
     """The silicone bump stop design of Fig 7-1 for the config's isolator design (Tables 7-2/7-4),
     under the config's inputs (its shocks first: the first is the severe one)."""
@@ -423,14 +423,14 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
         front.to_parquet(out / "exhaustive.parquet")
         wrote += [out / "exhaustive.parquet", save(plot_pareto(front, pick, f"Bump stop trade-off — {cfg.name}"),
                                                    out / "pareto.png")]
-    emit(tables, fmt)
-    say(f"wrote {' and '.join(map(str, wrote))}", fmt)
+    _emit(tables, fmt)
+    _say(f"wrote {' and '.join(map(str, wrote))}", fmt)
 
 
 @main.command()
 @click.argument("out_dir", type=click.Path(file_okay=False))
 @click.option("--top", type=int, default=5, show_default=True, help="How many top designs to overlay.")
-@format_option
+@_format_option
 def report(out_dir, top, fmt):
     """A Markdown report of a sweep's dataset: feasible counts, best designs, trade-off, SRS/PSD overlays;
     prints its summary (designs and feasible designs per input, the best design per metric)."""
@@ -438,8 +438,8 @@ def report(out_dir, top, fmt):
     from .sweep import read_results, summary_tables
 
     path = write_report(out_dir, top)
-    emit(summary_tables(read_results(out_dir)), fmt)
-    say(f"wrote {path}", fmt)
+    _emit(summary_tables(read_results(out_dir)), fmt)
+    _say(f"wrote {path}", fmt)
 
 
 # --------------------------------------------------------------------------- analyses
@@ -456,14 +456,14 @@ _SPECTRUM_OUT_HELP = ("Folder for {0}.png and {0}.csv [default: beside FILE; for
 @click.option("--per-octave", type=click.IntRange(min=1), default=12, show_default=True,
               help="Natural frequencies per octave (every one is printed and saved).")
 @click.option("--out", type=click.Path(file_okay=False), default=None, help=_SPECTRUM_OUT_HELP.format("srs"))
-@format_option
+@_format_option
 def srs(file, q, f_min, f_max, per_octave, out, fmt):
     """Shock response spectrum of a time history (a shipped input, a record, or a timeseries.parquet)."""
     from .spectra import default_folder, srs_spectrum, write_spectrum
 
     spec = srs_spectrum(file, q, f_min, f_max, per_octave)
-    emit(spec.table, fmt)
-    say(f"wrote {' and '.join(map(str, write_spectrum(spec, out or default_folder(file), 'srs')))}", fmt)
+    _emit(spec.table, fmt)
+    _say(f"wrote {' and '.join(map(str, write_spectrum(spec, out or default_folder(file), 'srs')))}", fmt)
 
 
 @main.command()
@@ -471,21 +471,21 @@ def srs(file, q, f_min, f_max, per_octave, out, fmt):
 @click.option("--resolution", "resolution_hz", type=float, default=0.5, show_default=True, help="Welch segment resolution [Hz].")
 @click.option("--at", "at_hz", type=float, default=35.0, show_default=True, help="Frequency of the isolation figure [Hz].")
 @click.option("--out", type=click.Path(file_okay=False), default=None, help=_SPECTRUM_OUT_HELP.format("psd"))
-@format_option
+@_format_option
 def psd(file, resolution_hz, at_hz, out, fmt):
     """Power spectral density of a time history, and the isolation at 35 Hz when it has a response."""
     from .spectra import default_folder, psd_spectrum, write_spectrum
 
     spec = psd_spectrum(file, resolution_hz, at_hz)
-    emit(spec.table, fmt)
-    say(f"wrote {' and '.join(map(str, write_spectrum(spec, out or default_folder(file), 'psd')))}", fmt)
+    _emit(spec.table, fmt)
+    _say(f"wrote {' and '.join(map(str, write_spectrum(spec, out or default_folder(file), 'psd')))}", fmt)
 
 
 @main.command()
 @click.argument("config", type=click.Path(dir_okay=False))
 @click.option("--stiffness", type=click.Choice(["vibration", "shock"]), default="vibration", show_default=True)
 @click.option("--out", type=click.Path(file_okay=False), default=None, help="Also write modes.png here.")
-@format_option
+@_format_option
 def modes(config, stiffness, out, fmt):
     """Natural frequencies and mode directions of every statically feasible design of a config."""
     from .config import load_config
@@ -493,12 +493,12 @@ def modes(config, stiffness, out, fmt):
 
     cfg = load_config(config)
     table, results = modes_table(cfg, stiffness)
-    emit(table, fmt)
+    _emit(table, fmt)
     if out:
         from .plots import plot_modes, save
 
         path = save(plot_modes(results, f"Natural frequencies — {cfg.name} ({stiffness} stiffness)"), Path(out) / "modes.png")
-        say(f"wrote {path}", fmt)
+        _say(f"wrote {path}", fmt)
 
 
 # --------------------------------------------------------------------------- catalog
@@ -515,7 +515,7 @@ def catalog():
 @click.option("--family", default=None,
               help="Only parts whose family (isolators, e.g. 'IDC', 'Enidine') or kind (silicones: foam, solid) "
                    "contains this, case-insensitive.")
-@format_option
+@_format_option
 def catalog_list(what, kind, family, fmt):
     """List catalogued parts; the estimates column counts values that are estimates."""
     from .catalog import list_tables
@@ -523,17 +523,17 @@ def catalog_list(what, kind, family, fmt):
     if kind is None and what != "all":
         kind = what.removesuffix("s")
     tables = list_tables(kind, family)
-    emit(tables if len(tables) > 1 else tables[0], fmt)
+    _emit(tables if len(tables) > 1 else tables[0], fmt)
 
 
 @catalog.command("show")
 @click.argument("part")
-@format_option
+@_format_option
 def catalog_show(part, fmt):
     """Every value of one part or material (case-insensitive), in SI and inch-pound units, with its source."""
     from .catalog import show_table
 
-    emit(show_table(part), fmt)
+    _emit(show_table(part), fmt)
 
 
 # --------------------------------------------------------------------------- standards
@@ -544,12 +544,12 @@ def standards():
 
 
 @standards.command("list")
-@format_option
+@_format_option
 def standards_list(fmt):
     """The shipped profiles: name, what, kind, status (read in the standard | secondary source), source."""
     from .standards import standards_table
 
-    emit(standards_table(), fmt)
+    _emit(standards_table(), fmt)
 
 
 @standards.command("show")
@@ -589,12 +589,12 @@ def configs():
 
 
 @configs.command("list")
-@format_option
+@_format_option
 def configs_list(fmt):
     """Every shipped config: the name to pass, its assembly, design or sweep, and what it is."""
     from .shipped import configs_table
 
-    emit(configs_table(), fmt)
+    _emit(configs_table(), fmt)
 
 
 @configs.command("copy")
