@@ -22,13 +22,12 @@ import numpy as np
 from ..design import Design, stiffness_set_for
 from ..geometry import GROUPS
 from ..space import design_params
-from ..uncertainty import PARAMS, draw_unit, largest, sample_design, tolerances_for
+from ..uncertainty import MODES, PARAMS, draw_unit, largest, sample_design, tolerances_for
 from .rows import evaluate_designs
 
-_MODES = ("shear", "roll", "comp", "tension")
 #: the columns every row gains under ``uncertainty:``
 ROBUST_COLUMNS = ("p_feasible", "p_feasible_all_inputs", "feasible_robust", "robust_samples",
-                  *(f"worst_iso_{m}_frac" for m in _MODES), *(f"worst_clearance_{g}_in" for g in GROUPS),
+                  *(f"worst_iso_{m}_frac" for m in MODES), *(f"worst_clearance_{g}_in" for g in GROUPS),
                   *(f"worst_bump_strain_{g}" for g in GROUPS), "fragile_to", "tolerances")
 
 
@@ -121,7 +120,7 @@ def robust_columns(designs: list[Design], inputs, unc, step_check: bool = True, 
         p = float(ok.mean())
         c = {"p_feasible": p, "p_feasible_all_inputs": float(feasible_all[start].mean()),
              "feasible_robust": bool(p >= unc.p_required), "robust_samples": int(unc.samples)}
-        for m in _MODES:
+        for m in MODES:
             c[f"worst_iso_{m}_frac"] = _worst([r[f"max_iso_{m}_frac"] for r in sr], "max")
         for g in GROUPS:
             c[f"worst_clearance_{g}_in"] = _worst([r[f"min_clearance_{g}_in"] for r in sr], "min")
