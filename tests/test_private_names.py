@@ -1,7 +1,9 @@
 """The naming convention (issue 10): a module-level name without a leading underscore is used by
 other modules or by the public; one with it is the module's own. So no code outside tests reaches
 into another module's underscore names: neither ``from batsusp.x import _y`` (or its relative
-form) nor ``x._y`` on an imported batsusp module. Tests may (they pin internals on purpose).
+form) nor ``x._y`` on an imported batsusp module, in the package, the benchmarks, the docs'
+scripts and notebooks, or the Python blocks of the Markdown files. Tests may (they pin internals
+on purpose).
 
 ``python tests/test_private_names.py`` prints the offenders.
 """
@@ -9,6 +11,8 @@ form) nor ``x._y`` on an imported batsusp module. Tests may (they pin internals 
 from __future__ import annotations
 
 import ast
+import json
+import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -87,11 +91,28 @@ def reaches(code: str, path: Path) -> list[str]:
     return out
 
 
-def offenders() -> list[str]:
-    out = []
+def _sources():
+    """(path, Python text) of every checked file, notebooks' code cells and Markdown blocks too."""
     for top in CHECKED:
         for path in sorted((ROOT / top).rglob("*.py")):
-            out += reaches(path.read_text(), path)
+            yield path, path.read_text()
+        for path in sorted((ROOT / top).rglob("*.ipynb")):
+            for cell in json.loads(path.read_text())["cells"]:
+                if cell["cell_type"] == "code":
+                    yield path, "".join(line for line in cell["source"] if not line.lstrip().startswith(("%", "!")))
+    for path in [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md")), *sorted((ROOT / "benchmarks").rglob("*.md"))]:
+        for block in re.findall(r"```python\n(.*?)```", path.read_text(), flags=re.S):
+            try:
+                ast.parse(block)
+            except SyntaxError:  # a sketch with ``...`` in it: not this test's business
+                continue
+            yield path, block
+
+
+def offenders() -> list[str]:
+    out = []
+    for path, code in _sources():
+        out += reaches(code, path)
     return sorted(set(out))
 
 
