@@ -514,7 +514,7 @@ def _limits(system: LinearSystem, stat: str, iso_axis_peak_m, corner_axis_peak_m
         travel = np.take_along_axis(system.travel_m, rows[mode][:, None], axis=1)[:, 0]
         out[f"iso_{mode}_{stat}_m"] = value
         out[f"iso_{mode}_{stat}_frac"] = value / travel
-        # the kernel's breakpoints (kernel.rhs_core): |δ| and s against breakpoint_frac × travel
+        # the kernel's breakpoints (kernel._rhs_core): |δ| and s against breakpoint_frac × travel
         out[f"iso_{mode}_{stat}_over_breakpoint"] = value / (system.breakpoint_frac * travel)
     out[f"iso_z_{stat}_over_d_static"] = iso_axis_peak_m[:, 2] / system.d_static_m
     for a, ax in enumerate(AXES):

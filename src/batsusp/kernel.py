@@ -50,7 +50,7 @@ BODY = _record([
     "mass_kg", "jx_kg_m2", "jy_kg_m2", "jz_kg_m2",  # mass and principal inertias (Eq 5-44..5-46)
     "d_static_m",  # static deflection of the isolators under the battery's weight (Eq 5-27)
     "breakpoint_frac",  # |δ| / rated travel where the damping turns high (Fig 4-5)
-    "diverge_m",  # the runaway bound of state_ok: a displacement far beyond any physical one
+    "diverge_m",  # the runaway bound of _state_ok: a displacement far beyond any physical one
     "half_x_m", "half_y_m", "half_z_m",  # the battery box's half lengths: its corners are at (±, ±, ±)
 ])
 
@@ -80,7 +80,7 @@ BUMP = _record(["x_m", "y_m", "z_m", ("axis", "i8"), "sigma", "engage_m", "a1_n_
 #: a body point watched along one tray axis and sign (the largest sigma·δ_axis it reaches)
 PROBE = _record(["x_m", "y_m", "z_m", ("axis", "i8"), "sigma"])
 
-#: what :func:`run_design` folds per design: peak body accelerations (g, body axes), the largest
+#: what :func:`_run_design` folds per design: peak body accelerations (g, body axes), the largest
 #: isolator travels (|δx|, |δy|, compression s, tension −s over every isolator and sample), the
 #: extreme corner deflections per tray axis, the samples with a stop touching, the sample at
 #: which the state diverged (−1: never) and whether a stop was touched at any RK4 stage
@@ -92,13 +92,13 @@ METRICS = _record(["peak_x_g", "peak_y_g", "peak_z_g", "iso_x_m", "iso_y_m", "is
 #: what :func:`design_aux` derives once per design from the isolator points: their count, sums
 #: and second moments, the box around them, and the body's inverse mass and inertias (a divide
 #: costs ~10 multiplies)
-ISO_SUMS = _record(["n", "sx", "sy", "sz", "sxx", "sxy", "sxz", "syy", "syz", "szz",
+_ISO_SUMS = _record(["n", "sx", "sy", "sz", "sxx", "sxy", "sxz", "syy", "syz", "szz",
                     "centre_x_m", "centre_y_m", "centre_z_m", "half_x_m", "half_y_m", "half_z_m",
                     "inv_m", "inv_jx", "inv_jy", "inv_jz"])
 
 #: one face's run of bump elements (``start:stop`` of the design's :data:`BUMP` array, one
 #: axis and sign), its smallest engage distance and the box around its points
-FACE = _record([("start", "i8"), ("stop", "i8"), ("axis", "i8"), "sigma", "engage_m",
+_FACE = _record([("start", "i8"), ("stop", "i8"), ("axis", "i8"), "sigma", "engage_m",
                 "centre_x_m", "centre_y_m", "centre_z_m", "half_x_m", "half_y_m", "half_z_m"])
 
 
@@ -132,22 +132,22 @@ class Outputs(NamedTuple):
 
     @classmethod
     def empty(cls, n: int, n_freq: int, max_bump: int, max_probe: int, n_hist: int) -> "Outputs":
-        """Outputs for ``n`` designs (:func:`run_design` initialises every field)."""
+        """Outputs for ``n`` designs (:func:`_run_design` initialises every field)."""
         return cls(np.zeros(n, METRICS), np.zeros((n, 3, n_freq)), np.zeros((n, max_bump)),
                    np.zeros((n, max_probe)), np.zeros((n, n_hist, 3)))
 
 
 #: the runaway bound on the Euler angles (rad): the small-angle model means nothing near it,
 #: and no battery in a tray of inch clearances turns a tenth of it
-DIVERGE_ANGLE_RAD = 1.0
+_DIVERGE_ANGLE_RAD = 1.0
 
 
 @njit(cache=True, inline="always")
-def state_ok(x, bound_m):
+def _state_ok(x, bound_m):
     """False once the state is non-finite or has run away: a displacement beyond ``bound_m`` or
-    an angle beyond :data:`DIVERGE_ANGLE_RAD` (NaN fails every comparison, so it fails here)."""
+    an angle beyond :data:`_DIVERGE_ANGLE_RAD` (NaN fails every comparison, so it fails here)."""
     ok = (abs(x[0]) < bound_m) & (abs(x[1]) < bound_m) & (abs(x[2]) < bound_m)
-    ok &= (abs(x[3]) < DIVERGE_ANGLE_RAD) & (abs(x[4]) < DIVERGE_ANGLE_RAD) & (abs(x[5]) < DIVERGE_ANGLE_RAD)
+    ok &= (abs(x[3]) < _DIVERGE_ANGLE_RAD) & (abs(x[4]) < _DIVERGE_ANGLE_RAD) & (abs(x[5]) < _DIVERGE_ANGLE_RAD)
     v = abs(x[6]) + abs(x[7]) + abs(x[8]) + abs(x[9]) + abs(x[10]) + abs(x[11])
     return ok & (v < np.inf)
 
@@ -161,7 +161,7 @@ def rotation(phi, th, psi):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def rotation_rate(phi, th, psi, dphi, dth, dpsi):
+def _rotation_rate(phi, th, psi, dphi, dth, dpsi):
     """Time derivative of Eq 5-12, Eq 5-18, row major."""
     return (0.0, phi * dth + th * dphi - dpsi, dth + phi * dpsi + psi * dphi,
             dpsi, phi * psi * dth + phi * th * dpsi + th * psi * dphi, th * dpsi + psi * dth - dphi,
@@ -169,7 +169,7 @@ def rotation_rate(phi, th, psi, dphi, dth, dpsi):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def euler_rates(phi, th, p, q, r):
+def _euler_rates(phi, th, p, q, r):
     """Eq 5-21..5-23 (small-angle Euler kinematics)."""
     return p + q * phi * th + r * th, q - r * phi, q * phi + r
 
@@ -186,7 +186,7 @@ def along(b0, b1, b2, m, px, py, pz, axis):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def deflection_along(x, rot, px, py, pz, axis):
+def _deflection_along(x, rot, px, py, pz, axis):
     """Component ``axis`` of δ = D + (R − I)·r at body point r."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     return along(x[0], x[1], x[2], (r00 - 1.0, r01, r02, r10, r11 - 1.0, r12, r20, r21, r22 - 1.0), px, py, pz, axis)
@@ -195,8 +195,8 @@ def deflection_along(x, rot, px, py, pz, axis):
 #: what a bound must clear by (m) before it may skip exact per-point work: far above rounding
 #: (~1e-18 m on these deflections), far below any physical length
 BOUND_MARGIN_M = 1e-12
-#: the ``travel`` argument of :func:`rhs_core` when the travel maxima are not wanted
-NO_TRAVEL = (np.inf, np.inf, np.inf, np.inf)
+#: the ``travel`` argument of :func:`_rhs_core` when the travel maxima are not wanted
+_NO_TRAVEL = (np.inf, np.inf, np.inf, np.inf)
 
 
 @njit(cache=True, inline="always")
@@ -215,8 +215,8 @@ def _box(xs, ys, zs):
 
 @njit(cache=True)
 def design_aux(body, iso_pos, bumps):
-    """What :func:`rhs_core` derives once per design from the points: ``(sums, faces)``, one
-    :data:`ISO_SUMS` record in a (1,) array and a :data:`FACE` array.
+    """What :func:`_rhs_core` derives once per design from the points: ``(sums, faces)``, one
+    :data:`_ISO_SUMS` record in a (1,) array and a :data:`_FACE` array.
 
     The isolator sums let the isolators' summed force and moment in their common regime cost
     the same for 4 isolators or 40; the boxes bound every point's deflection so that whole
@@ -228,7 +228,7 @@ def design_aux(body, iso_pos, bumps):
         if bumps[j].axis != bumps[j - 1].axis or bumps[j].sigma != bumps[j - 1].sigma:
             starts.append(j)
     n_faces = len(starts) if n_bump else 0
-    sums_arr = np.zeros(1, ISO_SUMS)
+    sums_arr = np.zeros(1, _ISO_SUMS)
     s = sums_arr[0]
     s.n = iso_pos.shape[0]
     s.inv_m = 1.0 / body.mass_kg
@@ -249,7 +249,7 @@ def design_aux(body, iso_pos, bumps):
     box = _box(iso_pos[:, 0], iso_pos[:, 1], iso_pos[:, 2])
     s.centre_x_m, s.centre_y_m, s.centre_z_m = box[0], box[1], box[2]
     s.half_x_m, s.half_y_m, s.half_z_m = box[3], box[4], box[5]
-    faces = np.zeros(n_faces, FACE)
+    faces = np.zeros(n_faces, _FACE)
     for f in range(n_faces):
         start, stop = starts[f], (starts[f + 1] if f + 1 < n_faces else n_bump)
         face = faces[f]
@@ -266,7 +266,7 @@ def design_aux(body, iso_pos, bumps):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def abs_r_minus_i(rot):
+def _abs_r_minus_i(rot):
     """|R − I| entrywise, row major: how far a box's half sizes can move its points per axis."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     return (abs(r00 - 1.0), abs(r01), abs(r02), abs(r10), abs(r11 - 1.0), abs(r12), abs(r20), abs(r21), abs(r22 - 1.0))
@@ -276,14 +276,14 @@ def abs_r_minus_i(rot):
 def _box_reach(x, rot, box, axis):
     """(δ_axis at the centre of ``box`` (a record with ``centre_*_m``, ``half_*_m``), the most
     Σ_b |(R − I)_ab|·h_b any point of the box adds)."""
-    centre = deflection_along(x, rot, box.centre_x_m, box.centre_y_m, box.centre_z_m, axis)
-    reach = along(0.0, 0.0, 0.0, abs_r_minus_i(rot), box.half_x_m, box.half_y_m, box.half_z_m, axis)
+    centre = _deflection_along(x, rot, box.centre_x_m, box.centre_y_m, box.centre_z_m, axis)
+    reach = along(0.0, 0.0, 0.0, _abs_r_minus_i(rot), box.half_x_m, box.half_y_m, box.half_z_m, axis)
     return centre, reach
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
 def face_clear(x, rot, face):
-    """True when no bump element of ``face`` (a :data:`FACE` record) can touch: the box around
+    """True when no bump element of ``face`` (a :data:`_FACE` record) can touch: the box around
     its points, moved by the state, stays short of the smallest engage distance."""
     centre, reach = _box_reach(x, rot, face, face.axis)
     return face.sigma * centre + reach + BOUND_MARGIN_M < face.engage_m
@@ -301,7 +301,7 @@ def isolator_bounds(x, rot, body, sums):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdot, force):
+def _rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdot, force):
     """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
 
     ``body`` (:data:`BODY`) and ``iso`` (:data:`ISOLATOR`) are records, ``iso_pos`` (n_iso, 3)
@@ -313,7 +313,7 @@ def rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdot
     ``travel`` holds running maxima of the isolators' ``(|δx|, |δy|, s, −s)`` (the sweep's travel
     metrics), returned raised to this state's, followed by whether any stop is touching;
     ``pen_max`` (n_bump) running maxima of the stops' penetrations, raised in place. Pass
-    :data:`NO_TRAVEL` and a zero-length ``pen_max`` where they are not wanted (RK4's stages).
+    :data:`_NO_TRAVEL` and a zero-length ``pen_max`` where they are not wanted (RK4's stages).
 
     Every isolator force is linear in its point r_i in the common regime (low damping,
     compression): g_i = g0 + M·r_i with g0 = −K·D − C·Ḋ and M = −K·(R − I) − C·Ṙ (Eq 5-13..5-29).
@@ -327,11 +327,11 @@ def rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdot
     brk = body.breakpoint_frac
     phi, th, psi = x[3], x[4], x[5]
     p, q, r = x[9], x[10], x[11]
-    dphi, dth, dpsi = euler_rates(phi, th, p, q, r)
+    dphi, dth, dpsi = _euler_rates(phi, th, p, q, r)
     rot = rotation(phi, th, psi)
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     a00, a11, a22 = r00 - 1.0, r11 - 1.0, r22 - 1.0  # R − I
-    d00, d01, d02, d10, d11, d12, d20, d21, d22 = rotation_rate(phi, th, psi, dphi, dth, dpsi)
+    d00, d01, d02, d10, d11, d12, d20, d21, d22 = _rotation_rate(phi, th, psi, dphi, dth, dpsi)
     kx, ky, kc, kt = iso.k_x_n_m, iso.k_y_n_m, iso.k_comp_n_m, iso.k_tension_n_m
     cx, cy, cc = iso.c_low_x_n_s_m, iso.c_low_y_n_s_m, iso.c_low_comp_n_s_m
     # the common regime, summed in closed form
@@ -472,13 +472,13 @@ def rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdot
 
 @njit(cache=True, fastmath=FAST)
 def rhs(x, u, body, iso, iso_pos, bumps, xdot, force):
-    """:func:`rhs_core` for one call (notebooks, tests), deriving its sums and faces here."""
+    """:func:`_rhs_core` for one call (notebooks, tests), deriving its sums and faces here."""
     sums, faces = design_aux(body, iso_pos, bumps)
-    rhs_core(x, u, body, iso, iso_pos, bumps, sums[0], faces, NO_TRAVEL, np.zeros(0), xdot, force)
+    _rhs_core(x, u, body, iso, iso_pos, bumps, sums[0], faces, _NO_TRAVEL, np.zeros(0), xdot, force)
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def update_probes(x, probes, probe_max):
+def _update_probes(x, probes, probe_max):
     """Track max σ·δ_axis of the :data:`PROBE` points over every state the integrator evaluates.
 
     Probes let a stops-free run prove that a stop would never have engaged (vibration reuse).
@@ -488,18 +488,18 @@ def update_probes(x, probes, probe_max):
     rot = rotation(x[3], x[4], x[5])
     for j in range(probes.shape[0]):
         pr = probes[j]
-        v = pr.sigma * deflection_along(x, rot, pr.x_m, pr.y_m, pr.z_m, pr.axis)
+        v = pr.sigma * _deflection_along(x, rot, pr.x_m, pr.y_m, pr.z_m, pr.axis)
         if v > probe_max[j]:
             probe_max[j] = v
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def rk4_step(x, u, k, h, substeps, body, iso, iso_pos, bumps, sums, faces,
+def _rk4_step(x, u, k, h, substeps, body, iso, iso_pos, bumps, sums, faces,
              k1, k2, k3, k4, tmp, um, fscratch, no_pen, probes, probe_max):
     """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps; returns
     whether any stage's state touched a stop (contacts shorter than a sample show up only here).
 
-    The design is as in :func:`rhs_core`; ``k1``..``k4``, ``tmp`` (12,), ``um``, ``fscratch``
+    The design is as in :func:`_rhs_core`; ``k1``..``k4``, ``tmp`` (12,), ``um``, ``fscratch``
     (3,) are scratch, ``no_pen`` a zero-length array; ``probes`` (:data:`PROBE`) are watched
     at every stage, their maxima raised in ``probe_max``.
 
@@ -522,12 +522,12 @@ def rk4_step(x, u, k, h, substeps, body, iso, iso_pos, bumps, sums, faces,
                 k_in, k_out, c, at = k3, k4, 1.0, 1.0
             for i in range(12):
                 tmp[i] = x[i] + c * hs * k_in[i]
-            update_probes(tmp, probes, probe_max)
+            _update_probes(tmp, probes, probe_max)
             if stage > 0 or s > 0:  # on entry k1 is given
                 a = (s + at) / substeps
                 for i in range(3):
                     um[i] = u[k, i] + a * (u[k + 1, i] - u[k, i])
-                touched |= rhs_core(tmp, um, body, iso, iso_pos, bumps, sums, faces, NO_TRAVEL, no_pen,
+                touched |= _rhs_core(tmp, um, body, iso, iso_pos, bumps, sums, faces, _NO_TRAVEL, no_pen,
                                     k_out, fscratch)[4]
         for i in range(12):
             x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -554,7 +554,7 @@ def integrate(x0, u, dt, substeps, body, iso, iso_pos, bumps, states, forces):
     sample 0; call again with the last state to continue (blocks for a progress bar).
 
     Returns ``(x, n_ok)``: the last state and the number of rows filled. ``n_ok < n`` means the
-    state diverged (:func:`state_ok`) at sample ``n_ok``; rows from there on are left untouched.
+    state diverged (:func:`_state_ok`) at sample ``n_ok``; rows from there on are left untouched.
     """
     n = u.shape[0]
     x = x0.copy()
@@ -564,15 +564,15 @@ def integrate(x0, u, dt, substeps, body, iso, iso_pos, bumps, states, forces):
     sums = sums_arr[0]
     bound = body.diverge_m
     for k in range(n):
-        if not state_ok(x, bound):
+        if not _state_ok(x, bound):
             return x, k
         for i in range(3):
             um[i] = u[k, i]
-        rhs_core(x, um, body, iso, iso_pos, bumps, sums, faces, NO_TRAVEL, no_pen, k1, f)
+        _rhs_core(x, um, body, iso, iso_pos, bumps, sums, faces, _NO_TRAVEL, no_pen, k1, f)
         states[k, :] = x
         forces[k, :] = f
         if k < n - 1:
-            rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
+            _rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
                      k1, k2, k3, k4, tmp, um, fs, no_pen, no_probes, no_pen)
     return x, n
 
@@ -673,7 +673,7 @@ def srs_push(w, xb, nb, g):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def srs_flush(w, xb, nb):
+def _srs_flush(w, xb, nb):
     """Filter a part-full queue one sample at a time (the same arithmetic); returns 0."""
     for t in range(nb):
         for c in range(xb.shape[1]):
@@ -686,7 +686,7 @@ def srs_flush(w, xb, nb):
 
 #: a filter's residual run stops once its free-decay envelope is below its peak by this factor
 #: (rounding moves the envelope and the recursion by ~1e-13 relative over the padding)
-SRS_ENVELOPE_MARGIN = 1e-9
+_SRS_ENVELOPE_MARGIN = 1e-9
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
@@ -704,7 +704,7 @@ def srs_residual(w, xb, nb, n_pad):
     head = min(n_pad, 2)
     for _ in range(head):
         nb = srs_push(w, xb, nb, zero)
-    nb = srs_flush(w, xb, nb)
+    nb = _srs_flush(w, xb, nb)
     rest = n_pad - head
     for c in range(xb.shape[1]):
         r = SRS_STATE + 3 * c
@@ -718,7 +718,7 @@ def srs_residual(w, xb, nb, n_pad):
             if sin_t > 0.0:
                 d = (y1 * cos_t - rho * y2) / sin_t
                 env = np.sqrt(y1 * y1 + d * d)
-            limit = peak * (1.0 - SRS_ENVELOPE_MARGIN)
+            limit = peak * (1.0 - _SRS_ENVELOPE_MARGIN)
             k = 0
             while k < rest and env >= limit:
                 y0 = b0 * 0.0 + b1 * 0.0 + b2 * 0.0 - a1 * y1 - a2 * y2  # _srs_filter's arithmetic
@@ -738,7 +738,7 @@ def _sample_metrics(x, force, travel, touching, body, sums, met, g):
     """Fold the outputs at one sample into the running metrics ``met`` (a :data:`METRICS`
     record; the same formulas as simulate).
 
-    ``travel`` (running maxima) and ``touching`` are what :func:`rhs_core` returned at this
+    ``travel`` (running maxima) and ``touching`` are what :func:`_rhs_core` returned at this
     state; it also folded in the stops' penetrations. The corners of the box are at
     (±lx, ±ly, ±lz) (``body.half_*_m``), so the extreme deflection along axis c over the eight
     of them is ``D_c ± Σ_b |(R − I)_cb|·l_b``.
@@ -757,7 +757,7 @@ def _sample_metrics(x, force, travel, touching, body, sums, met, g):
     if abs(g[2]) > met.peak_z_g:
         met.peak_z_g = abs(g[2])
     met.iso_x_m, met.iso_y_m, met.iso_comp_m, met.iso_tension_m = travel
-    abs_a = abs_r_minus_i(rot)
+    abs_a = _abs_r_minus_i(rot)
     lx, ly, lz = body.half_x_m, body.half_y_m, body.half_z_m
     reach = along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 0)
     met.corner_x_max_m = max(met.corner_x_max_m, x[0] + reach)
@@ -773,7 +773,7 @@ def _sample_metrics(x, force, travel, touching, body, sums, met, g):
 
 
 @njit(cache=True, fastmath=FAST)
-def run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
+def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
                met, srs_peak, pen_max, probe_max, hist):
     """Integrate one design over the whole input, folding every metric in as it goes.
 
@@ -782,7 +782,7 @@ def run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, 
     runs on after the record; ``probes`` (:data:`PROBE`) the points watched. Fills ``met`` (a
     :data:`METRICS` record), ``srs_peak`` (3, nf, g), ``pen_max`` (n_bump, m), ``probe_max``
     (n_probe, m) and, when ``hist`` has a row per sample, the body accelerations (g).
-    A state that diverges (:func:`state_ok`) ends the run there, its sample in
+    A state that diverges (:func:`_state_ok`) ends the run there, its sample in
     ``met.diverged_at``; the metrics then cover the samples before it.
     """
     n = u.shape[0]
@@ -807,12 +807,12 @@ def run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, 
     sums = sums_arr[0]
     bound = body.diverge_m
     for k in range(n):
-        if not state_ok(x, bound):
+        if not _state_ok(x, bound):
             met.diverged_at = k
             break
         for i in range(3):
             um[i] = u[k, i]
-        ix, iy, icomp, itens, touching = rhs_core(
+        ix, iy, icomp, itens, touching = _rhs_core(
             x, um, body, iso, iso_pos, bumps, sums, faces,
             (met.iso_x_m, met.iso_y_m, met.iso_comp_m, met.iso_tension_m), pen_max, k1, f)
         _sample_metrics(x, f, (ix, iy, icomp, itens), touching, body, sums, met, g)
@@ -824,10 +824,10 @@ def run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, 
         if touching:
             met.stop_touched = True
         if k < n - 1:
-            if rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
+            if _rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
                         k1, k2, k3, k4, tmp, um, fs, no_pen, probes, probe_max):
                 met.stop_touched = True
-    update_probes(x, probes, probe_max)
+    _update_probes(x, probes, probe_max)
     srs_residual(w, xb, nb, n_pad)
     for c in range(3):
         srs_peak[c, :] = w[SRS_STATE + 3 * c + 2]
@@ -835,17 +835,17 @@ def run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, 
 
 @njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
 def sweep_batch(u, dt, srs_coef, n_pad, designs, out):
-    """:func:`run_design` for every design of a padded batch, designs spread over threads.
+    """:func:`_run_design` for every design of a padded batch, designs spread over threads.
 
     ``u`` (n_samples, 3) the tray acceleration (m/s²), ``dt`` its sample interval (s),
-    ``srs_coef`` and ``n_pad`` as in :func:`run_design`; ``designs`` a :class:`Designs`,
+    ``srs_coef`` and ``n_pad`` as in :func:`_run_design`; ``designs`` a :class:`Designs`,
     ``out`` the :class:`Outputs` it fills (entry d per design). The bundles are unpacked once
     per design, outside the integration loop. Releases the GIL, so another thread can prepare
     the next batch meanwhile.
     """
     for d in prange(designs.x0.shape[0]):
         nb, npr = designs.n_bump[d], designs.n_probe[d]
-        run_design(u, dt, designs.substeps[d], designs.x0[d], designs.body[d], designs.isolators[d],
+        _run_design(u, dt, designs.substeps[d], designs.x0[d], designs.body[d], designs.isolators[d],
                    designs.iso_pos_m[d, :designs.n_iso[d]], designs.bumps[d, :nb], srs_coef, n_pad,
                    designs.probes[d, :npr], out.metrics[d], out.srs_peak_g[d], out.pen_max_m[d, :nb],
                    out.probe_max_m[d, :npr], out.hist_g[d])
