@@ -3,7 +3,7 @@ and damping ratios that make the model reproduce a recorded drop or shake.
 
 A record holds the tray input (``t_s, x_g, y_g, z_g``) and the battery's measured acceleration
 in body axes, as batsusp outputs it (``resp_x_g, resp_y_g, resp_z_g``; optional
-``iso_<point>_{x,y,z}_m`` deflections, compared after the fit). :func:`_calibrate` fits, by
+``iso_<point>_{x,y,z}_m`` deflections, compared after the fit). :func:`calibrate` fits, by
 :func:`scipy.optimize.least_squares`, the per-mode stiffness scale factors (shear, roll, comp,
 tension) of the stiffness set the record's kind uses, the damping ratios (ζ_low and ζ_high, or
 the one constant ζ), and a silicone pressure scale when the record engages silicone stops.
@@ -72,7 +72,7 @@ def read_calibration_record(path, kind: str = "shock") -> Record:
 
 
 @dataclass
-class _CalibrationResult:
+class CalibrationResult:
     """The fit: values per parameter, their 95 % intervals and identifiability, the residual."""
 
     names: list  # fitted parameter names: shear, roll, comp, tension, zeta_low, zeta_high | zeta, [silicone]
@@ -176,7 +176,7 @@ def _intervals(r, jac, free):
     return hw
 
 
-def _calibrate(design: Design, record: Record, fit_silicone: bool | None = None, max_rounds: int = 4) -> _CalibrationResult:
+def calibrate(design: Design, record: Record, fit_silicone: bool | None = None, max_rounds: int = 4) -> CalibrationResult:
     """Fit ``design``'s stiffness scales and damping to ``record`` (docs/model.md §16.3).
 
     Parameters
@@ -193,7 +193,7 @@ def _calibrate(design: Design, record: Record, fit_silicone: bool | None = None,
 
     Returns
     -------
-    _CalibrationResult
+    CalibrationResult
         Values (fitted, or the catalogue's where not identifiable), 95 % intervals,
         identifiability, the RMS residual (g) and the fitted design.
     """
@@ -273,7 +273,7 @@ def _calibrate(design: Design, record: Record, fit_silicone: bool | None = None,
     interval = {n: [float(theta[i] - hw[i]), float(theta[i] + hw[i])] if np.isfinite(hw[i]) else [None, None]
                 for i, n in enumerate(names)}
     ident = {n: i not in fixed for i, n in enumerate(names)}
-    out = _CalibrationResult(names, {n: float(prior[n]) for n in names}, value, interval, ident,
+    out = CalibrationResult(names, {n: float(prior[n]) for n in names}, value, interval, ident,
                              {n: float(tol[n]) for n in names}, rms, rms_prior, sset, fitted, design, record, hist[0], nfev)
     if record.iso_m:
         out.iso_rms_residual_m = _iso_residual(fitted, record)
@@ -294,7 +294,7 @@ def _iso_residual(design: Design, record: Record) -> float | None:
 
 # --------------------------------------------------------------------------- outputs
 
-def _overlay_dict(result: _CalibrationResult) -> dict:
+def _overlay_dict(result: CalibrationResult) -> dict:
     """``fitted_catalog.yaml``: the identifiable stiffness values (and silicone curves) of the
     fitted design, tagged ``fitted:<record file name>``, each with its 95 % interval as tolerance."""
     source = f"fitted:{result.record.path.name}"
@@ -332,7 +332,7 @@ def _rebased_inputs(inputs: list, base_dir: Path) -> list:
     return out
 
 
-def _calibrated_config(result: _CalibrationResult, raw: dict, base_dir: Path, overlay_name: str) -> dict:
+def _calibrated_config(result: CalibrationResult, raw: dict, base_dir: Path, overlay_name: str) -> dict:
     """``calibrated.yaml``: the config with the overlay added to ``catalogs:`` and the fitted
     damping ratios (those the record identified)."""
     out = {k: v for k, v in raw.items() if k != "sweep"}
@@ -357,7 +357,7 @@ def _calibrated_config(result: _CalibrationResult, raw: dict, base_dir: Path, ov
     return out
 
 
-def _plot_fit(result: _CalibrationResult, path: Path) -> Path:
+def _plot_fit(result: CalibrationResult, path: Path) -> Path:
     """Measured vs fitted (and catalogue) battery acceleration per axis."""
     import matplotlib
 
@@ -395,7 +395,7 @@ def run_calibrate(config, record, out_dir, kind: str = "shock", fit_silicone: bo
     kind : {"shock", "vibration"}
         The test's kind, which picks the stiffness set (unless the config fixes ``stiffness:``).
     fit_silicone : bool, optional
-        See :func:`_calibrate`.
+        See :func:`calibrate`.
 
     Returns
     -------
@@ -414,7 +414,7 @@ def run_calibrate(config, record, out_dir, kind: str = "shock", fit_silicone: bo
         raise BatsuspError("isolator.part: calibrate writes a catalogue overlay, so it needs a catalogued part "
                            "(not an inline one)")
     rec = read_calibration_record(record, kind=kind)
-    result = _calibrate(design, rec, fit_silicone=fit_silicone)
+    result = calibrate(design, rec, fit_silicone=fit_silicone)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     doc = result.to_json()
