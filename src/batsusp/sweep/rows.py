@@ -5,6 +5,12 @@ set, plans its steps, runs shock inputs as one batch and vibration inputs throug
 :func:`batsusp.sweep.vibration.vibration_results`, turns the kernel's metrics into a row
 (:func:`metric_row`, the same definitions as :func:`batsusp.simulation.summarize`) and re-runs
 feasible rows that touched a stop at a finer step (:func:`check_steps`).
+
+A chunk's designs share most of their parts (:meth:`batsusp.space.Space.designs`), so by
+default the parameter columns and ids, the compiled arrays and the step plans are computed
+once per shared part, and the rows of an input from its kernel metrics read as columns
+(:func:`metric_rows`); ``shared=False`` takes the per-design path (:func:`metric_row` and
+friends), which ``tests/test_rows_chunked.py`` holds equal in every column.
 """
 
 from __future__ import annotations
