@@ -605,7 +605,9 @@ def body_accel(states, accel_tray, out):
 
 def cache_is_warm(dispatcher) -> bool:
     """Whether numba's on-disk cache holds ``dispatcher`` already (so its first call loads in
-    well under a second instead of compiling); True when that cannot be told."""
+    well under a second instead of compiling); True when that cannot be told. A Python
+    wrapper (:func:`sweep_batch`) is judged by the compiled function it calls."""
+    dispatcher = getattr(dispatcher, "kernel", None) or dispatcher
     try:
         return os.path.exists(dispatcher._cache._cache_file._index_path)
     except AttributeError:
@@ -833,19 +835,47 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
         srs_peak[c, :] = w[SRS_STATE + 3 * c + 2]
 
 
-@njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
 def sweep_batch(u, dt, srs_coef, n_pad, designs, out):
-    """:func:`_run_design` for every design of a padded batch, designs spread over threads.
+    """Integrate every design of a padded batch under one input, every sweep metric fused in.
 
-    ``u`` (n_samples, 3) the tray acceleration (m/s²), ``dt`` its sample interval (s),
-    ``srs_coef`` and ``n_pad`` as in :func:`_run_design`; ``designs`` a :class:`Designs`,
-    ``out`` the :class:`Outputs` it fills (entry d per design). The bundles are unpacked once
-    per design, outside the integration loop. Releases the GIL, so another thread can prepare
-    the next batch meanwhile.
+    Parameters
+    ----------
+    u : numpy.ndarray
+        (n_samples, 3) tray acceleration, m/s², tray axes.
+    dt : float
+        Its sample interval, s.
+    srs_coef : numpy.ndarray
+        (5, n_freq) the SRS filter bank (:func:`batsusp.analysis.srs_filter_bank`).
+    n_pad : int
+        Samples of free decay the SRS filters run on after the record.
+    designs : Designs
+        The batch (first axis the design).
+    out : Outputs
+        Filled in place, entry d per design (:meth:`Outputs.empty` allocates it).
+
+    Notes
+    -----
+    A Python wrapper over the compiled :func:`_sweep_batch`, which takes the bundles' fields
+    as named arguments: NamedTuples reaching numba's ``prange`` lowering cost ~10 s more cold
+    compile (measured: 36 s against 25 s), unpacking them here costs nothing. Designs are
+    spread over numba's threads; the kernel releases the GIL, so another Python thread can
+    prepare the next batch meanwhile.
     """
-    for d in prange(designs.x0.shape[0]):
-        nb, npr = designs.n_bump[d], designs.n_probe[d]
-        _run_design(u, dt, designs.substeps[d], designs.x0[d], designs.body[d], designs.isolators[d],
-                   designs.iso_pos_m[d, :designs.n_iso[d]], designs.bumps[d, :nb], srs_coef, n_pad,
-                   designs.probes[d, :npr], out.metrics[d], out.srs_peak_g[d], out.pen_max_m[d, :nb],
-                   out.probe_max_m[d, :npr], out.hist_g[d])
+    _sweep_batch(u, dt, srs_coef, n_pad, *designs, *out)
+
+
+@njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
+def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_m, n_iso, bumps, n_bump, probes,
+                 n_probe, metrics, srs_peak_g, pen_max_m, probe_max_m, hist_g):
+    """:func:`_run_design` for every design d, in parallel: the fields of :class:`Designs`
+    (``substeps`` … ``n_probe``) and of :class:`Outputs` (``metrics`` … ``hist_g``), in their
+    order, as :func:`sweep_batch` documents them. Each design's slices are cut once, outside
+    its integration loop."""
+    for d in prange(x0.shape[0]):
+        nb, npr = n_bump[d], n_probe[d]
+        _run_design(u, dt, substeps[d], x0[d], body[d], isolators[d], iso_pos_m[d, :n_iso[d]], bumps[d, :nb],
+                    srs_coef, n_pad, probes[d, :npr], metrics[d], srs_peak_g[d], pen_max_m[d, :nb],
+                    probe_max_m[d, :npr], hist_g[d])
+
+
+sweep_batch.kernel = _sweep_batch  # the compiled function behind the wrapper (cache_is_warm reads it)
