@@ -107,6 +107,45 @@ def test_unreachable_dask_scheduler_is_one_line_within_10_s(tmp_path):
     assert not out.exists()
 
 
+def test_a_scheduler_address_that_answers_garbage_is_one_line(tmp_path):
+    """Something listens at the address but does not speak Dask's protocol (a real socket that
+    answers bytes of 0xff): still one line and exit 2, not Dask's traceback."""
+    pytest.importorskip("dask.distributed")
+    import socket
+    import threading
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(4)
+
+    def serve():
+        while True:
+            try:
+                conn, _ = srv.accept()
+                conn.sendall(b"\xff" * 64)
+                time.sleep(0.2)
+                conn.close()
+            except OSError:
+                return
+
+    threading.Thread(target=serve, daemon=True).start()
+    data = yaml.safe_load((BAD / "base.yaml").read_text())
+    data["sweep"] = {"bump_stops.x.sheets": [2, 4]}
+    (tmp_path / "sweep.yaml").write_text(yaml.safe_dump(data))
+    address = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+    t0 = time.perf_counter()
+    try:
+        res = _run(["sweep", tmp_path / "sweep.yaml", "--out", tmp_path / "out", "--executor", "dask",
+                    "--scheduler", address])
+    finally:
+        srv.close()
+    assert time.perf_counter() - t0 < 10
+    assert res.exit_code == 2 and "Traceback" not in res.output, res.output
+    err = [line for line in res.output.splitlines() if line.startswith("Error: ")]
+    assert len(err) == 1 and err[0].startswith("Error: --scheduler: ") and address in err[0], res.output
+    assert not (tmp_path / "out").exists()
+
+
 def test_fully_pruned_sweep_exits_1_and_writes_nothing(tmp_path):
     out = tmp_path / "out"
     for extra in ([], ["--dry-run"]):

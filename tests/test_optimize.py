@@ -54,8 +54,10 @@ def test_tune_linear_single_F_as_shipped_writes_a_config_without_collision(tmp_p
     tuned = load_config(tmp_path / "tuned.yaml")
     design = design_from_config(tuned)
     assert {"top", "bottom"} <= set(design.bumps)
-    s = summarize(simulate(design, load_input("severe_shock")))
-    assert not s["collision"] and s["feasible"], s["reasons"]
+    assert tuned.inputs == ["severe_shock", "typical_shock", "vibration"]  # what `simulate tuned.yaml` runs
+    for spec in tuned.inputs:
+        s = summarize(simulate(design, load_input(spec)))
+        assert not s["collision"] and s["feasible"], (spec, s["reasons"])
 
 
 def test_tune_linear_refuses_an_engage_gap_past_the_clearance(tmp_path):

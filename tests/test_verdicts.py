@@ -107,6 +107,22 @@ def test_a_record_with_nan_is_refused(tmp_path):
     assert "feasible" not in out.output
 
 
+def test_a_record_with_nan_is_refused_by_the_sweep(tmp_path):
+    """The sweep (a real run, not --dry-run) refuses a NaN record before any design runs: one
+    line naming the input, exit 2, no dataset."""
+    from conftest import TESTS
+
+    raw = yaml.safe_load((TESTS / "data" / "bad" / "rec_nan.yaml").read_text())
+    raw["inputs"][1]["path"] = str(TESTS / "data" / "bad" / "records" / "nan.csv")
+    raw["sweep"] = {"bump_stops.x.sheets": [2, 4]}
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(raw))
+    out = CliRunner().invoke(main, ["sweep", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "o")])
+    lines = [line for line in out.output.splitlines() if line.strip()]
+    assert out.exit_code == 2 and lines == [lines[0]], out.output
+    assert lines[0].startswith("Error: inputs[1].path") and "nan.csv" in lines[0] and "finite" in lines[0]
+    assert not (tmp_path / "o").exists()
+
+
 def diverging_design():
     """A 1e14 N/m stop at one RK4 step per 0.5 ms sample: ω·h ≈ 370, far past RK4's stability."""
     return stacked_e_with_linear_stops(1e14, substeps=1)
@@ -198,6 +214,50 @@ def test_the_step_check_refuses_a_step_sensitive_feasible_run():
         assert "not converged in the step" in fake["reasons"]
 
 
+def test_simulate_applies_the_sweeps_step_check(stiff_rows):
+    """simulate judges a step-sensitive run as the sweep does: the stiff stops that the sweep's
+    step check refuses (1e10 and 1e12 N/m here) are not feasible in simulate either, with the same
+    change at 4× the substeps; before, simulate called them feasible."""
+    inp, auto, _ = stiff_rows
+    refused = 0
+    for k, row in zip(STIFF[:-1], auto):  # 1e14 N/m diverges at no substeps here; it only costs time
+        s = summarize(simulate(stacked_e_with_linear_stops(k), inp))
+        assert s["feasible"] == row["feasible"], (k, s["reasons"], row["reasons"])
+        if not np.isnan(row["step_check_diff"]):
+            assert s["step_check_diff"] == pytest.approx(row["step_check_diff"], rel=1e-6), k
+        if "not converged in the step" in row["reasons"]:
+            refused += 1
+            assert any(r.startswith("not converged in the step") for r in s["reasons"]), k
+    assert refused >= 1
+    s = summarize(simulate(stacked_e_with_linear_stops(STIFF[-2]), inp), step_check=False)
+    assert s["feasible"] and np.isnan(s["step_check_diff"])  # step_check: false: the run's own verdict
+
+
+def test_the_step_check_refuses_a_run_over_a_limit_at_the_finer_step():
+    """A run within the step check's tolerance but over a limit at 4× the substeps is not feasible
+    (a finer step would contradict it), in the sweep and in simulate alike. The limit: a peak
+    acceleration requirement between the run's peak (624 g with 1e9 N/m stops) and the finer
+    run's (627 g), 1.7 % apart on the check's scale."""
+    from batsusp.requirements import Requirements
+
+    inp = half_sine(**PULSE)
+    d = stacked_e_with_linear_stops(1e9)
+    row, = evaluate_designs([d], [inp], step_check=False)
+    n = row["substeps"]
+    fine, = evaluate_designs([dataclasses.replace(d, substeps=STEP_CHECK_FACTOR * n)], [inp], step_check=False)
+    assert row["feasible"] and fine["feasible"]
+    assert row["peak_accel_z_g"] < fine["peak_accel_z_g"]  # the case: the finer step peaks higher
+    limit = (row["peak_accel_z_g"] + fine["peak_accel_z_g"]) / 2
+    d = dataclasses.replace(d, requirements=Requirements(max_accel_g={"z": limit}))
+    checked, = evaluate_designs([d], [inp])
+    assert checked["step_check_diff"] <= 0.02  # within the tolerance: only the finer verdict refuses it
+    why = f"not converged in the step: feasible at {n} substeps, not at {STEP_CHECK_FACTOR * n}"
+    assert not checked["feasible"] and why in checked["reasons"] and "max_accel_g.z" in checked["reasons"]
+    s = summarize(simulate(d, inp))
+    assert not s["feasible"] and any(r.startswith(why) for r in s["reasons"]), s["reasons"]
+    assert summarize(simulate(d, inp), step_check=False)["feasible"]  # the run's own verdict passes
+
+
 # --------------------------------------------------------------------------- "best" across inputs
 
 @pytest.fixture(scope="module")
@@ -233,6 +293,31 @@ def test_report_lists_only_designs_feasible_under_all_inputs(small_sweep):
     ok = feasible_all_inputs(df)
     ids = re.findall(r"`([0-9a-f]{16})`", text)
     assert ids and all(ok[i] for i in ids)
+
+
+def test_a_trade_study_report_gives_every_design_its_verdict(tmp_path):
+    """A trade study's report overlays every design, feasible or not (the trend is the point), so
+    it marks each with its verdict: an infeasible one is never listed without "NOT feasible"
+    and the reasons of the input it fails; the pick it names is feasible under every input."""
+    from batsusp.report import write_report
+
+    run_sweep("trade_clearance", tmp_path / "o")
+    df = pd.read_parquet(tmp_path / "o")
+    ok = feasible_all_inputs(df)
+    assert ok.any() and not ok.all()
+    text = write_report(tmp_path / "o").read_text()
+    assert "## Top designs" not in text
+    listed = re.findall(r"^- (#\d+) `([0-9a-f]{16})` .*$", text, flags=re.M)
+    assert {d for _, d in listed} == set(df["design_id"])
+    for key, did in listed:
+        line = next(line for line in text.splitlines() if f"`{did}`" in line)
+        if ok[did]:
+            assert line.endswith("feasible under every input"), line
+        else:
+            bad = df[(df["design_id"] == did) & ~df["feasible"]].iloc[0]
+            assert f"NOT feasible under {bad['input']}: {bad['reasons']}" in line, line
+    pick = re.search(r"best by severe-shock peak: (#\d+)", text).group(1)
+    assert ok[dict(listed)[pick]]
 
 
 def test_substeps_column_in_rows_and_summary(small_sweep):

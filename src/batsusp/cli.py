@@ -216,7 +216,7 @@ def simulate(config, input_names, out_dir, plots, decimate):
         finally:
             bar.close()
         target = out if len(specs) == 1 else out / inp.name
-        summary = write_outputs(res, target, decimate=decimate)
+        summary = write_outputs(res, target, decimate=decimate, step_check=cfg.step_check)
         click.echo(collision_report(summary, design.assembly))
         every = "" if decimate == 1 else f", every {decimate}th stored"
         click.echo(f"  wrote {target / 'timeseries.parquet'} and {target / 'summary.json'} "

@@ -20,14 +20,11 @@ TOP = 5
 
 
 def top_designs(df, n: int = TOP) -> list[str]:
-    """All designs when there are few (a trade study); else the n designs feasible under every
-    input with the lowest severe (else first shock) peak acceleration. A design that fails any
-    input is never a top design; with none feasible under all inputs there are none."""
+    """The n designs feasible under every input with the lowest severe (else first shock) peak
+    acceleration. A design that fails any input is never a top design; with none feasible under
+    all inputs there are none."""
     from .sweep.summary import feasible_all_inputs, peak_accel_g
 
-    ids = list(dict.fromkeys(df["design_id"]))
-    if len(ids) <= 8:
-        return ids
     ok = feasible_all_inputs(df)
     good = df[df["design_id"].map(ok)]
     shocks = good[good["input_kind"] == "shock"]
@@ -37,6 +34,22 @@ def top_designs(df, n: int = TOP) -> list[str]:
     sev = shocks[shocks["input"] == ("severe_shock" if "severe_shock" in set(shocks["input"]) else first)].copy()
     sev["peak"] = peak_accel_g(sev)
     return list(sev.sort_values("peak")["design_id"].head(n))
+
+
+def is_trade_study(df) -> bool:
+    """A sweep of 8 designs or fewer: its report overlays every design, feasible or not."""
+    return df["design_id"].nunique() <= 8
+
+
+def design_verdicts(df) -> dict:
+    """Per design id: "feasible under every input", or "NOT feasible under <input>: <reasons>"
+    for each input it fails (the rows' own reasons)."""
+    out = {}
+    for did, rows in df.groupby("design_id", sort=False):
+        bad = rows[~rows["feasible"].astype(bool)]
+        out[did] = ("feasible under every input" if bad.empty else
+                    "; ".join(f"NOT feasible under {r['input']}: {r['reasons']}" for _, r in bad.iterrows()))
+    return out
 
 
 REPORT_DIR = "_report"  # the leading underscore keeps pandas.read_parquet(OUT) reading only the dataset
@@ -50,7 +63,8 @@ def write_report(out_dir, top: int = TOP) -> Path:
     out_dir : str or path
         A sweep's dataset folder (:func:`batsusp.sweep.run_sweep`).
     top : int
-        Designs shown in the overlays (all of them for a trade study of ≤ 8).
+        Designs shown in the overlays: the best ``top`` feasible under every input
+        (:func:`top_designs`); a trade study of ≤ 8 shows all of them, each with its verdict.
 
     Returns
     -------
@@ -92,7 +106,8 @@ def write_report(out_dir, top: int = TOP) -> Path:
     rep.mkdir(exist_ok=True)
     freqs = np.array(manifest["srs_freqs_hz"])
     name = manifest["config"].get("name", out.name)
-    picks = top_designs(df, top)
+    study = is_trade_study(df)
+    picks = list(dict.fromkeys(df["design_id"])) if study else top_designs(df, top)
     vary = varying_columns(df.drop_duplicates("design_id"))
     first = df.drop_duplicates("design_id").set_index("design_id")
     label = {d: design_label(first.loc[d], vary) for d in picks}
@@ -115,12 +130,22 @@ def write_report(out_dir, top: int = TOP) -> Path:
                      f"samples feasible under every input; {int(feasible_all_inputs(df, 'feasible_robust').sum())} designs are "
                      "feasible_robust under every input."] if "p_feasible_all_inputs" in t.columns else []),
                   "", f"![trade-off]({path.name})", ""]
-    lines += ["## Top designs", "",
-              "Trade studies (8 designs or fewer) list every design; otherwise the designs feasible under "
-              "every input, by peak acceleration under the severe shock."
-              + ("" if picks else " **No design is feasible under every input.**"), ""]
-    for did in picks:
-        lines.append(f"- {key[did]} `{did}` {label[did]}")
+    if study:
+        verdicts = design_verdicts(df)
+        best = top_designs(df, top)
+        lines += ["## Every design of the trade study", "",
+                  "A trade study (8 designs or fewer) shows every design in its overlays, feasible or not, with "
+                  "its verdict; only those feasible under every input can be a pick"
+                  + (f" (best by severe-shock peak: #{picks.index(best[0]) + 1})." if best else
+                     ". **No design is feasible under every input.**"), ""]
+        for did in picks:
+            lines.append(f"- {key[did]} `{did}` {label[did]}: {verdicts[did]}")
+    else:
+        lines += ["## Top designs", "",
+                  "The designs feasible under every input, by peak acceleration under the severe shock."
+                  + ("" if picks else " **No design is feasible under every input.**"), ""]
+        for did in picks:
+            lines.append(f"- {key[did]} `{did}` {label[did]}")
     lines.append("")
     plan_inputs = {i.name: i for i in _plan(manifest).inputs} if shock_inputs else {}
     for inp in shock_inputs:

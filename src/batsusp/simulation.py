@@ -15,7 +15,7 @@ from .feasibility import verdict, weight_n
 from .frequency import input_spectrum, record_statistics, verdicts
 from .inputs import DEFAULT_METHOD, TrayInput
 from .requirements import Response
-from .steps import StepPlan, plan_steps
+from .steps import STEP_CHECK_FACTOR, STEP_CHECK_TOL, StepPlan, plan_steps, step_difference
 from .units import G_M_S2, IN_M, LBF_N
 
 #: the cells' resonance (section 1.2): the vibration metric is the isolation there
@@ -209,13 +209,18 @@ def _timeseries_frame(res: SimResult):
     return pd.DataFrame(cols)
 
 
-def summarize(res: SimResult) -> dict:
+def summarize(res: SimResult, step_check: bool = True) -> dict:
     """Peaks, travel fractions, clearance margins, bump strains and the feasibility verdict.
 
     Parameters
     ----------
     res : SimResult
         A :func:`simulate` result.
+    step_check : bool
+        Apply the sweep's step check (:func:`check_step`): a feasible time-domain run of a
+        design with stops is run again at ``STEP_CHECK_FACTOR`` × its substeps, and stays
+        feasible only if that run is feasible too and no metric moved by more than
+        ``STEP_CHECK_TOL`` of its limit's scale (config key ``step_check``).
 
     Returns
     -------
@@ -224,7 +229,8 @@ def summarize(res: SimResult) -> dict:
         ``max_iso_frac`` per mode (of rated travel), ``min_clearance_in`` per wall,
         ``max_bump_strain`` per stop group, ``isolation_35hz_db`` (vibration inputs),
         ``feasible`` and its ``reasons`` (:func:`batsusp.feasibility.verdict`, the same rules as
-        a sweep row), ``substeps`` and ``omega_h``.
+        a sweep row), ``substeps`` and ``omega_h``, and ``step_check_diff`` (the step check's
+        largest change, NaN when it did not run).
 
     Examples
     --------
@@ -282,8 +288,65 @@ def summarize(res: SimResult) -> dict:
         "static_load_per_isolator_lbf": weight_n(d.mass_kg) / d.n_iso / LBF_N,
         "uses_estimates": d.uses_estimates(res.arrays.stiffness_set),
         "elapsed_s": res.elapsed_s,
+        "step_check_diff": float("nan"),
     }
+    if step_check and method == "time" and summary["feasible"] and d.bumps:
+        check_step(res, summary)
     return summary
+
+
+def check_step(res: SimResult, summary: dict) -> None:
+    """The sweep's step check (:func:`batsusp.sweep.check_steps`) for one feasible run, in place.
+
+    ``res`` is run again at ``STEP_CHECK_FACTOR`` × its substeps; ``summary["step_check_diff"]``
+    gets the largest change of a metric on its limit's scale
+    (:func:`batsusp.steps.step_difference`, the sweep's measure). The run stays feasible only if
+    the finer run is feasible too and that change is at most ``STEP_CHECK_TOL``: contacts make
+    RK4 first order and a battery rattling between stiff stops is sensitive to every step
+    (benchmarks/README.md, "Step control"). The sweep checks the rows whose run touched a stop
+    at any RK4 stage; the histories here hold samples only, so every feasible run of a design
+    with stops is checked (a run that touches none converges like a smooth one).
+    """
+    import dataclasses
+
+    n = STEP_CHECK_FACTOR * res.step.substeps
+    fine_res = simulate(dataclasses.replace(res.design, substeps=n), res.input, x0=res.states[0])
+    fine = summarize(fine_res, step_check=False)
+    diff, where = step_difference(_step_row(res, summary), _step_row(fine_res, fine),
+                                  {g: b.material.max_strain_frac for g, b in res.design.bumps.items() if not b.is_linear})
+    summary["step_check_diff"] = diff
+    why = None
+    if diff > STEP_CHECK_TOL:
+        why = (f"not converged in the step: {where} moves by {100 * diff:.1f} % (of its limit's scale) at "
+               f"{STEP_CHECK_FACTOR}× the substeps (stiff or repeated stop contact)")
+    elif not fine["feasible"]:
+        why = (f"not converged in the step: feasible at {res.step.substeps} substeps, not at {n} "
+               f"({'; '.join(fine['reasons'])})")
+    if why is not None:
+        summary["reasons"] = [*summary["reasons"], why]
+        summary["feasible"] = False
+
+
+def _step_row(res: SimResult, summary: dict) -> dict:
+    """A run's metrics under the sweep row names :func:`batsusp.steps.step_difference` reads."""
+    from .analysis import srs, srs_freqs
+
+    d = res.design
+    row = {"diverged": summary["diverged"]}
+    if res.n_ok is None:
+        spectrum = srs(res.accel_body_m_s2 / G_M_S2, res.input.sample_rate_hz,
+                       srs_freqs(SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE), q=SRS_Q)
+        for i, x in enumerate("xyz"):
+            row[f"peak_accel_{x}_g"] = summary["peak_accel_g"][x]
+            row[f"srs_{x}_g"] = spectrum[:, i]
+    for m in ("shear", "roll", "comp", "tension"):
+        row[f"max_iso_{m}_frac"] = summary["max_iso_frac"][m]
+    for g in geometry.GROUPS:
+        row[f"min_clearance_{g}_in"] = summary["min_clearance_in"][g]
+        row[f"clearance_{g}_in"] = d.clearance_m[g] / IN_M
+        strain = summary["max_bump_strain"].get(g)
+        row[f"max_bump_strain_{g}"] = float("nan") if strain is None else strain
+    return row
 
 
 def _axes(values):
@@ -405,18 +468,19 @@ def collision_report(summary: dict, assembly: str) -> str:
     return "\n".join(lines)
 
 
-def write_outputs(res: SimResult, out_dir: Path, suffix: str = "", decimate: int = 1) -> dict:
+def write_outputs(res: SimResult, out_dir: Path, suffix: str = "", decimate: int = 1, step_check: bool = True) -> dict:
     """Write ``timeseries{suffix}.parquet`` and ``summary{suffix}.json``; return the summary.
 
     ``decimate``: store every Nth sample of the histories (:func:`timeseries_frame`); the
-    summary is always that of the full-rate run (``summary["stored_every"]`` records N)."""
+    summary is always that of the full-rate run (``summary["stored_every"]`` records N).
+    ``step_check``: see :func:`summarize`."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     df = timeseries_frame(res, decimate)
     tmp = out_dir / f".timeseries{suffix}.parquet.tmp"
     df.to_parquet(tmp, index=False)
     tmp.replace(out_dir / f"timeseries{suffix}.parquet")
-    summary = {**summarize(res), "stored_every": int(decimate)}
+    summary = {**summarize(res, step_check), "stored_every": int(decimate)}
     (out_dir / f"summary{suffix}.json").write_text(json.dumps(_nan_to_null(summary), indent=2, default=_json_default))
     return summary
 

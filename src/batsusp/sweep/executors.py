@@ -13,6 +13,7 @@ completion order: each chunk's rows are a function of the plan and the index alo
 
 from __future__ import annotations
 
+import socket
 from pathlib import Path
 from typing import Callable, Iterable, Protocol
 
@@ -20,6 +21,21 @@ from ..errors import BatsuspError
 
 #: seconds to wait for a Dask scheduler given by --scheduler before giving up
 CONNECT_TIMEOUT_S = 5
+
+
+def probe_scheduler(address: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+    """Open and close one TCP connection to a ``tcp://host:port`` scheduler address.
+
+    Raises ``OSError`` (refused, unknown host, or no answer within ``timeout_s`` s) at once
+    where Dask's ``Client`` would retry a refused connection until its own timeout; an address
+    of another scheme is left to Dask.
+    """
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    if parts.scheme not in ("tcp", "tls") or not parts.hostname or parts.port is None:
+        return
+    socket.create_connection((parts.hostname, parts.port), timeout=timeout_s).close()
 
 
 class ChunkTask:
@@ -128,12 +144,17 @@ class DaskExecutor:
             self.client = client
         elif scheduler:
             try:
+                probe_scheduler(scheduler)  # a refused connection fails now, not after the timeout
                 self.client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
             except (OSError, TimeoutError, ValueError) as exc:
                 why = "" if isinstance(exc, (OSError, TimeoutError)) else \
                     f" ({str(exc).splitlines()[0] if str(exc) else 'bad address'})"
                 raise BatsuspError(f"--scheduler: cannot reach {scheduler} within {CONNECT_TIMEOUT_S} s{why}; "
                                    "start a scheduler there, or leave --scheduler out for a LocalCluster") from None
+            except Exception as exc:  # something answered there, but not as a Dask scheduler speaks
+                raise BatsuspError(f"--scheduler: {scheduler} answered, but not as a Dask scheduler "
+                                   f"({type(exc).__name__}); give the address of a running `dask scheduler`, "
+                                   "or leave --scheduler out for a LocalCluster") from None
         else:
             self.cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1, processes=True,
                                         dashboard_address=None)

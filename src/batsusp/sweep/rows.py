@@ -257,7 +257,8 @@ def check_steps(designs, rows, inp, reuse_vibration):
     to first order there, and a battery rattling between stiff stops is sensitive to every step
     (benchmarks/README.md, "Step control"); no step chosen beforehand can promise such a run.
     ``step_check_diff`` records the largest change (:func:`batsusp.steps.step_difference`); above
-    STEP_CHECK_TOL the row is not feasible, with that as its reason."""
+    STEP_CHECK_TOL, or when the finer run is not feasible, the row is not feasible, with that as
+    its reason."""
     todo = [i for i, r in enumerate(rows) if r["feasible"] and r["stop_touched"]]
     if not todo:
         return
@@ -272,3 +273,8 @@ def check_steps(designs, rows, inp, reuse_vibration):
             rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], (
                 f"not converged in the step: {where} moves by {100 * diff:.1f} % (of its limit's scale) at "
                 f"{STEP_CHECK_FACTOR}× the substeps (stiff or repeated stop contact)")]))
+        elif not fine["feasible"]:  # within the tolerance, but over a limit at the finer step
+            rows[i]["feasible"] = False
+            rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], (
+                f"not converged in the step: feasible at {rows[i]['substeps']} substeps, not at "
+                f"{STEP_CHECK_FACTOR * rows[i]['substeps']} ({fine['reasons']})")]))
