@@ -223,14 +223,14 @@ def test_simulate_applies_the_sweeps_step_check(stiff_rows):
     for k, row in zip(STIFF[:-1], auto):  # 1e14 N/m diverges at no substeps here; it only costs time
         s = summarize(simulate(stacked_e_with_linear_stops(k), inp))
         assert s["feasible"] == row["feasible"], (k, s["reasons"], row["reasons"])
-        if not np.isnan(row["step_check_diff"]):
+        if not np.isnan(row["step_check_diff"]):  # the sweep checked it: simulate checked it alike
             assert s["step_check_diff"] == pytest.approx(row["step_check_diff"], rel=1e-6), k
         if "not converged in the step" in row["reasons"]:
             refused += 1
             assert any(r.startswith("not converged in the step") for r in s["reasons"]), k
     assert refused >= 1
     s = summarize(simulate(stacked_e_with_linear_stops(STIFF[-2]), inp), step_check=False)
-    assert s["feasible"] and np.isnan(s["step_check_diff"])  # step_check: false: the run's own verdict
+    assert s["feasible"] and s["step_check_diff"] is None  # step_check: false: the run's own verdict
 
 
 def test_the_step_check_refuses_a_run_over_a_limit_at_the_finer_step():

@@ -289,8 +289,12 @@ def sweep(config, out_dir, dry_run, chunk_size, workers, executor, scheduler, ov
     from . import kernel
 
     # Dask workers compile in their own processes, and an unreachable scheduler must stay one line
-    if executor == "local" and not kernel.cache_is_warm(kernel.sweep_batch):
-        click.echo("compiling the kernels (first run only, ~30 s)…", err=True)
+    if executor == "local":
+        from .sweep.runner import warm_up
+
+        if not kernel.cache_is_warm(kernel.sweep_batch):
+            click.echo("compiling the kernels (first run only, ~30 s)…", err=True)
+        warm_up(plan)  # compile before the clock: the time printed below is the sweep's alone
     bar = Progress("designs", "designs")
     t0 = time.perf_counter()
     try:

@@ -230,7 +230,7 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
         ``max_bump_strain`` per stop group, ``isolation_35hz_db`` (vibration inputs),
         ``feasible`` and its ``reasons`` (:func:`batsusp.feasibility.verdict`, the same rules as
         a sweep row), ``substeps`` and ``omega_h``, and ``step_check_diff`` (the step check's
-        largest change, NaN when it did not run).
+        largest change, None when it did not run).
 
     Examples
     --------
@@ -288,7 +288,7 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
         "static_load_per_isolator_lbf": weight_n(d.mass_kg) / d.n_iso / LBF_N,
         "uses_estimates": d.uses_estimates(res.arrays.stiffness_set),
         "elapsed_s": res.elapsed_s,
-        "step_check_diff": float("nan"),
+        "step_check_diff": None,
     }
     if step_check and method == "time" and summary["feasible"] and d.bumps:
         check_step(res, summary)

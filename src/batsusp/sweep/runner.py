@@ -12,6 +12,24 @@ from .plan import DEFAULT_CHUNK, SweepPlan, empty_space_message, plan_sweep
 from .store import MANIFEST, atomic_write_text, chunk_metadata, manifest, prepare_out
 
 
+def warm_up(plan: SweepPlan) -> None:
+    """Compile (or load from numba's cache) the kernels a local sweep of ``plan`` calls: one
+    design of the plan over the first 8 samples of each input. The CLI calls it before starting
+    its clock, so the time it prints excludes the compile (a cold cache takes ~30 s)."""
+    from ..design import compile_design, stiffness_set_for
+    from ..inputs import TrayInput
+    from .batch import make_batch, run_batch
+
+    if len(plan.space) == 0:
+        return
+    design = plan.space.design(0)
+    for inp in plan.inputs:
+        s = stiffness_set_for(design, inp.kind)
+        batch = make_batch([design], [s], arrays=[compile_design(design, s)], substeps=[1])
+        run_batch(batch, TrayInput(inp.name, inp.accel_m_s2[:8], inp.sample_rate_hz, inp.kind),
+                  keep_history=inp.kind == "vibration")
+
+
 def run_sweep(config_path, out_dir=None, *, chunk_size: int = DEFAULT_CHUNK, workers: int | None = None,
               executor="local", scheduler: str | None = None, overwrite: bool = False,
               progress=None) -> dict:

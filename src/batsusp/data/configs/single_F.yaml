@@ -1,5 +1,12 @@
 # Single battery, Design F (Table 7-3: 4 × M10-215-08 at points 3 and 13, front and back)
 # with the silicone bump stops of Table 7-4 (no Y stops). Area per point 12 in² (Fig D-8).
+# As printed, this design is NOT feasible with this catalogue, and `batsusp simulate` says so:
+# with the estimated M10-215 travel (0.94 in) a 75 % engage gap leaves no room in the 0.75 in top
+# and bottom clearances for the Table 7-4 sheets (static rule, docs/model.md §9; the sweep prunes
+# it), and under the severe shock the battery reaches the top and bottom walls. It stays as the
+# thesis' reference design; `batsusp tune-linear configs/single_F.yaml` (linear stops) and
+# `batsusp optimize-bumpstop configs/single_F.yaml --engage x=0.5,y=0.5,top=0.5,bottom=0.5`
+# (silicone, as in configs/trade_damping.yaml) give feasible ones.
 name: single-F
 assembly: single
 battery: {mass_kg: 412, size_m: [1.162, 0.498, 0.313]}

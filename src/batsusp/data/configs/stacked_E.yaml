@@ -1,6 +1,12 @@
 # Stacked battery, Design E (Table 7-1: 10 × M6-140-10 under the stack) with the silicone bump
 # stops of Table 7-2. The thesis leaves the bottom stops' points blank; we read it as "as above"
 # (the top's corner points 1, 5, 26, 30). Area per point 12 in² (Fig D-8).
+# As printed, this design is NOT feasible with this catalogue, and `batsusp simulate` says so:
+# with the estimated M6-140 travel the 1/2 in BF-1000 Y stop and the four bottom sheets do not fit
+# their 0.75 in clearances beside their engage gaps (static rule, docs/model.md §9), and under the
+# severe shock the isolators bottom out (131 % of rated compression) and the top and bottom pads
+# pass their rated strain. It stays as the thesis' reference design; `batsusp optimize-bumpstop
+# configs/stacked_E.yaml` finds the feasible stops that configs/stacked_standards.yaml uses.
 name: stacked-E
 assembly: stacked
 battery: {mass_kg: 724, size_m: [0.989, 0.456, 0.536]}
