@@ -343,6 +343,26 @@ def test_a_cold_cache_is_announced_once(monkeypatch):
     assert kernel.cache_is_warm(kernel.integrate) in (True, False)
 
 
+def test_commands_on_the_sweep_kernel_announce_a_cold_cache_on_stderr(monkeypatch, tmp_path):
+    """sweep, tune-linear and optimize-bumpstop print the cold-cache notice on stderr alone (stdout
+    stays the table a script parses), and the sweep compiles before its clock."""
+    from batsusp import kernel
+
+    from conftest import TESTS
+
+    monkeypatch.setattr(kernel, "cache_is_warm", lambda fn: False)
+    notice = "compiling the kernels (first run only, ~30 s)…"
+    runs = {"sweep": ["sweep", str(TESTS / "data" / "sweep_small.yaml"), "--out", str(tmp_path / "s")],
+            "tune-linear": ["tune-linear", str(CONFIGS / "single_F.yaml"), "--out", str(tmp_path / "t")],
+            "optimize-bumpstop": ["optimize-bumpstop", str(CONFIGS / "single_F.yaml"), "--out", str(tmp_path / "o"),
+                                  "--materials", "HT-1260", "--areas-in2", "18",
+                                  "--engage", "x=0.5,y=0.5,top=0.5,bottom=0.5"]}
+    for name, args in runs.items():
+        res = CliRunner().invoke(main, args)
+        assert res.exit_code == 0, (name, res.output)
+        assert res.stderr.splitlines().count(notice) == 1 and notice not in res.stdout, (name, res.stderr)
+
+
 def test_stiffest_mode_memo_gives_the_computation_it_replaces():
     """steps.stiffest_mode memoises each face's eigenproblem; cleared or warm, in any order, the
     designs get the same ω and the same reason."""

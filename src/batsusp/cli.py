@@ -286,14 +286,11 @@ def sweep(config, out_dir, dry_run, chunk_size, workers, executor, scheduler, ov
         est = estimate_seconds(plan)
         click.echo(f"estimated run time: {est:.0f} s on this machine ({plan.n_chunks} chunks of ≤ {chunk} designs)")
         return
-    from . import kernel
-
     # Dask workers compile in their own processes, and an unreachable scheduler must stay one line
     if executor == "local":
         from .sweep.runner import warm_up
 
-        if not kernel.cache_is_warm(kernel.sweep_batch):
-            click.echo("compiling the kernels (first run only, ~30 s)…", err=True)
+        _compile_notice()
         warm_up(plan)  # compile before the clock: the time printed below is the sweep's alone
     bar = Progress("designs", "designs")
     t0 = time.perf_counter()
@@ -306,6 +303,14 @@ def sweep(config, out_dir, dry_run, chunk_size, workers, executor, scheduler, ov
     df = read_results(out)
     click.echo(f"wrote {manifest['n_chunks']} chunks, {len(df)} rows to {out}/ in {time.perf_counter() - t0:.1f} s")
     click.echo(summary_table(df))
+
+
+def _compile_notice():
+    """Say on stderr when the sweep kernel (sweep, tune-linear, optimize-bumpstop) is not in numba's cache."""
+    from . import kernel
+
+    if not kernel.cache_is_warm(kernel.sweep_batch):
+        click.echo("compiling the kernels (first run only, ~30 s)…", err=True)
 
 
 @main.command("export-design")
@@ -346,7 +351,8 @@ _ENGAGE_HELP = "Engage fractions, e.g. x=0.5,y=0.5,top=0.5,bottom=0.5 [default: 
               help="Multiply that input (a stress case).")
 @format_option
 def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
-    """Linear stop stiffness per direction so that the isolators use exactly their rated travel (section 7.1)."""
+    """Linear stop stiffness per direction so that each direction uses 99-100 % of the first limit it reaches
+    (rated isolator travel of its mode, or its wall clearance) under the severe shock (section 7.1)."""
     from .config import load_config, load_yaml
     from .design import design_from_config
     from .errors import EmptyResultError
@@ -358,6 +364,7 @@ def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
     spec = input_spec_with_scale(input_name, input_scale, "--input-scale")
     inp = load_input(spec, base_dir=resolve_config(config).resolve().parent, key="--input",
                      mass_kg=cfg.battery.mass_kg)
+    _compile_notice()
     res = tune_linear(design, inp, {**engage_defaults(design), **(engage or {})})
     emit(tune_table(res, design, inp.name), fmt)
     out = Path(out_dir)
@@ -409,6 +416,7 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
     from .config import UncertaintyConfig
 
     unc = (cfg.uncertainty or UncertaintyConfig()) if robust else None
+    _compile_notice()
     res = flow_chart(design, inputs, eng, mats, areas_in2, robust=unc)
     out = Path(out_dir)
     if res.design is None:
@@ -433,7 +441,7 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
 
 @main.command()
 @click.argument("out_dir", type=click.Path(file_okay=False))
-@click.option("--top", type=int, default=5, show_default=True, help="How many top designs to overlay.")
+@click.option("--top", type=click.IntRange(min=1), default=5, show_default=True, help="How many top designs to overlay.")
 @format_option
 def report(out_dir, top, fmt):
     """A Markdown report of a sweep's dataset: feasible counts, best designs, trade-off, SRS/PSD overlays;
