@@ -161,6 +161,23 @@ def test_substeps_auto_keeps_omega_h_under_the_bound():
     assert substeps_needed(1000.0, 1e-3, 0.5) == 2 and substeps_needed(499.0, 1e-3, 0.5) == 1
 
 
+def test_the_step_bound_is_the_one_the_convergence_study_gives():
+    """OMEGA_H_MAX is what benchmarks/convergence.py's rule gives on its stored rows: the largest
+    candidate bound with RK4's one-period error on a linear mode within 1 % (analytic) and every
+    shipped case feasible at the finer step within 1 % of a 4× finer step."""
+    import importlib.util
+
+    from conftest import TESTS
+
+    path = TESTS.parent / "benchmarks" / "convergence.py"
+    spec = importlib.util.spec_from_file_location("convergence", path)
+    study = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(study)
+    rows = json.loads((path.parent / "convergence.json").read_text())["rows"]
+    assert study.choose_bound(rows) == OMEGA_H_MAX
+    assert study.rk4_period_error(OMEGA_H_MAX) <= 0.01 < study.rk4_period_error(0.75)
+
+
 STIFF = (1e6, 1e7, 1e8, 1e9, 1e10, 1e12, 1e14)
 
 
