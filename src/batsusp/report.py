@@ -16,10 +16,10 @@ import numpy as np
 from .errors import BatsuspError
 from .labels import design_label, varying_columns
 
-TOP = 5
+_TOP = 5
 
 
-def top_designs(df, n: int = TOP) -> list[str]:
+def top_designs(df, n: int = _TOP) -> list[str]:
     """The n designs feasible under every input with the lowest severe (else first shock) peak
     acceleration. A design that fails any input is never a top design; with none feasible under
     all inputs there are none."""
@@ -36,12 +36,12 @@ def top_designs(df, n: int = TOP) -> list[str]:
     return list(sev.sort_values("peak")["design_id"].head(n))
 
 
-def is_trade_study(df) -> bool:
+def _is_trade_study(df) -> bool:
     """A sweep of 8 designs or fewer: its report overlays every design, feasible or not."""
     return df["design_id"].nunique() <= 8
 
 
-def design_verdicts(df) -> dict:
+def _design_verdicts(df) -> dict:
     """Per design id: "feasible under every input", or "NOT feasible under <input>: <reasons>"
     for each input it fails (the rows' own reasons)."""
     out = {}
@@ -52,10 +52,10 @@ def design_verdicts(df) -> dict:
     return out
 
 
-REPORT_DIR = "_report"  # the leading underscore keeps pandas.read_parquet(OUT) reading only the dataset
+_REPORT_DIR = "_report"  # the leading underscore keeps pandas.read_parquet(OUT) reading only the dataset
 
 
-def write_report(out_dir, top: int = TOP) -> Path:
+def write_report(out_dir, top: int = _TOP) -> Path:
     """Write ``OUT/_report/report.md`` and its PNG figures; returns the report's path.
 
     Parameters
@@ -102,11 +102,11 @@ def write_report(out_dir, top: int = TOP) -> Path:
         raise BatsuspError(f"{out}: the sweep has no designs left after static pruning "
                            f"({', '.join(f'{v} by {k}' for k, v in manifest['pruned'].items())}); nothing to report")
     df = pd.read_parquet(out)
-    rep = out / REPORT_DIR
+    rep = out / _REPORT_DIR
     rep.mkdir(exist_ok=True)
     freqs = np.array(manifest["srs_freqs_hz"])
     name = manifest["config"].get("name", out.name)
-    study = is_trade_study(df)
+    study = _is_trade_study(df)
     picks = list(dict.fromkeys(df["design_id"])) if study else top_designs(df, top)
     vary = varying_columns(df.drop_duplicates("design_id"))
     first = df.drop_duplicates("design_id").set_index("design_id")
@@ -131,7 +131,7 @@ def write_report(out_dir, top: int = TOP) -> Path:
                      "feasible_robust under every input."] if "p_feasible_all_inputs" in t.columns else []),
                   "", f"![trade-off]({path.name})", ""]
     if study:
-        verdicts = design_verdicts(df)
+        verdicts = _design_verdicts(df)
         best = top_designs(df, top)
         lines += ["## Every design of the trade study", "",
                   "A trade study (8 designs or fewer) shows every design in its overlays, feasible or not, with "

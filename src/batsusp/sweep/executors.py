@@ -20,10 +20,10 @@ from typing import Callable, Iterable, Protocol
 from ..errors import BatsuspError
 
 #: seconds to wait for a Dask scheduler given by --scheduler before giving up
-CONNECT_TIMEOUT_S = 5
+_CONNECT_TIMEOUT_S = 5
 
 
-def probe_scheduler(address: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+def _probe_scheduler(address: str, timeout_s: float = _CONNECT_TIMEOUT_S) -> None:
     """Open and close one TCP connection to a ``tcp://host:port`` scheduler address.
 
     Raises ``OSError`` (refused, unknown host, or no answer within ``timeout_s`` s) at once
@@ -122,7 +122,7 @@ class DaskExecutor:
     client : distributed.Client, optional
         A ready client (yours: it is not closed here).
     scheduler : str, optional
-        Without ``client``: a scheduler address to connect to, within :data:`CONNECT_TIMEOUT_S`.
+        Without ``client``: a scheduler address to connect to, within :data:`_CONNECT_TIMEOUT_S`.
         Without either, a ``LocalCluster`` of ``workers`` processes is started (and closed by
         :meth:`close`).
     workers : int, optional
@@ -144,12 +144,12 @@ class DaskExecutor:
             self.client = client
         elif scheduler:
             try:
-                probe_scheduler(scheduler)  # a refused connection fails now, not after the timeout
-                self.client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+                _probe_scheduler(scheduler)  # a refused connection fails now, not after the timeout
+                self.client = Client(scheduler, timeout=_CONNECT_TIMEOUT_S)
             except (OSError, TimeoutError, ValueError) as exc:
                 why = "" if isinstance(exc, (OSError, TimeoutError)) else \
                     f" ({str(exc).splitlines()[0] if str(exc) else 'bad address'})"
-                raise BatsuspError(f"--scheduler: cannot reach {scheduler} within {CONNECT_TIMEOUT_S} s{why}; "
+                raise BatsuspError(f"--scheduler: cannot reach {scheduler} within {_CONNECT_TIMEOUT_S} s{why}; "
                                    "start a scheduler there, or leave --scheduler out for a LocalCluster") from None
             except Exception as exc:  # something answered there, but not as a Dask scheduler speaks
                 raise BatsuspError(f"--scheduler: {scheduler} answered, but not as a Dask scheduler "
