@@ -107,6 +107,22 @@ def test_a_record_with_nan_is_refused(tmp_path):
     assert "feasible" not in out.output
 
 
+def test_a_record_with_nan_is_refused_by_the_sweep(tmp_path):
+    """The sweep (a real run, not --dry-run) refuses a NaN record before any design runs: one
+    line naming the input, exit 2, no dataset."""
+    from conftest import TESTS
+
+    raw = yaml.safe_load((TESTS / "data" / "bad" / "rec_nan.yaml").read_text())
+    raw["inputs"][1]["path"] = str(TESTS / "data" / "bad" / "records" / "nan.csv")
+    raw["sweep"] = {"bump_stops.x.sheets": [2, 4]}
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(raw))
+    out = CliRunner().invoke(main, ["sweep", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "o")])
+    lines = [line for line in out.output.splitlines() if line.strip()]
+    assert out.exit_code == 2 and lines == [lines[0]], out.output
+    assert lines[0].startswith("Error: inputs[1].path") and "nan.csv" in lines[0] and "finite" in lines[0]
+    assert not (tmp_path / "o").exists()
+
+
 def diverging_design():
     """A 1e14 N/m stop at one RK4 step per 0.5 ms sample: ω·h ≈ 370, far past RK4's stability."""
     return stacked_e_with_linear_stops(1e14, substeps=1)
@@ -143,6 +159,23 @@ def test_substeps_auto_keeps_omega_h_under_the_bound():
         assert plan.omega_h <= OMEGA_H_MAX + 1e-12 and plan.warning is None
         assert plan.substeps == 1 or plan.omega_h * plan.substeps / (plan.substeps - 1) > OMEGA_H_MAX  # fewest
     assert substeps_needed(1000.0, 1e-3, 0.5) == 2 and substeps_needed(499.0, 1e-3, 0.5) == 1
+
+
+def test_the_step_bound_is_the_one_the_convergence_study_gives():
+    """OMEGA_H_MAX is what benchmarks/convergence.py's rule gives on its stored rows: the largest
+    candidate bound with RK4's one-period error on a linear mode within 1 % (analytic) and every
+    shipped case feasible at the finer step within 1 % of a 4× finer step."""
+    import importlib.util
+
+    from conftest import TESTS
+
+    path = TESTS.parent / "benchmarks" / "convergence.py"
+    spec = importlib.util.spec_from_file_location("convergence", path)
+    study = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(study)
+    rows = json.loads((path.parent / "convergence.json").read_text())["rows"]
+    assert study.choose_bound(rows) == OMEGA_H_MAX
+    assert study.rk4_period_error(OMEGA_H_MAX) <= 0.01 < study.rk4_period_error(0.75)
 
 
 STIFF = (1e6, 1e7, 1e8, 1e9, 1e10, 1e12, 1e14)
@@ -198,6 +231,50 @@ def test_the_step_check_refuses_a_step_sensitive_feasible_run():
         assert "not converged in the step" in fake["reasons"]
 
 
+def test_simulate_applies_the_sweeps_step_check(stiff_rows):
+    """simulate judges a step-sensitive run as the sweep does: the stiff stops that the sweep's
+    step check refuses (1e10 and 1e12 N/m here) are not feasible in simulate either, with the same
+    change at 4× the substeps; before, simulate called them feasible."""
+    inp, auto, _ = stiff_rows
+    refused = 0
+    for k, row in zip(STIFF[:-1], auto):  # 1e14 N/m diverges at no substeps here; it only costs time
+        s = summarize(simulate(stacked_e_with_linear_stops(k), inp))
+        assert s["feasible"] == row["feasible"], (k, s["reasons"], row["reasons"])
+        if not np.isnan(row["step_check_diff"]):  # the sweep checked it: simulate checked it alike
+            assert s["step_check_diff"] == pytest.approx(row["step_check_diff"], rel=1e-6), k
+        if "not converged in the step" in row["reasons"]:
+            refused += 1
+            assert any(r.startswith("not converged in the step") for r in s["reasons"]), k
+    assert refused >= 1
+    s = summarize(simulate(stacked_e_with_linear_stops(STIFF[-2]), inp), step_check=False)
+    assert s["feasible"] and s["step_check_diff"] is None  # step_check: false: the run's own verdict
+
+
+def test_the_step_check_refuses_a_run_over_a_limit_at_the_finer_step():
+    """A run within the step check's tolerance but over a limit at 4× the substeps is not feasible
+    (a finer step would contradict it), in the sweep and in simulate alike. The limit: a peak
+    acceleration requirement between the run's peak (624 g with 1e9 N/m stops) and the finer
+    run's (627 g), 1.7 % apart on the check's scale."""
+    from batsusp.requirements import Requirements
+
+    inp = half_sine(**PULSE)
+    d = stacked_e_with_linear_stops(1e9)
+    row, = evaluate_designs([d], [inp], step_check=False)
+    n = row["substeps"]
+    fine, = evaluate_designs([dataclasses.replace(d, substeps=STEP_CHECK_FACTOR * n)], [inp], step_check=False)
+    assert row["feasible"] and fine["feasible"]
+    assert row["peak_accel_z_g"] < fine["peak_accel_z_g"]  # the case: the finer step peaks higher
+    limit = (row["peak_accel_z_g"] + fine["peak_accel_z_g"]) / 2
+    d = dataclasses.replace(d, requirements=Requirements(max_accel_g={"z": limit}))
+    checked, = evaluate_designs([d], [inp])
+    assert checked["step_check_diff"] <= 0.02  # within the tolerance: only the finer verdict refuses it
+    why = f"not converged in the step: feasible at {n} substeps, not at {STEP_CHECK_FACTOR * n}"
+    assert not checked["feasible"] and why in checked["reasons"] and "max_accel_g.z" in checked["reasons"]
+    s = summarize(simulate(d, inp))
+    assert not s["feasible"] and any(r.startswith(why) for r in s["reasons"]), s["reasons"]
+    assert summarize(simulate(d, inp), step_check=False)["feasible"]  # the run's own verdict passes
+
+
 # --------------------------------------------------------------------------- "best" across inputs
 
 @pytest.fixture(scope="module")
@@ -235,6 +312,31 @@ def test_report_lists_only_designs_feasible_under_all_inputs(small_sweep):
     assert ids and all(ok[i] for i in ids)
 
 
+def test_a_trade_study_report_gives_every_design_its_verdict(tmp_path):
+    """A trade study's report overlays every design, feasible or not (the trend is the point), so
+    it marks each with its verdict: an infeasible one is never listed without "NOT feasible"
+    and the reasons of the input it fails; the pick it names is feasible under every input."""
+    from batsusp.report import write_report
+
+    run_sweep("trade_clearance", tmp_path / "o")
+    df = pd.read_parquet(tmp_path / "o")
+    ok = feasible_all_inputs(df)
+    assert ok.any() and not ok.all()
+    text = write_report(tmp_path / "o").read_text()
+    assert "## Top designs" not in text
+    listed = re.findall(r"^- (#\d+) `([0-9a-f]{16})` .*$", text, flags=re.M)
+    assert {d for _, d in listed} == set(df["design_id"])
+    for key, did in listed:
+        line = next(line for line in text.splitlines() if f"`{did}`" in line)
+        if ok[did]:
+            assert line.endswith("feasible under every input"), line
+        else:
+            bad = df[(df["design_id"] == did) & ~df["feasible"]].iloc[0]
+            assert f"NOT feasible under {bad['input']}: {bad['reasons']}" in line, line
+    pick = re.search(r"best by severe-shock peak: (#\d+)", text).group(1)
+    assert ok[dict(listed)[pick]]
+
+
 def test_substeps_column_in_rows_and_summary(small_sweep):
     _, df = small_sweep
     assert (df["substeps"] >= 1).all() and (df["omega_h"] <= OMEGA_H_MAX + 1e-12).all()
@@ -256,6 +358,26 @@ def test_a_cold_cache_is_announced_once(monkeypatch):
     sim.warm_up(echo=said.append)
     assert said == ["compiling the kernels (first run only, ~30 s)…"]
     assert kernel.cache_is_warm(kernel.integrate) in (True, False)
+
+
+def test_commands_on_the_sweep_kernel_announce_a_cold_cache_on_stderr(monkeypatch, tmp_path):
+    """sweep, tune-linear and optimize-bumpstop print the cold-cache notice on stderr alone (stdout
+    stays the table a script parses), and the sweep compiles before its clock."""
+    from batsusp import kernel
+
+    from conftest import TESTS
+
+    monkeypatch.setattr(kernel, "cache_is_warm", lambda fn: False)
+    notice = "compiling the kernels (first run only, ~30 s)…"
+    runs = {"sweep": ["sweep", str(TESTS / "data" / "sweep_small.yaml"), "--out", str(tmp_path / "s")],
+            "tune-linear": ["tune-linear", str(CONFIGS / "single_F.yaml"), "--out", str(tmp_path / "t")],
+            "optimize-bumpstop": ["optimize-bumpstop", str(CONFIGS / "single_F.yaml"), "--out", str(tmp_path / "o"),
+                                  "--materials", "HT-1260", "--areas-in2", "18",
+                                  "--engage", "x=0.5,y=0.5,top=0.5,bottom=0.5"]}
+    for name, args in runs.items():
+        res = CliRunner().invoke(main, args)
+        assert res.exit_code == 0, (name, res.output)
+        assert res.stderr.splitlines().count(notice) == 1 and notice not in res.stdout, (name, res.stderr)
 
 
 def test_stiffest_mode_memo_gives_the_computation_it_replaces():
