@@ -240,8 +240,11 @@ def test_simulate_applies_the_sweeps_step_check(stiff_rows):
     for k, row in zip(STIFF[:-1], auto):  # 1e14 N/m diverges at no substeps here; it only costs time
         s = summarize(simulate(stacked_e_with_linear_stops(k), inp))
         assert s["feasible"] == row["feasible"], (k, s["reasons"], row["reasons"])
+        assert s["stop_touched"] == row["stop_touched"], k  # the same trigger for the check
         if not np.isnan(row["step_check_diff"]):  # the sweep checked it: simulate checked it alike
             assert s["step_check_diff"] == pytest.approx(row["step_check_diff"], rel=1e-6), k
+        else:
+            assert s["step_check_diff"] is None, k
         if "not converged in the step" in row["reasons"]:
             refused += 1
             assert any(r.startswith("not converged in the step") for r in s["reasons"]), k

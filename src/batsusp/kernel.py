@@ -553,8 +553,10 @@ def integrate(x0, u, dt, substeps, body, iso, iso_pos, bumps, states, forces):
     Row k holds the state at sample k and the suspension force there. ``x0`` is the state at
     sample 0; call again with the last state to continue (blocks for a progress bar).
 
-    Returns ``(x, n_ok)``: the last state and the number of rows filled. ``n_ok < n`` means the
-    state diverged (:func:`_state_ok`) at sample ``n_ok``; rows from there on are left untouched.
+    Returns ``(x, n_ok, touched)``: the last state, the number of rows filled and whether a
+    stop was touched at any state RK4 evaluated (between samples too, as the sweep's
+    ``stop_touched``). ``n_ok < n`` means the state diverged (:func:`_state_ok`) at sample
+    ``n_ok``; rows from there on are left untouched.
     """
     n = u.shape[0]
     x = x0.copy()
@@ -563,18 +565,19 @@ def integrate(x0, u, dt, substeps, body, iso, iso_pos, bumps, states, forces):
     sums_arr, faces = design_aux(body, iso_pos, bumps)
     sums = sums_arr[0]
     bound = body.diverge_m
+    touched = False
     for k in range(n):
         if not _state_ok(x, bound):
-            return x, k
+            return x, k, touched
         for i in range(3):
             um[i] = u[k, i]
-        _rhs_core(x, um, body, iso, iso_pos, bumps, sums, faces, _NO_TRAVEL, no_pen, k1, f)
+        touched |= _rhs_core(x, um, body, iso, iso_pos, bumps, sums, faces, _NO_TRAVEL, no_pen, k1, f)[4]
         states[k, :] = x
         forces[k, :] = f
         if k < n - 1:
-            _rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
-                     k1, k2, k3, k4, tmp, um, fs, no_pen, no_probes, no_pen)
-    return x, n
+            touched |= _rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
+                                 k1, k2, k3, k4, tmp, um, fs, no_pen, no_probes, no_pen)
+    return x, n, touched
 
 
 @njit(cache=True, fastmath=FAST)

@@ -39,6 +39,7 @@ class SimResult:
     elapsed_s: float = 0.0
     step: StepPlan | None = None  # the RK4 substeps it ran with (batsusp.steps)
     n_ok: int | None = None  # samples before the state diverged (None: all of them)
+    stop_touched: bool = False  # a stop touched at any state RK4 evaluated, between samples too
 
     @property
     def t_s(self) -> np.ndarray:
@@ -108,10 +109,12 @@ def simulate(design: Design, inp: TrayInput, x0=None, progress=None, block_sampl
     t0 = time.perf_counter()
     start = 0
     n_ok = None
+    touched = False
     while start < n - 1:
         stop = min(n, start + block + 1)
-        x, filled = kernel.integrate(x, u[start:stop], inp.dt_s, step.substeps, *arrays.kernel_args(),
-                                     states[start:stop], forces[start:stop])
+        x, filled, touched_here = kernel.integrate(x, u[start:stop], inp.dt_s, step.substeps, *arrays.kernel_args(),
+                                                   states[start:stop], forces[start:stop])
+        touched |= touched_here
         if filled < stop - start:
             n_ok = start + filled
             break
@@ -134,7 +137,7 @@ def simulate(design: Design, inp: TrayInput, x0=None, progress=None, block_sampl
         kernel.point_deflections(states, arrays.bump_pos_m, d)
         along = np.take_along_axis(d, bumps["axis"][None, :, None], axis=2)[:, :, 0]
         pen = np.maximum(bumps["sigma"] * along - bumps["engage_m"], 0.0)  # docs/model.md §4
-    return SimResult(design, inp, arrays, states, accel, body, iso, corners, pen, elapsed, step, n_ok)
+    return SimResult(design, inp, arrays, states, accel, body, iso, corners, pen, elapsed, step, n_ok, touched)
 
 
 _WARM = False
@@ -288,8 +291,9 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
         "uses_estimates": d.uses_estimates(res.arrays.stiffness_set),
         "elapsed_s": res.elapsed_s,
         "step_check_diff": None,
+        "stop_touched": bool(res.stop_touched),
     }
-    if step_check and method == "time" and summary["feasible"] and d.bumps:
+    if step_check and method == "time" and summary["feasible"] and res.stop_touched:
         _check_step(res, summary)
     return summary
 
@@ -302,9 +306,9 @@ def _check_step(res: SimResult, summary: dict) -> None:
     (:func:`batsusp.steps.step_difference`, the sweep's measure). The run stays feasible only if
     the finer run is feasible too and that change is at most ``STEP_CHECK_TOL``: contacts make
     RK4 first order and a battery rattling between stiff stops is sensitive to every step
-    (benchmarks/README.md, "Step control"). The sweep checks the rows whose run touched a stop
-    at any RK4 stage; the histories here hold samples only, so every feasible run of a design
-    with stops is checked (a run that touches none converges like a smooth one).
+    (benchmarks/README.md, "Step control"). As in the sweep, only a run that touched a stop
+    at some state RK4 evaluated (``res.stop_touched``) is checked: one that touches none
+    converges like a smooth run.
     """
     import dataclasses
 
