@@ -189,7 +189,7 @@ def resolve_isolator(part, overlays=()) -> Isolator:
         raise ConfigError(str(exc)) from None
 
 
-def resolve_material(key: str, material, overlays=()) -> Silicone | None:
+def _resolve_material(key: str, material, overlays=()) -> Silicone | None:
     if isinstance(material, dict):
         need = {"c1_psi", "c2_psi", "c3_psi", "max_strain_frac"}
         extra = set(material) - need - {"zeta"}
@@ -231,7 +231,7 @@ def _bump_group(group: str, cfg, size_m, overlays=()) -> BumpGroup:
     key = f"bump_stops.{group}"
     faces = geometry.GROUP_FACES[group]
     points = _points(f"{key}.points", cfg.points, faces[0])
-    mat = resolve_material(f"{key}.material", cfg.material, overlays)
+    mat = _resolve_material(f"{key}.material", cfg.material, overlays)
     if mat is None:
         if cfg.stiffness_n_m is None:
             raise ConfigError(f"{key}.stiffness_n_m: required for material: linear")
@@ -255,7 +255,7 @@ def _bump_group(group: str, cfg, size_m, overlays=()) -> BumpGroup:
                      zeta=mat.zeta if cfg.zeta is None else cfg.zeta)
 
 
-def auto_points(assembly: str, iso: Isolator, mass_kg: float, count: int | None) -> list:
+def _auto_points(assembly: str, iso: Isolator, mass_kg: float, count: int | None) -> list:
     """Points of the layout for ``count``, or of the smallest count inside the static load range."""
     layouts = LAYOUTS[assembly]
     if count is not None:
@@ -307,7 +307,7 @@ def design_from_config(cfg: DesignConfig) -> Design:
     iso = resolve_isolator(cfg.isolator.part, cfg.catalogs)
     face = ISO_FACES[cfg.assembly][0]
     if cfg.isolator.points == "auto":
-        points = auto_points(cfg.assembly, iso, cfg.battery.mass_kg, cfg.isolator.count)
+        points = _auto_points(cfg.assembly, iso, cfg.battery.mass_kg, cfg.isolator.count)
     else:
         points = _points("isolator.points", cfg.isolator.points, face)
         if cfg.isolator.count is not None and cfg.isolator.count != len(points) * len(ISO_FACES[cfg.assembly]):
@@ -389,7 +389,7 @@ def isolator_record(design: Design, stiffness_set: str) -> np.void:
     return rec
 
 
-def bump_elements(design: Design):
+def _bump_elements(design: Design):
     """Every bump stop element: ``(bumps, labels)``, a :data:`batsusp.kernel.BUMP` array and
     (face, point) per element, faces in the order of the design's stop groups."""
     parts = [_group_elements(g, tuple(b.points), design.engage_m(g), design.mass_kg, tuple(design.size_m),
@@ -455,7 +455,7 @@ def compile_design(design: Design, stiffness_set: str) -> DesignArrays:
     """The kernel bundles of one design under one stiffness set (``vibration`` or ``shock``)."""
     if stiffness_set not in ("vibration", "shock"):
         raise BatsuspError(f"stiffness set {stiffness_set!r}; allowed: vibration, shock")
-    bumps, labels = bump_elements(design)
+    bumps, labels = _bump_elements(design)
     face_group = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
     rows: dict = {}
     for i, (face, _) in enumerate(labels):
@@ -511,7 +511,7 @@ def compile_designs(designs: list[Design], stiffness_set: str) -> list[DesignArr
                     b.sheets, b.sheet_thickness_m, b.area_m2)
             groups.append(elements)
         # the labels and each group's rows depend on the groups' points alone (a group's
-        # elements are contiguous, as bump_elements lays them out)
+        # elements are contiguous, as _bump_elements lays them out)
         key = ("layout", tuple((g, tuple(b.points)) for g, b in d.bumps.items()))
         layout = memo.get(key)
         if layout is None:

@@ -175,7 +175,7 @@ def _euler_rates(phi, th, p, q, r):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def along(b0, b1, b2, m, px, py, pz, axis):
+def _along(b0, b1, b2, m, px, py, pz, axis):
     """Component ``axis`` of b + M·r, M a row-major 9-tuple: a point's deflection
     (b = D, M = R − I) or velocity (b = Ḋ, M = Ṙ) along one tray axis (Eq 5-13..5-20)."""
     if axis == 0:
@@ -189,7 +189,7 @@ def along(b0, b1, b2, m, px, py, pz, axis):
 def _deflection_along(x, rot, px, py, pz, axis):
     """Component ``axis`` of δ = D + (R − I)·r at body point r."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
-    return along(x[0], x[1], x[2], (r00 - 1.0, r01, r02, r10, r11 - 1.0, r12, r20, r21, r22 - 1.0), px, py, pz, axis)
+    return _along(x[0], x[1], x[2], (r00 - 1.0, r01, r02, r10, r11 - 1.0, r12, r20, r21, r22 - 1.0), px, py, pz, axis)
 
 
 #: what a bound must clear by (m) before it may skip exact per-point work: far above rounding
@@ -277,7 +277,7 @@ def _box_reach(x, rot, box, axis):
     """(δ_axis at the centre of ``box`` (a record with ``centre_*_m``, ``half_*_m``), the most
     Σ_b |(R − I)_ab|·h_b any point of the box adds)."""
     centre = _deflection_along(x, rot, box.centre_x_m, box.centre_y_m, box.centre_z_m, axis)
-    reach = along(0.0, 0.0, 0.0, _abs_r_minus_i(rot), box.half_x_m, box.half_y_m, box.half_z_m, axis)
+    reach = _along(0.0, 0.0, 0.0, _abs_r_minus_i(rot), box.half_x_m, box.half_y_m, box.half_z_m, axis)
     return centre, reach
 
 
@@ -419,13 +419,13 @@ def _rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdo
             px, py, pz = bump.x_m, bump.y_m, bump.z_m
             axis = bump.axis
             sigma = bump.sigma
-            e = sigma * along(x[0], x[1], x[2], a_mat, px, py, pz, axis) - bump.engage_m  # docs/model.md §4
+            e = sigma * _along(x[0], x[1], x[2], a_mat, px, py, pz, axis) - bump.engage_m  # docs/model.md §4
             if e <= 0.0:
                 continue
             touching = True
             if pen_max.shape[0] and e > pen_max[j]:
                 pen_max[j] = e
-            va = along(x[6], x[7], x[8], d_mat, px, py, pz, axis)
+            va = _along(x[6], x[7], x[8], d_mat, px, py, pz, axis)
             mag = e * (bump.a1_n_m + e * (bump.a2_n_m2 + e * bump.a3_n_m3))
             mag += bump.c_n_s_m * sigma * va
             if mag <= 0.0:
@@ -764,13 +764,13 @@ def _sample_metrics(x, force, travel, touching, body, sums, met, g):
     met.iso_x_m, met.iso_y_m, met.iso_comp_m, met.iso_tension_m = travel
     abs_a = _abs_r_minus_i(rot)
     lx, ly, lz = body.half_x_m, body.half_y_m, body.half_z_m
-    reach = along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 0)
+    reach = _along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 0)
     met.corner_x_max_m = max(met.corner_x_max_m, x[0] + reach)
     met.corner_x_min_m = min(met.corner_x_min_m, x[0] - reach)
-    reach = along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 1)
+    reach = _along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 1)
     met.corner_y_max_m = max(met.corner_y_max_m, x[1] + reach)
     met.corner_y_min_m = min(met.corner_y_min_m, x[1] - reach)
-    reach = along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 2)
+    reach = _along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 2)
     met.corner_z_max_m = max(met.corner_z_max_m, x[2] + reach)
     met.corner_z_min_m = min(met.corner_z_min_m, x[2] - reach)
     if touching:

@@ -39,16 +39,16 @@ def _part_specs(cfg: DesignConfig) -> list:
     return parts
 
 
-def config_parts(cfg: DesignConfig) -> list[Isolator]:
+def _config_parts(cfg: DesignConfig) -> list[Isolator]:
     """The isolator parts a config names: its ``sweep: isolator.part`` list, else its one part."""
     return [resolve_isolator(p) for p in _part_specs(cfg)]
 
 
-def static_result(cfg: DesignConfig):
+def _static_result(cfg: DesignConfig):
     """Static feasibility (Eq 7-1/7-3, Eq 7-2) of every part and layout count the config names."""
     from .feasibility import static_designs
 
-    return static_designs(cfg.assembly, config_parts(cfg), cfg.battery.mass_kg,
+    return static_designs(cfg.assembly, _config_parts(cfg), cfg.battery.mass_kg,
                           None if cfg.isolator_bay_in is None else cfg.isolator_bay_in * IN_M,
                           cfg.clearance_in.x * IN_M)
 
@@ -58,7 +58,7 @@ def static_space(cfg: DesignConfig) -> list:
     config's parts (Tables 7-1/7-3), each with the config's bump stops and damping."""
     spec_of = {resolve_isolator(p).part: p for p in _part_specs(cfg)}
     out = []
-    for sd in static_result(cfg).feasible:
+    for sd in _static_result(cfg).feasible:
         c = copy.deepcopy(cfg)
         c.isolator.part = spec_of[sd.part]
         c.isolator.points = list(sd.sim_points)
@@ -70,7 +70,7 @@ def static_space(cfg: DesignConfig) -> list:
 
 # --------------------------------------------------------------------------- sweep axes
 
-ISOLATOR_AXIS = "isolator.part×count"  # the composite (part, count, points) axis
+_ISOLATOR_AXIS = "isolator.part×count"  # the composite (part, count, points) axis
 
 
 @dataclass
@@ -136,7 +136,7 @@ def _check_path(path: str):
         model = nxt
 
 
-def parse_axes(cfg: DesignConfig, base: dict) -> list[Axis]:
+def _parse_axes(cfg: DesignConfig, base: dict) -> list[Axis]:
     """The sweep axes, each value checked against the schema and the catalogues.
 
     Combinations that a single value cannot be blamed for (e.g. a sheet thickness over one
@@ -148,7 +148,7 @@ def parse_axes(cfg: DesignConfig, base: dict) -> list[Axis]:
     parts = sweep.pop("isolator.part", None)
     points = sweep.pop("isolator.points", None)
     if count is not None or parts is not None or points is not None:
-        axes.append(Axis(ISOLATOR_AXIS, _isolator_values(cfg, parts, count, points)))
+        axes.append(Axis(_ISOLATOR_AXIS, _isolator_values(cfg, parts, count, points)))
     for path, values in sweep.items():
         _check_path(path)
         if not isinstance(values, list) or not values:
@@ -293,7 +293,7 @@ class Space:
 
 
 def _apply(data, axis, value):
-    if axis.path == ISOLATOR_AXIS:
+    if axis.path == _ISOLATOR_AXIS:
         spec, points = value
         data["isolator"] = {"part": copy.deepcopy(spec), "points": list(points)}
     else:
@@ -324,7 +324,7 @@ def build_space(cfg: DesignConfig, base: dict) -> Space:
     """Enumerate the Cartesian product of the axes and prune it by the static rules."""
     from .feasibility import RULE_GEOMETRY, RULE_LOAD, static_rules
 
-    axes = parse_axes(cfg, base)
+    axes = _parse_axes(cfg, base)
     sizes = [len(a.values) for a in axes]
     total = int(np.prod(sizes)) if sizes else 1
     pruned: dict = {}
@@ -375,7 +375,7 @@ def build_space(cfg: DesignConfig, base: dict) -> Space:
 
 # --------------------------------------------------------------------------- flat parameters
 
-GROUP_FIELDS = ("material", "sheets", "sheet_thickness_in", "area_in2", "points", "engage_frac", "stiffness_n_m", "zeta")
+_GROUP_FIELDS = ("material", "sheets", "sheet_thickness_in", "area_in2", "points", "engage_frac", "stiffness_n_m", "zeta")
 #: every parameter column of a sweep row (what :func:`design_params` returns, what design_id hashes);
 #: the other columns are metrics, and :mod:`batsusp.export` reads only these
 PARAMETER_COLUMNS = (
@@ -383,11 +383,11 @@ PARAMETER_COLUMNS = (
     "damping_zeta_low", "damping_zeta_high", "damping_breakpoint_frac", "damping_extra_zeta",
     "damping_constant_zeta", "stiffness", "substeps_setting",
     *(f"clearance_{k}_in" for k in ("x", "y", "top", "bottom")),
-    *(f"bump_{g}_{f}" for g in geometry.GROUPS for f in GROUP_FIELDS),
+    *(f"bump_{g}_{f}" for g in geometry.GROUPS for f in _GROUP_FIELDS),
 )
 
 
-def config_number(si: float, unit: float) -> float:
+def _config_number(si: float, unit: float) -> float:
     """The config's own number behind an SI value that :func:`batsusp.design.design_from_config`
     computed as ``number * unit`` (inches → metres): the shortest decimal that gives exactly
     ``si`` again, so 0.75 in stays 0.75, not the 0.7499999999999999 of ``si / unit``.
@@ -396,7 +396,7 @@ def config_number(si: float, unit: float) -> float:
     --------
     >>> 0.75 * 0.0254 / 0.0254
     0.7499999999999999
-    >>> config_number(0.75 * 0.0254, 0.0254)
+    >>> _config_number(0.75 * 0.0254, 0.0254)
     0.75
     """
     for digits in range(1, 18):
@@ -428,7 +428,7 @@ def part_name(iso: Isolator) -> str:
 def design_params(design: Design) -> dict:
     """The design's parameters as flat columns with units in their names (what design_id hashes).
 
-    Lengths and areas are the config's own numbers in inches (:func:`config_number`), so a
+    Lengths and areas are the config's own numbers in inches (:func:`_config_number`), so a
     column compares equal to the value its config gave (``df.clearance_y_in == 0.75``)."""
     head, tail = _context_params(design)
     out = {**head, **_damping_params(design.damping), **tail}
@@ -451,7 +451,7 @@ def _context_params(design: Design) -> tuple[dict, dict]:
     tail = {"stiffness": design.stiffness,
             "substeps_setting": str(design.substeps)}  # "auto" or the config's integer; the row's ``substeps`` is what ran
     for k in ("x", "y", "top", "bottom"):
-        tail[f"clearance_{k}_in"] = config_number(design.clearance_m[k], IN_M)
+        tail[f"clearance_{k}_in"] = _config_number(design.clearance_m[k], IN_M)
     return head, tail
 
 
@@ -469,8 +469,8 @@ def _group_params(g: str, b) -> dict:
                 f"bump_{g}_stiffness_n_m": np.nan, f"bump_{g}_zeta": np.nan}
     return {f"bump_{g}_material": "linear" if b.is_linear else material_name(b.material),
             f"bump_{g}_sheets": 0 if b.is_linear else b.sheets,
-            f"bump_{g}_sheet_thickness_in": np.nan if b.is_linear else config_number(b.sheet_thickness_m, IN_M),
-            f"bump_{g}_area_in2": np.nan if b.is_linear else config_number(b.area_m2, IN2_M2),
+            f"bump_{g}_sheet_thickness_in": np.nan if b.is_linear else _config_number(b.sheet_thickness_m, IN_M),
+            f"bump_{g}_area_in2": np.nan if b.is_linear else _config_number(b.area_m2, IN2_M2),
             f"bump_{g}_points": [int(p) for p in b.points],
             f"bump_{g}_engage_frac": b.engage_frac,
             f"bump_{g}_stiffness_n_m": b.stiffness_n_m if b.is_linear else np.nan,
@@ -562,7 +562,7 @@ def designs_params(designs: list[Design]) -> tuple[list[dict], list[str]]:
 
 # --------------------------------------------------------------------------- the tables the CLI prints
 
-def point_ranges(points) -> str:
+def _point_ranges(points) -> str:
     """1,2,3,4,5,6,10,26 -> '1-5, 6, 10, 26' (the thesis' notation: runs within a column of 5)."""
     out, run = [], [points[0]] if points else []
     for p in points[1:]:
@@ -581,7 +581,7 @@ def static_tables(cfg: DesignConfig) -> list:
     rejected ones with their rule (:class:`batsusp.tables.Table`, ``feasible`` and ``rejected``)."""
     from .tables import Column, Table
 
-    res = static_result(cfg)
+    res = _static_result(cfg)
     rows = []
     for d in res.feasible:
         note = ("" if d.geometry == "pass" else "(geometry not checked)") + ("" if d.points == d.sim_points else " *")
@@ -592,13 +592,13 @@ def static_tables(cfg: DesignConfig) -> list:
                      "points": d.points, "simulated_points": d.sim_points, "geometry": d.geometry, "note": note.strip()})
     title = {"stacked": "stacked battery configuration (cf. Table 7-1)", "single": "single battery configuration (cf. Table 7-3)"}
     notes = [f"  * as printed in the thesis: {len(r['points'])} points for {r['count']} isolators; "
-             f"simulations use {point_ranges(r['simulated_points'])}" for r in rows if r["points"] != r["simulated_points"]]
+             f"simulations use {_point_ranges(r['simulated_points'])}" for r in rows if r["points"] != r["simulated_points"]]
     feasible = Table("feasible", rows, [
         Column("design", "Design", align="<"), Column("part", "Isolator", align="<"),
         Column("load_min_lbf", "Load_min", "lbf", ".0f"), Column("load_max_lbf", "Load_max", "lbf", ".0f"),
         Column("mg_over_load_max", "mg/Lmax", fmt=".2f"), Column("mg_over_load_min", "mg/Lmin", fmt=".2f"),
         Column("count", "#"), Column("d_static_in", "D_static", "in", ".4f"), Column("d_static_m", "D_static", "m", ".6f"),
-        Column("points", "Attachment points", fmt=point_ranges, align="<"), Column("note", "", align="<")],
+        Column("points", "Attachment points", fmt=_point_ranges, align="<"), Column("note", "", align="<")],
         title=f"Statically-feasible isolator designs for the {title[cfg.assembly]}, m = {cfg.battery.mass_kg:g} kg",
         notes=notes)
     rejected = Table("rejected", [{"part": r.part, "count": r.count, "rule": r.rule} for r in res.rejected],

@@ -9,7 +9,7 @@ feasible rows that touched a stop at a finer step (:func:`check_steps`).
 A chunk's designs share most of their parts (:meth:`batsusp.space.Space.designs`), so by
 default the parameter columns and ids, the compiled arrays and the step plans are computed
 once per shared part, and the rows of an input from its kernel metrics read as columns
-(:func:`metric_rows`); ``shared=False`` takes the per-design path (:func:`metric_row` and
+(:func:`_metric_rows`); ``shared=False`` takes the per-design path (:func:`metric_row` and
 friends), which ``tests/test_rows_chunked.py`` holds equal in every column.
 """
 
@@ -56,7 +56,7 @@ def metric_row(design: Design, arrays, inp: TrayInput, met, srs_peak, pen_max, i
     method's answer when method ``auto`` sent this design to the time domain. ``met``: the
     design's :data:`batsusp.kernel.METRICS` record.
 
-    One run at a time: the per-design reference of :func:`metric_rows`
+    One run at a time: the per-design reference of :func:`_metric_rows`
     (``evaluate_designs(..., shared=False)``, which ``tests/test_rows_chunked.py`` holds equal)."""
     thick = arrays.bumps["thickness_m"]
     strain = {}
@@ -89,7 +89,7 @@ def metric_row(design: Design, arrays, inp: TrayInput, met, srs_peak, pen_max, i
                             nan3 if stats is None else stats["expected_peak_accel_g"])
 
 
-def kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
+def _kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
     """The kernel's metrics of many runs as columns: the one place the chunked rows read the
     fields of :data:`batsusp.kernel.METRICS`.
 
@@ -115,10 +115,10 @@ def kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
             "stop_touched": metrics["stop_touched"].astype(bool), "srs_max_g": srs.max(axis=2)}
 
 
-def metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: np.ndarray, srs: np.ndarray,
-                pen_max: list, isolation_db: list, peak_input_g, steps: list, stats: list, linear_valid: list) -> list[dict]:
+def _metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: np.ndarray, srs: np.ndarray,
+                 pen_max: list, isolation_db: list, peak_input_g, steps: list, stats: list, linear_valid: list) -> list[dict]:
     """:func:`metric_row` of many runs under one input, equal to calling it on each: the
-    kernel's arrays are read as columns once (:func:`kernel_columns`), the input's peaks once;
+    kernel's arrays are read as columns once (:func:`_kernel_columns`), the input's peaks once;
     the verdict is still one call per design (:func:`batsusp.feasibility.verdict`).
 
     ``metrics`` (n,) :data:`batsusp.kernel.METRICS` and ``srs`` (n, 3, nf) stack the runs; the lists hold one entry
@@ -127,7 +127,7 @@ def metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: np
     """
     if not designs:
         return []
-    cols = kernel_columns(metrics, srs)
+    cols = _kernel_columns(metrics, srs)
     peak, srs_max = cols["peak_g"].tolist(), cols["srs_max_g"].tolist()
     contact, touched, diverged = cols["contact_samples"], cols["stop_touched"].tolist(), cols["diverged_at"]
     peak_in = _peak_input(inp, peak_input_g)
@@ -163,8 +163,8 @@ def metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: np
     return rows
 
 
-def frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: dict, n_srs: int,
-                  peak_input_g=None) -> dict:
+def _frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: dict, n_srs: int,
+                   peak_input_g=None) -> dict:
     """A row of the frequency method (:func:`batsusp.frequency.verdicts`), with the columns of
     :func:`metric_row`: the peaks are the expected peaks over the full test (random) or the
     largest steady-state amplitudes (sine), the SRS lists NaN (no record), no stop touched."""
@@ -301,7 +301,7 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
             for i, res in enumerate(verdicts(designs, inp, system=linear_sys if one_set else None)):
                 linear[i] = res["linear_valid"]
                 if method == "frequency" or res["linear_valid"]:
-                    freq_rows[i] = frequency_row(designs[i], sets[i], inp, res, _SRS_FREQS_HZ.size, peak_in)
+                    freq_rows[i] = _frequency_row(designs[i], sets[i], inp, res, _SRS_FREQS_HZ.size, peak_in)
         timed = [i for i in range(len(designs)) if i not in freq_rows]  # auto: the designs the linear answer fails
         _compile(designs, [(i, sets[i]) for i in timed if (i, sets[i]) not in compiled], compiled, modes, shared)
         arrays, steps = {}, {}
@@ -315,7 +315,7 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
                                                 [arrays[i] for i in timed])))
         if shared and timed:
             res = [results[i] for i in timed]
-            timed_rows = dict(zip(timed, metric_rows(
+            timed_rows = dict(zip(timed, _metric_rows(
                 [designs[i] for i in timed], [r[0] for r in res], inp, np.array([r[1] for r in res], dtype=kernel.METRICS),
                 np.array([r[2] for r in res]), [r[3] for r in res], [r[4] for r in res], peak_in,
                 [steps[i] for i in timed], [r[6] for r in res], [linear[i] for i in timed])))
