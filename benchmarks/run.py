@@ -50,14 +50,14 @@ def machine() -> str:
 
 # --------------------------------------------------------------------------- 1. kernel
 
-def kernel_throughput(design, inp, batches=(1, 64, 4096), threads=(1, 2), repeats=3):
+def kernel_throughput(design, inp, batches=(1, 64, 4096), threads=(1, 2), repeats=5):
     rows = []
     for nd in batches:
         batch = sweep.make_batch([design] * nd, ["shock"] * nd)
         sweep.run_batch(batch, inp, 1)  # compile or load the cache
         for th in threads:
             numba.set_num_threads(th)
-            best = min(_timed(lambda: sweep.run_batch(batch, inp, 1)) for _ in range(repeats if nd < 4096 else 2))
+            best = min(_timed(lambda: sweep.run_batch(batch, inp, 1)) for _ in range(repeats if nd < 4096 else 3))
             rows.append({"designs": nd, "threads": th, "seconds": best,
                          "ns_per_design_step": best * 1e9 / (nd * inp.n), "designs_per_s": nd / best})
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
