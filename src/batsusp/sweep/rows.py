@@ -96,7 +96,7 @@ def _kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
     Parameters
     ----------
     metrics : (n,) array of kernel.METRICS
-        :attr:`batsusp.sweep.batch.BatchResult.metrics` (or those records of several batches).
+        :attr:`batsusp.kernel.Outputs.metrics` of a batch (or those records of several batches).
     srs : (n, 3, nf) array
         The maximax SRS per axis (g).
 
