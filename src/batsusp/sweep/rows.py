@@ -41,52 +41,21 @@ _ISO_FIELDS = tuple(f"iso_{mode}_m" for mode in kernel.ISO_MODES)
 _CORNER_FIELDS = tuple(f"corner_{ax}_{end}_m" for ax in "xyz" for end in ("max", "min"))
 
 
-def _fields(met, names) -> np.ndarray:
-    return np.array([met[f] for f in names], dtype=float)
-
-
 def metric_row(design: Design, arrays, inp: TrayInput, met, srs_peak, pen_max, isolation_db=None,
                peak_input_g=None, step=None, stats=None, linear_valid=None) -> dict:
     """The sweep metrics of one design under one input (the same definitions as :func:`batsusp.simulation.summarize`).
 
-    ``step``: the :class:`batsusp.steps.StepPlan` it ran with (its substeps and ω·h become
-    columns; an explicit substeps too coarse for the design is a reason); ``stats``: a
-    vibration record's RMS, expected peak and isolation at the requirements' frequencies
+    ``met``: the design's :data:`batsusp.kernel.METRICS` record; ``srs_peak`` (3, nf) its SRS;
+    ``pen_max`` its stop elements' largest penetrations. ``step``: the
+    :class:`batsusp.steps.StepPlan` it ran with (its substeps and ω·h become columns; an
+    explicit substeps too coarse for the design is a reason); ``stats``: a vibration record's
+    RMS, expected peak and isolation at the requirements' frequencies
     (:func:`batsusp.sweep.vibration.vibration_results`); ``linear_valid``: the frequency
-    method's answer when method ``auto`` sent this design to the time domain. ``met``: the
-    design's :data:`batsusp.kernel.METRICS` record.
-
-    One run at a time: the per-design reference of :func:`_metric_rows`
-    (``evaluate_designs(..., shared=False)``, which ``tests/test_rows_chunked.py`` holds equal)."""
-    thick = arrays.bumps["thickness_m"]
-    strain = {}
-    for g, b in design.bumps.items():
-        idx = arrays.group_rows[g]
-        strain[g] = None if b.is_linear else float((pen_max[idx] / thick[idx]).max())
-    diverged = met["diverged_at"] >= 0
-    peak = _fields(met, _PEAK_FIELDS)
-    v = verdict(design, _fields(met, _ISO_FIELDS), _fields(met, _CORNER_FIELDS), strain,
-                diverged_at_s=float(met["diverged_at"]) * inp.dt_s if diverged else None, step=step,
-                response=_time_response(design, inp, peak, srs_peak, stats))
-    row = {"input": inp.name, "input_kind": inp.kind, "stiffness_set": arrays.stiffness_set,
-           "d_static_in": design.d_static_m / IN_M,
-           "substeps": None if step is None else step.substeps, "omega_h": None if step is None else step.omega_h}
-    row.update(zip(_AX_KEYS["peak_accel"], peak.tolist()))
-    row.update(zip(_AX_KEYS["peak_input"], _peak_input(inp, peak_input_g)))
-    row.update(zip(_AX_KEYS["srs_max"], srs_peak.max(axis=1).tolist()))
-    for c, key in enumerate(_AX_KEYS["srs"]):
-        row[key] = np.array(srs_peak[c], dtype=float)  # a list column (rows_to_table)
-    for g, key in _STRAIN_KEYS:
-        s = strain.get(g)
-        row[key] = np.nan if s is None else s
-    row["bump_contact_frac"] = float(met["contact_samples"] / inp.n) if design.bumps else 0.0
-    row["stop_touched"] = bool(met["stop_touched"])  # at any RK4 stage, between samples too
-    iso_db = (np.nan,) * 3 if isolation_db is None else np.asarray(isolation_db, dtype=float).tolist()
-    row.update(zip(_ISOLATION_KEYS, iso_db))
-    nan3 = (np.nan,) * 3
-    return _verdict_columns(row, design, arrays.uses_estimates, v, "time", linear_valid,
-                            nan3 if stats is None else stats["response_grms_g"],
-                            nan3 if stats is None else stats["expected_peak_accel_g"])
+    method's answer when method ``auto`` sent this design to the time domain.
+    :func:`_metric_rows` of one run.
+    """
+    return _metric_rows([design], [arrays], inp, np.asarray(met)[None], np.asarray(srs_peak)[None], [pen_max],
+                        [isolation_db], peak_input_g, [step], [stats], [linear_valid])[0]
 
 
 def _kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
@@ -117,7 +86,7 @@ def _kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
 
 def _metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: np.ndarray, srs: np.ndarray,
                  pen_max: list, isolation_db: list, peak_input_g, steps: list, stats: list, linear_valid: list) -> list[dict]:
-    """:func:`metric_row` of many runs under one input, equal to calling it on each: the
+    """The rows of many runs under one input (:func:`metric_row` is one of them): the
     kernel's arrays are read as columns once (:func:`_kernel_columns`), the input's peaks once;
     the verdict is still one call per design (:func:`batsusp.feasibility.verdict`).
 
