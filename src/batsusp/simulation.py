@@ -15,7 +15,7 @@ from .feasibility import verdict, weight_n
 from .frequency import input_spectrum, record_statistics, verdicts
 from .inputs import DEFAULT_METHOD, TrayInput
 from .requirements import Response
-from .steps import STEP_CHECK_FACTOR, STEP_CHECK_TOL, StepPlan, plan_steps, step_difference
+from .steps import STEP_CHECK_FACTOR, StepPlan, plan_steps, step_check_reason
 from .units import G_M_S2, IN_M, LBF_N
 
 #: the cells' resonance (section 1.2): the vibration metric is the isolation there
@@ -315,16 +315,9 @@ def _check_step(res: SimResult, summary: dict) -> None:
     n = STEP_CHECK_FACTOR * res.step.substeps
     fine_res = simulate(dataclasses.replace(res.design, substeps=n), res.input, x0=res.states[0])
     fine = summarize(fine_res, step_check=False)
-    diff, where = step_difference(_step_row(res, summary), _step_row(fine_res, fine),
-                                  {g: b.material.max_strain_frac for g, b in res.design.bumps.items() if not b.is_linear})
+    diff, why = step_check_reason(res.design, _step_row(res, summary), _step_row(fine_res, fine), res.step.substeps,
+                                  fine["feasible"], "; ".join(fine["reasons"]))
     summary["step_check_diff"] = diff
-    why = None
-    if diff > STEP_CHECK_TOL:
-        why = (f"not converged in the step: {where} moves by {100 * diff:.1f} % (of its limit's scale) at "
-               f"{STEP_CHECK_FACTOR}× the substeps (stiff or repeated stop contact)")
-    elif not fine["feasible"]:
-        why = (f"not converged in the step: feasible at {res.step.substeps} substeps, not at {n} "
-               f"({'; '.join(fine['reasons'])})")
     if why is not None:
         summary["reasons"] = [*summary["reasons"], why]
         summary["feasible"] = False

@@ -277,3 +277,24 @@ def step_difference(a: dict, b: dict, strain_limits: dict | None = None) -> tupl
             errs.append((abs(sa - sb) / limit, f"max_bump_strain_{g}"))
     err, where = max(errs)
     return (float("inf"), where) if not np.isfinite(err) else (float(err), where)
+
+
+def step_check_reason(design, coarse: dict, fine: dict, substeps: int, fine_feasible: bool,
+                      fine_reasons: str) -> tuple[float, str | None]:
+    """The step check's judgement of one feasible run against its rerun at
+    ``STEP_CHECK_FACTOR`` × ``substeps``, for the sweep and ``simulate`` alike.
+
+    ``coarse`` and ``fine`` are the two runs' metric rows (:func:`step_difference` reads them);
+    ``fine_feasible`` and ``fine_reasons`` the finer run's verdict. Returns ``(diff, reason)``:
+    the largest change on its limit's scale, and why the run is not feasible (None when it
+    stays feasible): a change above ``STEP_CHECK_TOL``, or a finer run over a limit.
+    """
+    limits = {g: b.material.max_strain_frac for g, b in design.bumps.items() if not b.is_linear}
+    diff, where = step_difference(coarse, fine, limits)
+    if diff > STEP_CHECK_TOL:
+        return diff, (f"not converged in the step: {where} moves by {100 * diff:.1f} % (of its limit's scale) at "
+                      f"{STEP_CHECK_FACTOR}× the substeps (stiff or repeated stop contact)")
+    if not fine_feasible:  # within the tolerance, but over a limit at the finer step
+        return diff, (f"not converged in the step: feasible at {substeps} substeps, not at "
+                      f"{STEP_CHECK_FACTOR * substeps} ({fine_reasons})")
+    return diff, None

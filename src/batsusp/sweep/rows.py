@@ -26,7 +26,7 @@ from ..frequency import input_spectrum, linear_system, verdicts
 from ..inputs import DEFAULT_METHOD, TrayInput, has_spectrum
 from ..requirements import Response
 from ..space import design_id, design_params, designs_params, silicone_area_in2
-from ..steps import STEP_CHECK_FACTOR, STEP_CHECK_TOL, plan_steps, step_difference, stiffest_mode, stiffest_modes
+from ..steps import STEP_CHECK_FACTOR, plan_steps, step_check_reason, stiffest_mode, stiffest_modes
 from ..units import IN_M
 from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch
 from .vibration import vibration_results
@@ -352,16 +352,8 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True):
     finer = [dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"]) for i in todo]
     checks = evaluate_designs(finer, [inp], reuse_vibration, step_check=False, shared=shared)
     for i, fine in zip(todo, checks):
-        limits = {g: b.material.max_strain_frac for g, b in designs[i].bumps.items() if not b.is_linear}
-        diff, where = step_difference(rows[i], fine, limits)
+        diff, why = step_check_reason(designs[i], rows[i], fine, rows[i]["substeps"], fine["feasible"], fine["reasons"])
         rows[i]["step_check_diff"] = diff
-        if diff > STEP_CHECK_TOL:
+        if why is not None:
             rows[i]["feasible"] = False
-            rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], (
-                f"not converged in the step: {where} moves by {100 * diff:.1f} % (of its limit's scale) at "
-                f"{STEP_CHECK_FACTOR}× the substeps (stiff or repeated stop contact)")]))
-        elif not fine["feasible"]:  # within the tolerance, but over a limit at the finer step
-            rows[i]["feasible"] = False
-            rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], (
-                f"not converged in the step: feasible at {rows[i]['substeps']} substeps, not at "
-                f"{STEP_CHECK_FACTOR * rows[i]['substeps']} ({fine['reasons']})")]))
+            rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], why]))
