@@ -389,17 +389,6 @@ def isolator_record(design: Design, stiffness_set: str) -> np.void:
     return rec
 
 
-def _bump_elements(design: Design):
-    """Every bump stop element: ``(bumps, labels)``, a :data:`batsusp.kernel.BUMP` array and
-    (face, point) per element, faces in the order of the design's stop groups."""
-    parts = [_group_elements(g, tuple(b.points), design.engage_m(g), design.mass_kg, tuple(design.size_m),
-                             b.stiffness_n_m, b.zeta, b.material, b.sheets, b.sheet_thickness_m, b.area_m2)
-             for g, b in design.bumps.items()]
-    bumps = np.concatenate([p[0] for p in parts]) if parts else np.zeros(0, kernel.BUMP)
-    labels = [label for p in parts for label in p[1]]
-    return bumps, labels
-
-
 @lru_cache(maxsize=16384)
 def _group_elements(group, points, engage, mass_kg, size_m, stiffness_n_m, zeta, material, sheets, sheet_m, area_m2):
     """One stop group's elements, memoised: a sweep builds the same group for many designs.
@@ -452,17 +441,9 @@ def _body_record(design: Design) -> np.void:
 
 
 def compile_design(design: Design, stiffness_set: str) -> DesignArrays:
-    """The kernel bundles of one design under one stiffness set (``vibration`` or ``shock``)."""
-    if stiffness_set not in ("vibration", "shock"):
-        raise BatsuspError(f"stiffness set {stiffness_set!r}; allowed: vibration, shock")
-    bumps, labels = _bump_elements(design)
-    face_group = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
-    rows: dict = {}
-    for i, (face, _) in enumerate(labels):
-        rows.setdefault(face_group[face], []).append(i)
-    return DesignArrays(_body_record(design), isolator_record(design, stiffness_set), design.iso_positions_m().copy(),
-                        bumps, labels, stiffness_set, {g: np.array(r, dtype=np.int64) for g, r in rows.items()},
-                        design.uses_estimates(stiffness_set))
+    """The kernel bundles of one design under one stiffness set (``vibration`` or ``shock``):
+    :func:`compile_designs` of one."""
+    return compile_designs([design], stiffness_set)[0]
 
 
 def compile_designs(designs: list[Design], stiffness_set: str) -> list[DesignArrays]:
@@ -511,7 +492,7 @@ def compile_designs(designs: list[Design], stiffness_set: str) -> list[DesignArr
                     b.sheets, b.sheet_thickness_m, b.area_m2)
             groups.append(elements)
         # the labels and each group's rows depend on the groups' points alone (a group's
-        # elements are contiguous, as _bump_elements lays them out)
+        # elements are contiguous, group after group)
         key = ("layout", tuple((g, tuple(b.points)) for g, b in d.bumps.items()))
         layout = memo.get(key)
         if layout is None:
