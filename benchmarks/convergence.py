@@ -1,7 +1,7 @@
-"""Convergence study behind the step bound ``batsusp.steps.OMEGA_H_MAX``.
+"""Convergence study behind the step bound ``batsusp.model.steps.OMEGA_H_MAX``.
 
 For every case (a design under a shock input) and every candidate bound b, the design runs
-with the fewest substeps that keep ω_max·h ≤ b (ω_max from ``batsusp.steps.stiffest_mode``)
+with the fewest substeps that keep ω_max·h ≤ b (ω_max from ``batsusp.model.steps.stiffest_mode``)
 and again with 4× those substeps; the table gives the worst relative difference between the
 two over the verdict's metrics:
 
@@ -45,10 +45,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from batsusp.config import load_config  # noqa: E402
-from batsusp.design import BumpGroup, compile_design, design_from_config, stiffness_set_for  # noqa: E402
-from batsusp.inputs import load_input  # noqa: E402
-from batsusp.steps import OMEGA_H_MAX, step_difference, stiffest_mode, substeps_needed  # noqa: E402
+from batsusp.inputs.records import load_input  # noqa: E402
+from batsusp.model.config import load_config  # noqa: E402
+from batsusp.model.design import BumpGroup, compile_design, design_from_config, stiffness_set_for  # noqa: E402
+from batsusp.model.steps import OMEGA_H_MAX, step_difference, stiffest_mode, substeps_needed  # noqa: E402
 from batsusp.sweep import evaluate_designs, plan_sweep  # noqa: E402
 
 BOUNDS = (0.25, 0.5, 0.6, 0.75, 1.0, 1.5, 2.0)
@@ -102,7 +102,7 @@ def report(rows):
         stiff = [r["max_rel_error"] for r in rows if r["bound"] == b and is_stiff_case(r["case"])]
         print(f"ω·h ≤ {b:g}: shipped cases feasible at the finer step, worst {worst['max_rel_error']:.2%} "
               f"({worst['case']}, {worst['input']}); stiff-stop cases up to {max(stiff, default=0.0):.2%}")
-    print(f"bound by the rule: {choose_bound(rows)} (batsusp.steps.OMEGA_H_MAX = {OMEGA_H_MAX})")
+    print(f"bound by the rule: {choose_bound(rows)} (batsusp.model.steps.OMEGA_H_MAX = {OMEGA_H_MAX})")
 
 
 def main():

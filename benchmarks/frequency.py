@@ -4,12 +4,12 @@ Writes ``benchmarks/results_frequency.json`` and the "Frequency domain" section 
 ``benchmarks/README.md`` (between its markers; ``run.py`` keeps that section when it rebuilds
 the page). Measured in one process, compile excluded (every function runs once first):
 
-1. ``frequency.random_response`` and ``frequency.sine_response`` on every design of
+1. ``random_vibration.random_response`` and ``sine.sine_response`` on every design of
    ``configs/stacked.yaml`` (6144 designs, their stops kept for ``linear_valid``), 300 lines
    5–500 Hz: designs/s with and without building the LinearSystem from the Designs;
 2. the same with every design's linear system made distinct (stiffness × (1 + i·1e-9)), so the
    one-solve-per-distinct-system shortcut cannot help: the solve's own throughput, 1 and 2 threads;
-3. the sweep's frequency path end to end: :func:`batsusp.frequency.verdicts` (a GB 38031
+3. the sweep's frequency path end to end: :func:`batsusp.analysis.frequency.verdicts` (a GB 38031
    random input to every design's verdict) and the sweep rows of ``method: frequency``;
 4. the baseline: ``simulate`` (the RK4 kernel) on one design of that space under a 60-s random
    record at 2 kHz, and the ratio per design.
@@ -30,9 +30,14 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from run import machine  # noqa: E402
 
-from batsusp import frequency  # noqa: E402
-from batsusp.inputs import load_input, random_from_psd  # noqa: E402
-from batsusp.simulation import simulate  # noqa: E402
+from batsusp.analysis import (  # noqa: E402
+    frequency,  # noqa: E402
+    linear,
+    random_vibration,
+    sine,
+)
+from batsusp.analysis.simulation import simulate  # noqa: E402
+from batsusp.inputs.records import load_input, random_from_psd  # noqa: E402
 from batsusp.sweep import evaluate_designs, plan_sweep  # noqa: E402
 
 LINES_HZ = np.geomspace(5.0, 500.0, 300)
@@ -55,32 +60,32 @@ def main():
     t0 = time.perf_counter()
     designs = [plan.space.design(i) for i in range(len(plan.space))]
     designs_s = time.perf_counter() - t0
-    psd = frequency.psd_lines(LINES_HZ, BP_HZ, BP_G2_HZ)
+    psd = random_vibration.psd_lines(LINES_HZ, BP_HZ, BP_G2_HZ)
     sine_g = np.full((LINES_HZ.size, 3), 0.5)
     duration = 12 * 3600.0
-    frequency.random_response(designs[:4], LINES_HZ, psd, duration)  # compile / load the cache
-    frequency.sine_response(designs[:4], LINES_HZ, sine_g)
+    random_vibration.random_response(designs[:4], LINES_HZ, psd, duration)  # compile / load the cache
+    sine.sine_response(designs[:4], LINES_HZ, sine_g)
     res = {"machine": machine(), "designs": len(designs), "lines": int(LINES_HZ.size),
            "designs_from_config_s": designs_s}
     numba.set_num_threads(2)
-    res["assemble_s"] = best_of(lambda: frequency.linear_system(designs), 2)
-    system = frequency.linear_system(designs)
-    first, _ = frequency.distinct_systems(system)
+    res["assemble_s"] = best_of(lambda: linear.linear_system(designs), 2)
+    system = linear.linear_system(designs)
+    first, _ = linear.distinct_systems(system)
     res["distinct_systems"] = int(first.size)
-    res["random_s"] = best_of(lambda: frequency.random_response(system, LINES_HZ, psd, duration))
-    res["sine_s"] = best_of(lambda: frequency.sine_response(system, LINES_HZ, sine_g))
-    res["random_from_designs_s"] = best_of(lambda: frequency.random_response(designs, LINES_HZ, psd, duration), 2)
-    out = frequency.random_response(system, LINES_HZ, psd, duration)
+    res["random_s"] = best_of(lambda: random_vibration.random_response(system, LINES_HZ, psd, duration))
+    res["sine_s"] = best_of(lambda: sine.sine_response(system, LINES_HZ, sine_g))
+    res["random_from_designs_s"] = best_of(lambda: random_vibration.random_response(designs, LINES_HZ, psd, duration), 2)
+    out = random_vibration.random_response(system, LINES_HZ, psd, duration)
     res["linear_valid_designs"] = int(out["linear_valid"].sum())
     # every system distinct: the solve itself
-    distinct = frequency.linear_system(designs)
+    distinct = linear.linear_system(designs)
     distinct.stiffness = distinct.stiffness * (1 + 1e-9 * np.arange(len(designs)))[:, None, None]
     res["all_distinct"] = {}
     for threads in (1, 2):
         numba.set_num_threads(threads)
         res["all_distinct"][threads] = {
-            "random_s": best_of(lambda: frequency.random_response(distinct, LINES_HZ, psd, duration), 2),
-            "sine_s": best_of(lambda: frequency.sine_response(distinct, LINES_HZ, sine_g), 2)}
+            "random_s": best_of(lambda: random_vibration.random_response(distinct, LINES_HZ, psd, duration), 2),
+            "sine_s": best_of(lambda: sine.sine_response(distinct, LINES_HZ, sine_g), 2)}
     numba.set_num_threads(2)
     # the sweep's frequency path: a named standard's input to every design's verdict (issue 12)
     std = load_input({"standard": "gb38031-2025-random", "axis": "z", "length_s": 2.0, "method": "frequency"},
@@ -109,7 +114,7 @@ def section_text(res) -> str:
     per_fd = res["random_s"] / n
     per_fd_distinct = res["all_distinct"][2]["random_s"] / n
     lines = [
-        START, "## Frequency domain: `batsusp.frequency` on `configs/stacked.yaml`", "",
+        START, "## Frequency domain: `batsusp.analysis.frequency` on `configs/stacked.yaml`", "",
         "`python benchmarks/frequency.py` rebuilds this section (and `results_frequency.json`).", "",
         f"Machine: {res['machine']}. {n} designs (all of the stacked space, stops kept for `linear_valid`), "
         f"{res['lines']} lines 5–500 Hz, a breakpoint PSD on three axes, duration 12 h; "

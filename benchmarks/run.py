@@ -31,11 +31,12 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from batsusp import __version__, kernel, sweep  # noqa: E402
-from batsusp.config import load_config  # noqa: E402
-from batsusp.design import compile_design, design_from_config  # noqa: E402
-from batsusp.inputs import load_input  # noqa: E402
-from batsusp.paths import configs_dir  # noqa: E402
+from batsusp import __version__, sweep  # noqa: E402
+from batsusp.core.paths import configs_dir  # noqa: E402
+from batsusp.inputs.records import load_input  # noqa: E402
+from batsusp.model import kernel  # noqa: E402
+from batsusp.model.config import load_config  # noqa: E402
+from batsusp.model.design import compile_design, design_from_config  # noqa: E402
 
 
 def machine() -> str:
@@ -142,7 +143,7 @@ def baseline(design, inp, n_designs=2):
                         atol=1e-9, max_step=inp.dt_s)
         times.append(time.perf_counter() - t0)
     # the baseline then needs the outputs the sweep computes; the SRS alone (3 axes, 93 freqs):
-    from batsusp import analysis
+    from batsusp.analysis import signals as analysis
 
     acc = np.array([rhs(t, x)[6:9] + np.array([np.interp(t, inp.t_s, inp.accel_m_s2[:, i]) for i in range(3)])
                     for t, x in zip(sol.t, sol.y.T)])
@@ -252,10 +253,10 @@ def plan_memory(n_extra_values: int):
 COMPILE_SNIPPET = """
 import time
 from batsusp import sweep
-from batsusp.config import load_config
-from batsusp.design import design_from_config
-from batsusp.inputs import load_input
-from batsusp.simulation import simulate
+from batsusp.model.config import load_config
+from batsusp.model.design import design_from_config
+from batsusp.inputs.records import load_input
+from batsusp.analysis.simulation import simulate
 d = design_from_config(load_config(sys.argv[1])); inp = load_input("severe_shock")
 t0 = time.perf_counter(); simulate(d, inp); t1 = time.perf_counter()
 sweep.run_batch(sweep.make_batch([d], ["shock"]), inp, 1); t2 = time.perf_counter()
@@ -382,7 +383,7 @@ def write_readme(res):
                 if "end_to_end_inline" in res else []),
               f"| planning memory flat in designs, < 2 GB | {mem[0]['peak_rss_mb']:.0f} → {mem[-1]['peak_rss_mb']:.0f} MB "
               f"| {ok(flat)} |",
-              "", "How the kernel gets there (`src/batsusp/kernel.py`): one design per thread, its working set "
+              "", "How the kernel gets there (`src/batsusp/model/kernel.py`): one design per thread, its working set "
               "(state, RK4 stages, the SRS filter bank) ~12 KB, in L1. The isolators are summed in closed form "
               "in their common regime (low damping, compression) from per-design point sums and second "
               "moments, and the per-isolator loop, which adds each isolator's departure from that regime, is "

@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from run import machine  # noqa: E402
 
-from batsusp.config import UncertaintyConfig  # noqa: E402
+from batsusp.model.config import UncertaintyConfig  # noqa: E402
 from batsusp.sweep import evaluate_designs, plan_sweep  # noqa: E402
 from batsusp.sweep.robust import robust_columns  # noqa: E402
 

@@ -9,14 +9,14 @@ stacked Design E (HT-1250/HT-1260, 12/18 in² per point, as in tests/test_optimi
 
 from pathlib import Path
 
-from batsusp import analysis, plots
-from batsusp.config import load_config
-from batsusp.design import design_from_config
-from batsusp.inputs import load_input
-from batsusp.optimize import DIRECTIONS, exhaustive, flow_chart, materials_soft_to_hard, with_bumps
-from batsusp.paths import configs_dir
-from batsusp.simulation import simulate
-from batsusp.space import design_id, design_params, static_space
+from batsusp.analysis import plots, signals as analysis
+from batsusp.analysis.simulation import simulate
+from batsusp.core.paths import configs_dir
+from batsusp.inputs.records import load_input
+from batsusp.model.config import load_config
+from batsusp.model.design import design_from_config
+from batsusp.model.space import design_id, design_params, static_space
+from batsusp.tools.optimize import DIRECTIONS, exhaustive, flow_chart, materials_soft_to_hard, with_bumps
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "figures"

@@ -2,16 +2,16 @@
 
 Every statically feasible isolator design of ``configs/stacked.yaml`` (Table 7-1, Designs A–F)
 under GB 38031-2025 random vibration (Table 2, vertical, 12 h) in the frequency domain
-(:func:`batsusp.standards_plots.standard_response_table`), drawn by
-:func:`batsusp.standards_plots.plot_standard_response`, with the RMS limit of
+(:func:`batsusp.analysis.standards_plots.standard_response_table`), drawn by
+:func:`batsusp.analysis.standards_plots.plot_standard_response`, with the RMS limit of
 ``configs/stacked_standards.yaml``; prints the table behind it for every axis.
 """
 
 from pathlib import Path
 
-from batsusp import plots
-from batsusp.config import load_config
-from batsusp.standards_plots import plot_standard_response, standard_response_table
+from batsusp.analysis import plots
+from batsusp.analysis.standards_plots import plot_standard_response, standard_response_table
+from batsusp.model.config import load_config
 
 OUT = Path(__file__).resolve().parent / "figures"
 STANDARD = "gb38031-2025-random"

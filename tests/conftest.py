@@ -6,9 +6,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from batsusp.config import parse_config
-from batsusp.design import design_from_config
-from batsusp.paths import configs_dir, data_root
+from batsusp.core.paths import configs_dir, data_root
+from batsusp.model.config import parse_config
+from batsusp.model.design import design_from_config
 
 # the shipped data as the package finds it (importlib.resources, or $BATSUSP_DATA)
 CONFIGS = configs_dir()

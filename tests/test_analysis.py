@@ -6,10 +6,10 @@ from pyyeti import srs as pyyeti_srs
 from scipy.integrate import solve_ivp
 from scipy.signal import freqz, lfilter
 
-from batsusp import analysis
-from batsusp.errors import BatsuspError
-from batsusp.inputs import half_sine, load_input, sine
-from batsusp.simulation import simulate
+from batsusp.analysis import signals as analysis
+from batsusp.analysis.simulation import simulate
+from batsusp.core.errors import BatsuspError
+from batsusp.inputs.records import half_sine, load_input, sine
 
 from conftest import make_design
 
@@ -156,8 +156,8 @@ def test_symmetric_design_has_decoupled_closed_form_frequencies():
 def test_single_designs_a_to_f_share_frequencies_per_mode(root):
     """Fig 7-43: the six single-battery designs' compression, tension and shear frequencies lie
     within about 3 Hz of each other, because the static load range pins k/m."""
-    from batsusp.config import load_config
-    from batsusp.space import static_space
+    from batsusp.model.config import load_config
+    from batsusp.model.space import static_space
 
     space = static_space(load_config(root / "configs" / "single.yaml"))
     assert [label for label, _, _ in space] == list("ABCDEF")

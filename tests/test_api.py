@@ -19,9 +19,9 @@ def test_every_exported_name_resolves_and_unknown_names_raise():
 
 
 def test_simulate_is_the_function_after_its_module_is_imported():
-    import batsusp.simulation  # noqa: F401
+    import batsusp.analysis.simulation  # noqa: F401
 
-    assert inspect.isfunction(batsusp.simulate) and batsusp.simulate.__module__ == "batsusp.simulation"
+    assert inspect.isfunction(batsusp.simulate) and batsusp.simulate.__module__ == "batsusp.analysis.simulation"
 
 
 @pytest.mark.parametrize("name", FUNCTIONS)

@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from batsusp.config import load_config
-from batsusp.design import design_from_config
-from batsusp.inputs import load_input
-from batsusp.simulation import simulate
+from batsusp.analysis.simulation import simulate
+from batsusp.inputs.records import load_input
+from batsusp.model.config import load_config
+from batsusp.model.design import design_from_config
 
 from conftest import CONFIGS
 
@@ -34,7 +34,7 @@ def test_free_response_matches_sdof_and_never_rotates():
 
 def test_table_a1_constants():
     """The kernel's per-isolator k and c are Table A-1's (k_s,shear = 163568 N/m, c = 410.5 N·s/m)."""
-    from batsusp.design import compile_design
+    from batsusp.model.design import compile_design
 
     design = design_from_config(load_config(CONFIGS / "appendix_a.yaml"))
     arrays = compile_design(design, "shock")

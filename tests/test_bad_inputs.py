@@ -45,9 +45,9 @@ def test_the_corpus_is_large_and_every_case_has_its_file():
 
 def test_the_base_of_the_corpus_is_valid():
     """Each case breaks base.yaml in one place, so its error is the breakage's, not the base's."""
-    from batsusp.config import load_config
-    from batsusp.design import design_from_config
-    from batsusp.inputs import load_input
+    from batsusp.inputs.records import load_input
+    from batsusp.model.config import load_config
+    from batsusp.model.design import design_from_config
 
     cfg = load_config(BAD / "base.yaml")
     design_from_config(cfg)
@@ -161,7 +161,7 @@ def test_fully_pruned_sweep_exits_1_and_writes_nothing(tmp_path):
 
 
 def test_library_run_sweep_refuses_an_empty_space_before_writing(tmp_path):
-    from batsusp.errors import EmptyResultError
+    from batsusp.core.errors import EmptyResultError
     from batsusp.sweep import run_sweep
 
     with pytest.raises(EmptyResultError, match="empty after static pruning"):

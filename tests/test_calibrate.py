@@ -14,15 +14,15 @@ import yaml
 from click.testing import CliRunner
 from test_appendix_a import sdof_free_response
 
-from batsusp.calibrate import read_calibration_record, run_calibrate
+from batsusp.analysis.simulation import simulate, timeseries_frame
+from batsusp.analysis.uncertainty import perturbed_design
 from batsusp.cli import main
-from batsusp.config import load_config
-from batsusp.design import Damping, design_from_config
-from batsusp.errors import BatsuspError
-from batsusp.inputs import TrayInput
-from batsusp.simulation import simulate, timeseries_frame
-from batsusp.uncertainty import perturbed_design
-from batsusp.units import G_M_S2
+from batsusp.core.errors import BatsuspError
+from batsusp.core.units import G_M_S2
+from batsusp.inputs.records import TrayInput
+from batsusp.model.config import load_config
+from batsusp.model.design import Damping, design_from_config
+from batsusp.tools.calibrate import read_calibration_record, run_calibrate
 
 from conftest import CONFIGS, config_dict
 

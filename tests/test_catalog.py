@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from batsusp import catalog
-from batsusp.units import IN_M, LBF_IN_N_M, LBF_N, PSI_PA
+from batsusp.core.units import IN_M, LBF_IN_N_M, LBF_N, PSI_PA
+from batsusp.model import catalog
 
 FIG_3_5 = {  # part: (load min, load max lbf, Kv, Ks lbf/in, travel in)
     "M6-120-10": (210, 370, 4200, 3200, 0.35), "M6-130-10": (160, 280, 3200, 2150, 0.45),

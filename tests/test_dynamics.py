@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from batsusp import kernel
-from batsusp.design import compile_design
-from batsusp.inputs import load_input, sine, zero
-from batsusp.simulation import simulate
+from batsusp.analysis.simulation import simulate
+from batsusp.inputs.records import load_input, sine, zero
+from batsusp.model import kernel
+from batsusp.model.design import compile_design
 
 from conftest import make_design
 from reference_model import reference_rhs, reference_rk4
@@ -183,7 +183,7 @@ def test_trajectory_equals_independent_rk4():
     inp = load_input("severe_shock")
     n = 500  # 0.25 s, through the first impact
     u = inp.accel_m_s2[100:100 + n]
-    from batsusp.inputs import TrayInput
+    from batsusp.inputs.records import TrayInput
 
     short = TrayInput("cut", u, inp.sample_rate_hz, "shock")
     res = simulate(design, short)

@@ -10,14 +10,15 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
-from batsusp import export, space
+from batsusp.analysis.simulation import simulate, summarize
 from batsusp.cli import main
-from batsusp.config import parse_config
-from batsusp.design import design_from_config
-from batsusp.errors import BatsuspError
-from batsusp.inputs import load_input
-from batsusp.simulation import simulate, summarize
+from batsusp.core.errors import BatsuspError
+from batsusp.inputs.records import load_input
+from batsusp.model import space
+from batsusp.model.config import parse_config
+from batsusp.model.design import design_from_config
 from batsusp.sweep import read_results, run_sweep
+from batsusp.tools import export
 
 DATA = Path(__file__).resolve().parent / "data"
 

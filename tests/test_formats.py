@@ -12,9 +12,10 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
-from batsusp import analysis, catalog
+from batsusp.analysis import signals as analysis
 from batsusp.cli import main
-from batsusp.tables import Column, Table, render
+from batsusp.core.tables import Column, Table, render
+from batsusp.model import catalog
 
 from conftest import CONFIGS
 

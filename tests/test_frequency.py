@@ -10,10 +10,10 @@ import doctest
 import numpy as np
 import pytest
 
-from batsusp import analysis, frequency
-from batsusp.inputs import psd_noise, random_from_psd, sine
-from batsusp.simulation import simulate
-from batsusp.units import G_M_S2
+from batsusp.analysis import frequency, linear, random_vibration, signals as analysis, sine as sine_domain
+from batsusp.analysis.simulation import simulate
+from batsusp.core.units import G_M_S2
+from batsusp.inputs.records import psd_noise, random_from_psd, sine
 
 from conftest import make_design
 
@@ -28,7 +28,7 @@ def _design(**overrides):
 
 
 def _input_psd(level=LEVEL_G2_HZ):
-    return frequency.psd_lines(LINES_HZ, BAND_HZ, [level, level])
+    return random_vibration.psd_lines(LINES_HZ, BAND_HZ, [level, level])
 
 
 def _assert_linear_run(design, res):
@@ -50,7 +50,7 @@ def test_random_grms_matches_a_ten_minute_rk4_record():
     _assert_linear_run(design, res)
     steady = inp.t_s > 20.0  # the slowest mode in play decays in ~2 s
     td = res.accel_body_m_s2[steady].std(axis=0) / G_M_S2
-    fd = frequency.random_response(design, LINES_HZ, _input_psd(), duration_s=600.0)
+    fd = random_vibration.random_response(design, LINES_HZ, _input_psd(), duration_s=600.0)
     err = {ax: fd[f"response_grms_{ax}"][0] / td[i] - 1 for i, ax in enumerate("xyz")}
     print("response grms: frequency / time domain - 1:", {k: f"{100 * v:+.2f} %" for k, v in err.items()})
     assert all(abs(e) < 0.05 for e in err.values()), err
@@ -74,7 +74,7 @@ def test_sine_amplitude_matches_time_domain_steady_state(axis, freq_hz):
 
     peak = np.zeros((1, 3))
     peak[0, a] = amp_g
-    fd = frequency.sine_response(design, [freq_hz], peak)
+    fd = sine_domain.sine_response(design, [freq_hz], peak)
     td_accel = amplitude(res.accel_body_m_s2[tail, a]) / G_M_S2
     # largest isolator deflection amplitude along the input axis (z: |δz| = s − D_static)
     iso = res.iso_defl_m[tail][:, :, a] - (design.d_static_m if axis == "z" else 0.0)
@@ -94,7 +94,7 @@ def test_expected_peak_matches_mean_maximum_of_twenty_records():
     length_s, n = 60.0, int(60.0 * SR)
     f = np.fft.rfftfreq(n, 1 / SR)
     band = (f >= BAND_HZ[0]) & (f <= BAND_HZ[1])
-    h = frequency.frf(design, f[band])
+    h = linear.frf(design, f[band])
     h_acc = h["accel_g_per_g"][0]  # (nf, 3, 3)
     h_iso = h["iso_m_per_m_s2"][0][:, :, 2, :]  # (nf, p, 3): δz of each isolator
     rng = np.random.default_rng(11)
@@ -109,7 +109,7 @@ def test_expected_peak_matches_mean_maximum_of_twenty_records():
         y_iso[band] = np.einsum("fpa,fa->fp", h_iso, xb * G_M_S2)
         acc_max.append(np.abs(np.fft.irfft(y_acc, n, axis=0)).max(axis=0))
         iso_max.append(np.abs(np.fft.irfft(y_iso, n, axis=0)).max(axis=0))  # per isolator
-    fd = frequency.random_response(design, LINES_HZ, _input_psd(), duration_s=length_s)
+    fd = random_vibration.random_response(design, LINES_HZ, _input_psd(), duration_s=length_s)
     errors = {}
     for i, ax in enumerate("xyz"):
         mean_max = np.mean([m[i] for m in acc_max])
@@ -120,8 +120,8 @@ def test_expected_peak_matches_mean_maximum_of_twenty_records():
               f"({100 * errors[f'accel_{ax}']:+.1f} %), sigma*sqrt(2 ln nu0 T) {leading:.4f} g "
               f"({100 * (leading / mean_max - 1):+.1f} %)")
     # per isolator, the formula against that isolator's records (the same process)
-    system = frequency.linear_system(design)
-    rows = frequency._rows(system.iso_pos_m)
+    system = linear.linear_system(design)
+    rows = random_vibration._rows(system.iso_pos_m)
     iso_peak = _iso_expected_peaks(system, rows, length_s)[:, 2]
     iso_mean_max = np.mean(iso_max, axis=0)
     per_iso = iso_peak / iso_mean_max - 1
@@ -138,12 +138,12 @@ def test_expected_peak_matches_mean_maximum_of_twenty_records():
 
 def _iso_expected_peaks(system, rows, duration_s):
     """Expected peak of each isolator's δx, δy, δz (p, 3) of one design, from the moment matrices."""
-    w0 = frequency._trapezoid_weights(LINES_HZ)
+    w0 = random_vibration.trapezoid_weights(LINES_HZ)
     s_in = _input_psd()
     psd, q0, q2 = np.empty((1, LINES_HZ.size, 3)), np.empty((1, 6, 6)), np.empty((1, 6, 6))
-    frequency._random_moments(*frequency._matrices(system), 2 * np.pi * LINES_HZ, s_in,
+    random_vibration._random_moments(*linear.matrices(system), 2 * np.pi * LINES_HZ, s_in,
                               w0[:, None] * s_in * G_M_S2**2, psd, q0, q2)
-    return frequency._expected_peaks(*frequency._point_moments(rows, q0, q2), duration_s)[2][0]
+    return random_vibration._expected_peaks(*random_vibration._point_moments(rows, q0, q2), duration_s)[2][0]
 
 
 def test_linear_valid_is_false_where_the_time_domain_run_engages_a_stop():
@@ -161,7 +161,7 @@ def test_linear_valid_is_false_where_the_time_domain_run_engages_a_stop():
     designs = [make_design(bump_stops=near), make_design(bump_stops=stops)]
     level = 2 * LEVEL_G2_HZ
     inp = random_from_psd(BAND_HZ, [level] * 2, length_s=60.0, sample_rate_hz=SR, axis="xyz", seed=3)
-    fd = frequency.random_response(designs, LINES_HZ, _input_psd(level), duration_s=60.0)
+    fd = random_vibration.random_response(designs, LINES_HZ, _input_psd(level), duration_s=60.0)
     engaged = []
     for d in designs:
         res = simulate(d, inp)
@@ -182,7 +182,7 @@ def test_frf_matches_sdof_closed_form_and_transmissibility():
     X and Y couple with pitch and roll: analysis.transmissibility is the per-frequency solve."""
     design = _design()
     f = np.geomspace(1.0, 300.0, 200)
-    h = frequency.frf(design, f)
+    h = linear.frf(design, f)
     arrays_k = design.isolator.values["kv_comp_n_m"] * design.n_iso
     m_iso = design.mass_kg / design.n_iso
     c = design.n_iso * 2 * design.damping.zeta_low * np.sqrt(m_iso * design.isolator.values["kv_comp_n_m"])
@@ -206,14 +206,14 @@ def test_batched_and_distinct_systems_agree_with_single_designs():
     a, b = _design(), make_design("stacked_E.yaml")
     c = _design(isolator={"part": "M6-120-10", "points": [1, 3, 5, 26, 28, 30]})
     psd = _input_psd()
-    batch = frequency.random_response([a, b, c, a], LINES_HZ, psd, duration_s=600.0)
-    sine_batch = frequency.sine_response([c, a, b], LINES_HZ[::20], np.full((LINES_HZ[::20].size, 3), 0.01))
+    batch = random_vibration.random_response([a, b, c, a], LINES_HZ, psd, duration_s=600.0)
+    sine_batch = sine_domain.sine_response([c, a, b], LINES_HZ[::20], np.full((LINES_HZ[::20].size, 3), 0.01))
     for i, d in enumerate([a, b, c, a]):
-        one = frequency.random_response(d, LINES_HZ, psd, duration_s=600.0)
+        one = random_vibration.random_response(d, LINES_HZ, psd, duration_s=600.0)
         for key in ("response_grms_z", "expected_peak_accel_x_g", "iso_comp_expected_peak_m", "expected_min_clearance_y_in"):
             assert batch[key][i] == pytest.approx(one[key][0], rel=1e-12)
     for i, d in enumerate([c, a, b]):
-        one = frequency.sine_response(d, LINES_HZ[::20], np.full((LINES_HZ[::20].size, 3), 0.01))
+        one = sine_domain.sine_response(d, LINES_HZ[::20], np.full((LINES_HZ[::20].size, 3), 0.01))
         for key in ("max_accel_amplitude_y_g", "iso_roll_max_amplitude_m", "min_clearance_bottom_in"):
             assert sine_batch[key][i] == pytest.approx(one[key][0], rel=1e-12)
     assert batch["response_grms_z"][2] != pytest.approx(batch["response_grms_z"][0], rel=1e-3)

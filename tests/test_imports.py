@@ -1,15 +1,21 @@
-"""The package's import graph: no cycles, no upward imports (issue 10).
+"""The package's import graph: no cycles, no upward imports (issues 10 and 19).
 
 Every ``import`` of a batsusp module, at module level or inside a function, is an edge. The
-pipeline's layers, lowest first; a module may import its own layer and the layers below::
+pipeline's layers are the package's folders, lowest first; a module may import its own layer
+and the layers below::
 
-    core     kernel (imports nothing of batsusp), units, errors, paths
-    model    the physics and its inputs: catalogue, config, design, simulate, analyses, ...
-    sweep    batsusp.sweep.*: the engine over many designs
-    results  optimize, report, export, calibrate: what is made of sweeps
-    cli      the command line, the public API in __init__, scripts
+    core      units, errors, paths, tables: nothing of the physics
+    inputs    tray records, generators, named standards, synthetic stand-ins, shipped files
+    model     catalogue, config, geometry, design, feasibility, requirements, steps, kernel,
+              the design space and its labels
+    analysis  one design or one time history: signals, spectra, the frequency domain,
+              tolerances, the simulation, figures
+    sweep     the engine over many designs
+    tools     what is made of sweeps: optimise, calibrate, export, report
+    cli       the command line, and the public API in ``__init__``
 
-``python tests/test_imports.py`` prints the graph.
+A module's layer is its folder (``model/kernel.py`` is in ``model``); the two top-level modules
+are the ``cli`` layer. ``python tests/test_imports.py`` prints the graph.
 """
 
 from __future__ import annotations
@@ -19,14 +25,15 @@ from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "batsusp"
 
+#: layer -> the top-level names of src/batsusp in it (a folder, or a module of the cli layer)
 LAYERS = {
-    "core": {"kernel", "units", "errors", "paths"},
-    "model": {"catalog", "config", "geometry", "design", "feasibility", "steps", "space", "labels", "inputs",
-              "standards", "synthetic", "analysis", "frequency", "simulation", "shipped", "plots", "standards_plots",
-              "requirements", "uncertainty", "tray", "tables", "spectra"},
+    "core": {"core"},
+    "inputs": {"inputs"},
+    "model": {"model"},
+    "analysis": {"analysis"},
     "sweep": {"sweep"},
-    "results": {"optimize", "report", "export", "calibrate"},
-    "cli": {"cli", "__main__", "__init__", "data"},  # data/inputs/make_inputs.py: the script that made the shipped records
+    "tools": {"tools"},
+    "cli": {"cli", "__main__", "__init__"},
 }
 ORDER = list(LAYERS)
 
@@ -144,15 +151,24 @@ def test_no_upward_imports():
 
 
 def test_the_kernel_imports_nothing_of_batsusp():
-    assert import_graph()["kernel"] == set()
+    assert import_graph()["model.kernel"] == set()
+
+
+def test_every_layer_is_a_folder():
+    """The pipeline is visible in ``ls src/batsusp``: one folder per layer below the CLI, and no
+    module left loose beside them."""
+    folders = {p.name for p in SRC.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+    loose = {p.stem for p in SRC.glob("*.py")}
+    assert folders == set().union(*(LAYERS[layer] for layer in ORDER[:-1]))
+    assert loose == LAYERS["cli"] - {"__main__"} | ({"__main__"} & loose)
 
 
 def test_the_walker_sees_function_level_and_relative_imports():
     """The graph would be worthless if it missed imports: pin a few known edges."""
     graph = import_graph()
     assert "sweep.plan" in graph["sweep.runner"]  # `from .plan import ...` inside the package
-    assert "kernel" in graph["sweep.batch"]  # `from .. import analysis, kernel`
-    assert "simulation" in graph["report"]  # a function-level import
+    assert "model.kernel" in graph["sweep.batch"]  # `from ..model import kernel`
+    assert "analysis.simulation" in graph["tools.report"]  # a function-level import
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
 
 

@@ -7,9 +7,9 @@ import pandas as pd
 import pytest
 import scipy.io
 
-from batsusp import synthetic
-from batsusp.errors import BatsuspError
-from batsusp.inputs import half_sine, load_input, random_from_psd, read_record, sawtooth, swept_sine, write_parquet, zero
+from batsusp.core.errors import BatsuspError
+from batsusp.inputs import synthetic
+from batsusp.inputs.records import half_sine, load_input, random_from_psd, read_record, sawtooth, swept_sine, write_parquet, zero
 
 
 def test_shipped_files_are_what_the_committed_generators_make():
@@ -125,9 +125,9 @@ def test_scale_multiplies_names_and_records_the_factor(tmp_path):
 
 
 def test_input_spec_with_scale_is_config_ready():
-    from batsusp.config import parse_config
-    from batsusp.errors import ConfigError
-    from batsusp.inputs import input_spec_with_scale
+    from batsusp.core.errors import ConfigError
+    from batsusp.inputs.records import input_spec_with_scale
+    from batsusp.model.config import parse_config
 
     assert input_spec_with_scale("severe_shock", 1.0) == "severe_shock"
     spec = input_spec_with_scale("severe_shock", 1.3)
@@ -155,11 +155,11 @@ def test_sweep_manifest_records_each_inputs_scale():
 
 
 def test_direct_generator_calls_are_checked_too():
-    from batsusp.errors import ConfigError
+    from batsusp.core.errors import ConfigError
 
     with pytest.raises(ConfigError, match=r"inputs\[\]\.duration_ms: must be > 0"):
         half_sine(duration_ms=-11)
     with pytest.raises(ConfigError, match=r"inputs\[\]\.f_end_hz"):
         swept_sine(f_start_hz=10, f_end_hz=10)
     with pytest.raises(BatsuspError, match="finite"):
-        __import__("batsusp.inputs", fromlist=["TrayInput"]).TrayInput("x", np.full((4, 3), np.nan), 100.0)
+        __import__("batsusp.inputs.records", fromlist=["TrayInput"]).TrayInput("x", np.full((4, 3), np.nan), 100.0)

@@ -1,13 +1,13 @@
-"""A real install: the shipped data comes with the package (importlib.resources), not from the
-repository around it; BATSUSP_DATA replaces it; shipped configs are listed, copied and named."""
+"""Where the shipped data comes from: a checkout (editable install) reads the top-level
+``catalogs/ configs/ inputs/`` in place; an installed wheel carries them as ``batsusp/data``
+(setup.py's build hook) and never looks at a repository around it; BATSUSP_DATA replaces both;
+shipped configs are listed, copied and named. ``.ci/run`` builds and installs the real wheel."""
 
-import fnmatch
 import json
 import os
 import shutil
 import subprocess
 import sys
-import tomllib
 from pathlib import Path
 
 import pytest
@@ -15,33 +15,54 @@ import yaml
 from click.testing import CliRunner
 
 import batsusp
-from batsusp import paths
 from batsusp.cli import main
-from batsusp.config import load_config
-from batsusp.inputs import half_sine, write_parquet
-from batsusp.shipped import resolve_config, shipped_configs, shipped_key
+from batsusp.core import paths
+from batsusp.inputs.records import half_sine, write_parquet
+from batsusp.inputs.shipped import resolve_config, shipped_configs, shipped_key
+from batsusp.model.config import load_config
 
 PACKAGE = Path(batsusp.__file__).resolve().parent
 REPO = Path(__file__).resolve().parents[1]
+SKIP = shutil.ignore_patterns("__pycache__", "*.pyc")
 
 
-def test_data_is_the_packages_own(monkeypatch):
+def _data_copy(target: Path, *skip: str) -> Path:
+    """The repository's data folders copied to ``target`` (the layout of a wheel's batsusp/data)."""
+    for name in paths.DATA_FOLDERS:
+        shutil.copytree(REPO / name, target / name, ignore=shutil.ignore_patterns("__pycache__", "*.pyc", *skip))
+    return target
+
+
+def test_a_checkout_reads_the_top_level_data_in_place(monkeypatch):
+    """One copy in git: the top-level folders, read in place by an editable install."""
     monkeypatch.delenv(paths.ENV_VAR, raising=False)
-    assert paths.data_root() == PACKAGE / "data"
+    assert not (PACKAGE / "data").exists()
+    assert paths.data_root() == REPO
     for folder in (paths.catalog_dir(), paths.configs_dir(), paths.inputs_dir()):
-        assert folder.is_dir() and folder.parent == PACKAGE / "data"
+        assert folder.is_dir() and folder.parent == REPO
+
+
+def test_the_build_hook_and_the_sdist_carry_every_data_folder():
+    """setup.py copies the folders paths reads, and MANIFEST.in puts them in the sdist it builds from."""
+    hook = (REPO / "setup.py").read_text()
+    manifest = (REPO / "MANIFEST.in").read_text().split()
+    assert f"DATA_FOLDERS = {paths.DATA_FOLDERS!r}" in hook
+    for name in paths.DATA_FOLDERS:
+        assert manifest[manifest.index(name) - 1] == "graft"
 
 
 def test_a_copied_package_reads_its_own_data(tmp_path):
-    """The package copied alone into a folder (as a wheel lays it out in site-packages, nothing
-    around it) finds its catalogues and configs; parents[2] of it would be ``tmp_path``."""
+    """The package copied alone into a folder with its data as a wheel lays it out in
+    site-packages (nothing around it) finds its catalogues and configs; parents[2] of it would
+    be ``tmp_path``."""
     site = tmp_path / "site"
-    shutil.copytree(PACKAGE, site / "batsusp", ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    shutil.copytree(PACKAGE, site / "batsusp", ignore=SKIP)
+    _data_copy(site / "batsusp" / "data")
     work = tmp_path / "empty"
     work.mkdir()
     env = {k: v for k, v in os.environ.items() if k != paths.ENV_VAR}
     env["PYTHONPATH"] = str(site)
-    probe = ("import batsusp, batsusp.paths as p, batsusp.shipped as s; "
+    probe = ("import batsusp, batsusp.core.paths as p, batsusp.inputs.shipped as s; "
              "print(batsusp.__file__); print(p.data_root()); print(s.resolve_config('configs/stacked.yaml'))")
     out = subprocess.run([sys.executable, "-c", probe], cwd=work, env=env, capture_output=True, text=True, check=True)
     where, root, stacked = out.stdout.split("\n")[:3]
@@ -55,8 +76,7 @@ def test_a_copied_package_reads_its_own_data(tmp_path):
 
 
 def test_batsusp_data_replaces_the_whole_root(tmp_path, monkeypatch):
-    data = tmp_path / "data"
-    shutil.copytree(PACKAGE / "data", data, ignore=shutil.ignore_patterns("*.py"))
+    data = _data_copy(tmp_path / "data", "*.py")
     sheets = data / "catalogs" / "silicones" / "bisco_sheets.csv"
     row = next(line for line in sheets.read_text().splitlines() if line.startswith("HT-1250,"))
     sheets.write_text(sheets.read_text() + row.replace("HT-1250", "HT-9950") + "\n")
@@ -72,18 +92,6 @@ def test_batsusp_data_replaces_the_whole_root(tmp_path, monkeypatch):
     assert out.exit_code == 2 and "does not exist" in out.output
     monkeypatch.delenv(paths.ENV_VAR)
     assert "HT-9950" not in CliRunner().invoke(main, ["catalog", "list", "silicones"]).output
-
-
-def test_every_data_file_is_in_the_wheels_package_data():
-    """Each file under src/batsusp/data matches a [tool.setuptools.package-data] glob (the
-    maintainer's make_inputs.py ships as a module of the namespace package)."""
-    globs = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["batsusp"]
-    files = [p for p in (REPO / "src" / "batsusp" / "data").rglob("*")
-             if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".py"]
-    assert len(files) >= 20
-    for p in files:
-        rel = p.relative_to(REPO / "src" / "batsusp").as_posix()
-        assert any(fnmatch.fnmatch(rel, g) or fnmatch.fnmatch(rel, g.replace("/**/", "/")) for g in globs), rel
 
 
 def test_configs_list_names_every_shipped_config():
@@ -139,8 +147,7 @@ def test_configs_copy_writes_the_file_and_refuses_to_overwrite(tmp_path):
 def test_a_copied_config_with_a_file_input_simulates_from_its_new_place(tmp_path, monkeypatch):
     """A shipped config naming a record by relative path takes the record along, so it runs
     from DEST (here with a 0.1 s record, to be quick)."""
-    data = tmp_path / "data"
-    shutil.copytree(PACKAGE / "data", data, ignore=shutil.ignore_patterns("*.py", "*.parquet"))
+    data = _data_copy(tmp_path / "data", "*.py", "*.parquet")
     (data / "records").mkdir()
     write_parquet(half_sine(axis="z", peak_g=20.0, length_s=0.1), data / "records" / "short.parquet")
     cfg = yaml.safe_load((data / "configs" / "stacked_E.yaml").read_text())

@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from batsusp.labels import design_label, design_labels, varying_columns
-from batsusp.space import design_params
+from batsusp.model.labels import design_label, design_labels, varying_columns
+from batsusp.model.space import design_params
 
 from conftest import make_design
 

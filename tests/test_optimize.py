@@ -6,13 +6,13 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
-from batsusp import optimize
+from batsusp.analysis.simulation import simulate, summarize
 from batsusp.cli import main
-from batsusp.config import load_config
-from batsusp.design import design_from_config
-from batsusp.inputs import load_input
-from batsusp.simulation import simulate, summarize
-from batsusp.space import design_params
+from batsusp.inputs.records import load_input
+from batsusp.model.config import load_config
+from batsusp.model.design import design_from_config
+from batsusp.model.space import design_params
+from batsusp.tools import optimize
 
 from conftest import CONFIGS
 
@@ -96,7 +96,7 @@ def test_flow_chart_respects_its_order(optimized):
     _, out, _ = optimized
     pick = design_from_config(load_config(out / "optimized.yaml"))
     pick_area = design_params(pick)
-    from batsusp.space import silicone_area_in2
+    from batsusp.model.space import silicone_area_in2
 
     area = silicone_area_in2(pick)
     table = pd.read_parquet(out / "exhaustive.parquet")

@@ -5,11 +5,11 @@ import shutil
 import pytest
 import yaml
 
-from batsusp import catalog
-from batsusp.config import load_config
-from batsusp.design import design_from_config
-from batsusp.errors import BatsuspError, ConfigError
-from batsusp.units import LBF_IN_N_M
+from batsusp.core.errors import BatsuspError, ConfigError
+from batsusp.core.units import LBF_IN_N_M
+from batsusp.model import catalog
+from batsusp.model.config import load_config
+from batsusp.model.design import design_from_config
 
 from conftest import config_dict
 
@@ -30,7 +30,7 @@ def test_tolerance_by_source_tag():
 
 def test_catalogue_file_tolerance_overrides_the_tag(tmp_path, monkeypatch):
     """A value of idc.yaml given as {value, source, tolerance} keeps that tolerance."""
-    from batsusp.paths import catalog_dir
+    from batsusp.core.paths import catalog_dir
 
     root = tmp_path / "data"
     shutil.copytree(catalog_dir(), root / "catalogs")

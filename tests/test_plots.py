@@ -9,9 +9,9 @@ from matplotlib.collections import Collection
 from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 
-from batsusp import analysis, plots
-from batsusp.inputs import TrayInput, load_input
-from batsusp.simulation import simulate
+from batsusp.analysis import plots, signals as analysis
+from batsusp.analysis.simulation import simulate
+from batsusp.inputs.records import TrayInput, load_input
 
 from conftest import make_design
 

@@ -125,14 +125,14 @@ def test_the_walker_sees_imports_attributes_and_relative_forms():
     """The check would be worthless if it missed a form: each one below must be caught."""
     sweep = SRC / "sweep" / "store.py"
     cases = {
-        "from batsusp.frequency import _matrices": 1,
-        "from ..frequency import _matrices, linear_system": 1,  # relative, from inside sweep/
+        "from batsusp.analysis.linear import _padded": 1,
+        "from ..analysis.linear import _padded, linear_system": 1,  # relative, from inside sweep/
         "from . import summary\nsummary._x()": 1,  # batsusp.sweep.summary._x
-        "import batsusp.frequency as f\nf._distinct": 1,
+        "import batsusp.analysis.linear as f\nf._distinct": 1,
         "import batsusp\nbatsusp.sweep.summary._x": 1,
-        "from batsusp import frequency\nfrequency._y(frequency.linear_system)": 1,
+        "from batsusp.analysis import linear\nlinear._y(linear.linear_system)": 1,
         "from .store import _own": 0,  # the module's own names
-        "from batsusp.frequency import __doc__, linear_system": 0,
+        "from batsusp.analysis.linear import __doc__, linear_system": 0,
         "self._x; np._y": 0,  # not batsusp modules
     }
     for code, n in cases.items():

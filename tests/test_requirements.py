@@ -2,7 +2,7 @@
 
 A failed requirement is a reason naming it with its margin; removing it gives back the verdict
 it had before, exactly; margins against independent numbers (the stops' area by hand, the SRS
-by :func:`batsusp.analysis.srs`, the response RMS by :func:`batsusp.frequency.random_response`).
+by :func:`batsusp.analysis.signals.srs`, the response RMS by :func:`batsusp.analysis.random_vibration.random_response`).
 """
 
 import dataclasses
@@ -11,12 +11,13 @@ import doctest
 import numpy as np
 import pytest
 
-from batsusp import analysis, frequency, requirements
-from batsusp.config import RequirementsConfig
-from batsusp.errors import ConfigError
-from batsusp.inputs import load_input
-from batsusp.requirements import Requirements
-from batsusp.simulation import simulate, summarize
+from batsusp.analysis import frequency, random_vibration, signals as analysis, sine
+from batsusp.analysis.simulation import simulate, summarize
+from batsusp.core.errors import ConfigError
+from batsusp.inputs.records import load_input
+from batsusp.model import requirements
+from batsusp.model.config import RequirementsConfig
+from batsusp.model.requirements import Requirements
 
 from conftest import make_design
 
@@ -92,7 +93,7 @@ def test_isolation_and_rms_limits_under_random_vibration_by_method():
     assert freq["method"] == "frequency" and time["method"] == "time"
     assert freq["linear_valid"] and auto["method"] == "frequency"
     spectrum = frequency.input_spectrum(load_input(RANDOM))
-    direct = frequency.random_response(d, spectrum.freq_hz, spectrum.level, spectrum.duration_s)
+    direct = random_vibration.random_response(d, spectrum.freq_hz, spectrum.level, spectrum.duration_s)
     assert freq["response_grms"]["z"] == pytest.approx(direct["response_grms_z"][0], rel=1e-12)
     assert freq["expected_peak_accel_g"]["z"] == pytest.approx(direct["expected_peak_accel_z_g"][0], rel=1e-12)
     assert time["response_grms"]["z"] == pytest.approx(freq["response_grms"]["z"], rel=0.05)  # a 20-s record
@@ -155,21 +156,21 @@ def test_a_fast_t3_sweep_reaches_the_steady_state_the_frequency_method_gives():
     inp = load_input({"standard": "un38.3-t3", "axis": "z", "sweep_minutes": 1.5, "scale": 0.01}, mass_kg=724)
     peak = summarize(simulate(d, inp))["peak_accel_g"]["z"]
     sp = frequency.input_spectrum(inp)
-    steady = frequency.sine_response(d, sp.freq_hz, sp.level)["max_accel_amplitude_z_g"][0]
+    steady = sine.sine_response(d, sp.freq_hz, sp.level)["max_accel_amplitude_z_g"][0]
     assert 0.95 < peak / steady < 1.0
 
 
 def test_the_design_to_a_standard_table_and_figure():
     """The README's figure: Table 7-1's six designs under GB 38031 random z; each one's heave mode
-    (the z-dominated mode of batsusp.analysis.modes) lies in the 10–15 Hz plateau."""
-    from batsusp.standards_plots import plot_standard_response, standard_response_table
+    (the z-dominated mode of batsusp.analysis.signals.modes) lies in the 10–15 Hz plateau."""
+    from batsusp.analysis.standards_plots import plot_standard_response, standard_response_table
 
     table, arrays = standard_response_table("stacked", "gb38031-2025-random", "z")
     assert list(table["design"]) == list("ABCDEF")
     assert table["mode_in_plateau"].all() and (table["mode_direction"] == "z").all()
     assert arrays["plateau_hz"] == (10.0, 15.0)
     e = table.set_index("design").loc["E"]
-    direct = frequency.random_response(make_design(), arrays["freq_hz"], arrays["spectrum"].level, 12 * 3600.0)
+    direct = random_vibration.random_response(make_design(), arrays["freq_hz"], arrays["spectrum"].level, 12 * 3600.0)
     assert e["response_grms"] == pytest.approx(direct["response_grms_z"][0], rel=1e-9)
     assert e["isolator compression / rated travel"] == pytest.approx(direct["iso_comp_expected_peak_frac"][0], rel=1e-9)
     fig = plot_standard_response(table, arrays, max_response_grms=1.0)
@@ -185,11 +186,11 @@ def test_flow_chart_honours_a_peak_acceleration_requirement():
     meet ends with a reason naming the requirement."""
     import dataclasses
 
-    from batsusp.config import load_config
-    from batsusp.design import design_from_config
-    from batsusp.inputs import load_input
-    from batsusp.optimize import flow_chart, with_bumps
-    from batsusp.requirements import Requirements
+    from batsusp.inputs.records import load_input
+    from batsusp.model.config import load_config
+    from batsusp.model.design import design_from_config
+    from batsusp.model.requirements import Requirements
+    from batsusp.tools.optimize import flow_chart, with_bumps
 
     bare = with_bumps(design_from_config(load_config("stacked")), {})
     pulse = load_input({"type": "half_sine", "axis": "z", "peak_g": 20, "duration_ms": 11, "length_s": 0.3})

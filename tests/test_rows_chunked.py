@@ -1,7 +1,7 @@
 """The sweep's chunked path equals the per-design path, row by row and column by column.
 
 A chunk (:func:`batsusp.sweep.plan.compute_chunk`) builds its designs from shared parts
-(:meth:`batsusp.space.Space.designs`) and computes parameter columns, ids, compiled arrays and
+(:meth:`batsusp.model.space.Space.designs`) and computes parameter columns, ids, compiled arrays and
 step plans once per part they share (``evaluate_designs(..., shared=True)``). The reference is
 every design built from its own config (:meth:`Space.design`) and evaluated one by one
 (``shared=False``): the code path the sweep had before. Two small spaces unlike each other: an
@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 import yaml
 
-from batsusp.design import compile_design, compile_designs
-from batsusp.space import designs_params
-from batsusp.steps import stiffest_mode, stiffest_modes
+from batsusp.model.design import compile_design, compile_designs
+from batsusp.model.space import designs_params
+from batsusp.model.steps import stiffest_mode, stiffest_modes
 from batsusp.sweep import evaluate_designs, plan_sweep
 from batsusp.sweep.plan import compute_chunk
 from batsusp.sweep.store import rows_to_table

@@ -13,10 +13,10 @@ import pytest
 from click.testing import CliRunner
 from scipy.signal import hilbert, welch
 
-from batsusp import standards as S
 from batsusp.cli import main
-from batsusp.errors import ConfigError
-from batsusp.inputs import load_input
+from batsusp.core.errors import ConfigError
+from batsusp.inputs import standards as S
+from batsusp.inputs.records import load_input
 
 G = 9.81  # batsusp's g (units.G_M_S2)
 
@@ -76,10 +76,9 @@ def test_data_file_ships_only_read_or_secondary_values():
     for name, raw in data["profiles"].items():
         for ref in S._refs_of(raw):
             assert ref in data["refs"], (name, ref)
-    # the package data is declared so a wheel carries it
-    from pathlib import Path
-    text = (Path(__file__).resolve().parents[1] / "pyproject.toml").read_text()
-    assert "[tool.setuptools.package-data]" in text and "data/**/*.json" in text
+    # the file sits in the inputs folder, which the wheel carries (tests/test_install.py)
+    from batsusp.core.paths import DATA_FOLDERS, inputs_dir
+    assert (inputs_dir() / "standards.json").is_file() and "inputs" in DATA_FOLDERS
 
 
 # --------------------------------------------------------------------------- random PSDs

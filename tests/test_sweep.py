@@ -13,9 +13,9 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
-from batsusp import analysis
+from batsusp.analysis import signals as analysis
+from batsusp.analysis.simulation import simulate, summarize
 from batsusp.cli import main
-from batsusp.simulation import simulate, summarize
 from batsusp.sweep import evaluate_designs, plan_sweep, run_sweep
 
 DATA = Path(__file__).resolve().parent / "data"
@@ -75,7 +75,7 @@ def test_design_id_is_stable():
     a = evaluate_designs([plan.space.design(0)], plan.inputs[:1])[0]["design_id"]
     b = evaluate_designs([plan_sweep(SMALL).space.design(0)], plan.inputs[:1])[0]["design_id"]
     assert a == b and len(a) == 16
-    from batsusp.space import design_id
+    from batsusp.model.space import design_id
 
     # a fixed parameter set hashes to a fixed id on every machine
     assert design_id({"isolator_part": "M6-140-10", "isolator_count": 10, "damping_zeta_low": 0.05,
@@ -242,8 +242,8 @@ def test_static_verdicts_shared_across_stop_stiffness_equal_one_per_design(monke
     designs and the pruned counts equal those of building every design."""
     import re
 
-    from batsusp import space
-    from batsusp.config import parse_config
+    from batsusp.model import space
+    from batsusp.model.config import parse_config
 
     raw = yaml.safe_load(SMALL.read_text())
     raw["bump_stops"]["x"] = {"material": "linear", "stiffness_n_m": 2e5, "zeta": 0.1, "points": [5, 10, 15],

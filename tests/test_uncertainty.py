@@ -8,13 +8,13 @@ import pandas as pd
 import pytest
 import yaml
 
-from batsusp.config import UncertaintyConfig
-from batsusp.inputs import TrayInput
-from batsusp.simulation import simulate, summarize
+from batsusp.analysis.simulation import simulate, summarize
+from batsusp.analysis.uncertainty import PARAMS, default_tolerances, perturbed_design
+from batsusp.core.units import G_M_S2
+from batsusp.inputs.records import TrayInput
+from batsusp.model.config import UncertaintyConfig
 from batsusp.sweep import run_sweep
 from batsusp.sweep.robust import ROBUST_COLUMNS, robust_summary, sample_designs
-from batsusp.uncertainty import PARAMS, default_tolerances, perturbed_design
-from batsusp.units import G_M_S2
 
 from conftest import TESTS, make_design
 
@@ -89,7 +89,7 @@ def test_travel_draw_keeps_the_engage_gap():
     assert np.allclose(p.travel_m(), 0.8 * d.travel_m())
     assert d.travel_m()[2] == d.isolator.values["max_comp_m"]  # the original is untouched
     # the static rules keep the catalogue values: a longer tension travel does not break Eq 7-1
-    from batsusp.feasibility import static_rules
+    from batsusp.model.feasibility import static_rules
 
     assert static_rules(perturbed_design(d, travel_scale=1.3)) == static_rules(d)
     assert static_rules(perturbed_design(d, travel_scale=0.7)) == static_rules(d)
@@ -163,10 +163,10 @@ def test_robust_columns_bound_the_nominal(robust_runs):
 def test_optimize_robust_picks_a_robustly_feasible_design():
     """The flow chart's nominal pick under a short 25 g pulse is feasible in only 15 of 16
     tolerance samples; the robust pick (same silicone area) in all of them."""
-    from batsusp import optimize
-    from batsusp.inputs import generate
-    from batsusp.space import silicone_area_in2
+    from batsusp.inputs.records import generate
+    from batsusp.model.space import silicone_area_in2
     from batsusp.sweep.robust import robust_columns
+    from batsusp.tools import optimize
 
     design = optimize.with_bumps(make_design("stacked_E.yaml"), {})
     pulse = generate({"type": "half_sine", "axis": "xyz", "peak_g": 25, "duration_ms": 6, "length_s": 0.3,

@@ -14,15 +14,15 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
+from batsusp.analysis.simulation import simulate, summarize
 from batsusp.cli import main
-from batsusp.config import load_config, parse_config
-from batsusp.design import BumpGroup, design_from_config
-from batsusp.feasibility import static_rules, verdict
-from batsusp.inputs import half_sine
-from batsusp.report import top_designs
-from batsusp.simulation import simulate, summarize
-from batsusp.steps import OMEGA_H_MAX, STEP_CHECK_FACTOR, plan_steps, step_difference, substeps_needed
+from batsusp.inputs.records import half_sine
+from batsusp.model.config import load_config, parse_config
+from batsusp.model.design import BumpGroup, design_from_config
+from batsusp.model.feasibility import static_rules, verdict
+from batsusp.model.steps import OMEGA_H_MAX, STEP_CHECK_FACTOR, plan_steps, step_difference, substeps_needed
 from batsusp.sweep import evaluate_designs, feasible_all_inputs, run_sweep, summary_table
+from batsusp.tools.report import top_designs
 
 from conftest import CONFIGS
 
@@ -153,7 +153,7 @@ def test_substeps_auto_keeps_omega_h_under_the_bound():
     inp = half_sine(**PULSE)
     for k in (1e6, 1e9, 1e12):
         d = stacked_e_with_linear_stops(k)
-        from batsusp.design import compile_design
+        from batsusp.model.design import compile_design
 
         plan = plan_steps(d, compile_design(d, "shock"), inp.dt_s)
         assert plan.omega_h <= OMEGA_H_MAX + 1e-12 and plan.warning is None
@@ -258,7 +258,7 @@ def test_the_step_check_refuses_a_run_over_a_limit_at_the_finer_step():
     (a finer step would contradict it), in the sweep and in simulate alike. The limit: a peak
     acceleration requirement between the run's peak (624 g with 1e9 N/m stops) and the finer
     run's (627 g), 1.7 % apart on the check's scale."""
-    from batsusp.requirements import Requirements
+    from batsusp.model.requirements import Requirements
 
     inp = half_sine(**PULSE)
     d = stacked_e_with_linear_stops(1e9)
@@ -307,7 +307,7 @@ def test_every_best_design_is_feasible_under_all_inputs(small_sweep):
 
 def test_report_lists_only_designs_feasible_under_all_inputs(small_sweep):
     out, df = small_sweep
-    from batsusp.report import write_report
+    from batsusp.tools.report import write_report
 
     text = write_report(out).read_text()
     ok = feasible_all_inputs(df)
@@ -319,7 +319,7 @@ def test_a_trade_study_report_gives_every_design_its_verdict(tmp_path):
     """A trade study's report overlays every design, feasible or not (the trend is the point), so
     it marks each with its verdict: an infeasible one is never listed without "NOT feasible"
     and the reasons of the input it fails; the pick it names is feasible under every input."""
-    from batsusp.report import write_report
+    from batsusp.tools.report import write_report
 
     run_sweep("trade_clearance", tmp_path / "o")
     df = pd.read_parquet(tmp_path / "o")
@@ -352,7 +352,8 @@ def test_substeps_column_in_rows_and_summary(small_sweep):
 
 def test_a_cold_cache_is_announced_once(monkeypatch):
     """warm_up tells a cold numba cache (the CLI prints it to stderr) and compiles before any timing."""
-    from batsusp import kernel, simulation as sim
+    from batsusp.analysis import simulation as sim
+    from batsusp.model import kernel
 
     said = []
     monkeypatch.setattr(kernel, "cache_is_warm", lambda fn: False)
@@ -366,7 +367,7 @@ def test_a_cold_cache_is_announced_once(monkeypatch):
 def test_commands_on_the_sweep_kernel_announce_a_cold_cache_on_stderr(monkeypatch, tmp_path):
     """sweep, tune-linear and optimize-bumpstop print the cold-cache notice on stderr alone (stdout
     stays the table a script parses), and the sweep compiles before its clock."""
-    from batsusp import kernel
+    from batsusp.model import kernel
 
     from conftest import TESTS
 
@@ -386,8 +387,8 @@ def test_commands_on_the_sweep_kernel_announce_a_cold_cache_on_stderr(monkeypatc
 def test_stiffest_mode_memo_gives_the_computation_it_replaces():
     """steps.stiffest_mode memoises each face's eigenproblem; cleared or warm, in any order, the
     designs get the same ω and the same reason."""
-    from batsusp import steps
-    from batsusp.design import compile_design
+    from batsusp.model import steps
+    from batsusp.model.design import compile_design
     from batsusp.sweep import plan_sweep
 
     from conftest import TESTS

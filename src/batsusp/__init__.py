@@ -34,18 +34,18 @@ __version__ = "0.1.0"
 
 #: public name -> the module that defines it
 _API = {
-    "load_config": "config", "parse_config": "config",
-    "design_from_config": "design", "Design": "design",
-    "static_rules": "feasibility", "verdict": "feasibility",
-    "load_input": "inputs", "TrayInput": "tray", "standard_input": "standards", "profile": "standards",
-    "simulate": "simulation", "summarize": "simulation",
-    "srs": "analysis", "psd": "analysis", "modes": "analysis", "transmissibility": "analysis",
-    "isolation_at": "analysis",
-    "frf": "frequency", "random_response": "frequency", "sine_response": "frequency",
+    "load_config": "model.config", "parse_config": "model.config",
+    "design_from_config": "model.design", "Design": "model.design",
+    "static_rules": "model.feasibility", "verdict": "model.feasibility",
+    "load_input": "inputs.records", "TrayInput": "inputs.tray", "standard_input": "inputs.standards", "profile": "inputs.standards",
+    "simulate": "analysis.simulation", "summarize": "analysis.simulation",
+    "srs": "analysis.signals", "psd": "analysis.signals", "modes": "analysis.signals", "transmissibility": "analysis.signals",
+    "isolation_at": "analysis.signals",
+    "frf": "analysis.linear", "random_response": "analysis.random_vibration", "sine_response": "analysis.sine",
     "run_sweep": "sweep", "run_sweep_dask": "sweep", "read_results": "sweep", "plan_sweep": "sweep",
     "evaluate_designs": "sweep", "feasible_all_inputs": "sweep", "summary_table": "sweep",
-    "tune_linear": "optimize", "flow_chart": "optimize",
-    "write_report": "report", "design_config": "export",
+    "tune_linear": "tools.optimize", "flow_chart": "tools.optimize",
+    "write_report": "tools.report", "design_config": "tools.export",
 }
 __all__ = ["__version__", *_API]
 

@@ -13,8 +13,8 @@ from pathlib import Path
 import click
 
 from . import __version__
-from .errors import BatsuspError
-from .shipped import resolve_config
+from .core.errors import BatsuspError
+from .inputs.shipped import resolve_config
 
 
 class _UserError(click.ClickException):
@@ -22,8 +22,8 @@ class _UserError(click.ClickException):
 
 
 class _BatsuspGroup(click.Group):
-    """A click group whose commands' :class:`~batsusp.errors.BatsuspError` ends as one line
-    ``Error: …`` with exit code 2 (1 for :class:`~batsusp.errors.EmptyResultError`: the input
+    """A click group whose commands' :class:`~batsusp.core.errors.BatsuspError` ends as one line
+    ``Error: …`` with exit code 2 (1 for :class:`~batsusp.core.errors.EmptyResultError`: the input
     was fine, the result is empty), never a traceback. Sub-groups are of this class too."""
 
     def invoke(self, ctx):
@@ -49,7 +49,7 @@ class _EngageType(click.ParamType):
     def convert(self, value, param, ctx):
         if isinstance(value, dict):
             return value
-        from .optimize import DIRECTIONS
+        from .tools.optimize import DIRECTIONS
 
         out = {}
         for part in str(value).split(","):
@@ -74,8 +74,8 @@ class _MaterialsType(click.ParamType):
     def convert(self, value, param, ctx):
         if isinstance(value, list):
             return value
-        from . import catalog
-        from .optimize import materials_soft_to_hard
+        from .model import catalog
+        from .tools.optimize import materials_soft_to_hard
 
         names = set()
         for n in (m.strip() for m in str(value).split(",")):
@@ -106,8 +106,8 @@ class _NumbersType(click.ParamType):
 # --------------------------------------------------------------------------- output helpers
 
 def _format_option(fn):
-    """``--format table|csv|json`` (:func:`batsusp.tables.render`)."""
-    from .tables import FORMATS
+    """``--format table|csv|json`` (:func:`batsusp.core.tables.render`)."""
+    from .core.tables import FORMATS
 
     return click.option("--format", "fmt", type=click.Choice(FORMATS), default="table", show_default=True,
                         help="table: aligned columns; csv / json: every field, for scripts "
@@ -115,8 +115,8 @@ def _format_option(fn):
 
 
 def _emit(tables, fmt: str) -> None:
-    """Print tables (one :class:`~batsusp.tables.Table` or a list) in the format asked."""
-    from .tables import render
+    """Print tables (one :class:`~batsusp.core.tables.Table` or a list) in the format asked."""
+    from .core.tables import render
 
     click.echo(render(tables, fmt), nl=fmt != "csv")
 
@@ -189,10 +189,10 @@ def main():
               help="Store every Nth sample in timeseries.parquet (the summary still comes from the full-rate run).")
 def simulate(config, input_names, out_dir, plots, decimate):
     """Simulate one design under its inputs: time histories (Parquet), summary (JSON), Collision report."""
-    from .config import load_config
-    from .design import design_from_config
-    from .inputs import load_input
-    from .simulation import collision_report, simulate as run, warm_up, write_outputs
+    from .analysis.simulation import collision_report, simulate as run, warm_up, write_outputs
+    from .inputs.records import load_input
+    from .model.config import load_config
+    from .model.design import design_from_config
 
     cfg = load_config(config)
     design = design_from_config(cfg)
@@ -222,7 +222,7 @@ def simulate(config, input_names, out_dir, plots, decimate):
         click.echo(f"  wrote {target / 'timeseries.parquet'} and {target / 'summary.json'} "
                    f"({inp.n} samples{every}, in {res.elapsed_s:.3f} s)")
         if plots:
-            from .plots import write_simulation_figures
+            from .analysis.plots import write_simulation_figures
 
             files = write_simulation_figures(res, target)
             click.echo(f"  wrote {len(files)} figures to {target}")
@@ -230,7 +230,7 @@ def simulate(config, input_names, out_dir, plots, decimate):
     if cfg.uncertainty is not None:  # feasibility under tolerances (issue 13)
         import json
 
-        from .simulation import robustness_report
+        from .analysis.simulation import robustness_report
         from .sweep.robust import robust_summary
 
         robust = robust_summary(design, loaded, cfg.uncertainty, step_check=cfg.step_check)
@@ -247,8 +247,8 @@ def simulate(config, input_names, out_dir, plots, decimate):
 @_format_option
 def designs(config, fmt):
     """The statically feasible isolator designs (Tables 7-1 / 7-3) for the parts a config lists."""
-    from .config import load_config
-    from .space import static_tables
+    from .model.config import load_config
+    from .model.space import static_tables
 
     tables = static_tables(load_config(config))
     _emit(tables if fmt != "csv" else tables[0], fmt)  # csv: the feasible designs (json keeps both)
@@ -268,7 +268,7 @@ def designs(config, fmt):
 @click.option("--overwrite", is_flag=True, help="Replace a dataset of another config in OUT.")
 def sweep(config, out_dir, dry_run, chunk_size, workers, executor, scheduler, overwrite):
     """Every design of the config's sweep under every input: metrics to a Parquet dataset."""
-    from .errors import EmptyResultError
+    from .core.errors import EmptyResultError
     from .sweep import DEFAULT_CHUNK, empty_space_message, estimate_seconds, plan_sweep, read_results, run_sweep, summary_table
 
     if scheduler and executor != "dask":
@@ -307,7 +307,7 @@ def sweep(config, out_dir, dry_run, chunk_size, workers, executor, scheduler, ov
 
 def _compile_notice():
     """Say on stderr when the sweep kernel (sweep, tune-linear, optimize-bumpstop) is not in numba's cache."""
-    from . import kernel
+    from .model import kernel
 
     if not kernel.cache_is_warm(kernel.sweep_batch):
         click.echo("compiling the kernels (first run only, ~30 s)…", err=True)
@@ -322,7 +322,7 @@ def export_design(out_dir, design_id, out_file):
     """A runnable config (YAML) that reproduces the sweep row DESIGN_ID of the dataset OUT exactly."""
     import yaml
 
-    from .export import design_config, write_design_config
+    from .tools.export import design_config, write_design_config
 
     if out_file is None:
         click.echo(yaml.safe_dump(design_config(out_dir, design_id), sort_keys=False), nl=False)
@@ -353,11 +353,11 @@ _ENGAGE_HELP = "Engage fractions, e.g. x=0.5,y=0.5,top=0.5,bottom=0.5 [default: 
 def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
     """Linear stop stiffness per direction so that each direction uses 99-100 % of the first limit it reaches
     (rated isolator travel of its mode, or its wall clearance) under the severe shock (section 7.1)."""
-    from .config import load_config, load_yaml
-    from .design import design_from_config
-    from .errors import EmptyResultError
-    from .inputs import input_spec_with_scale, load_input
-    from .optimize import engage_defaults, tune_linear, tune_table, tuned_config
+    from .core.errors import EmptyResultError
+    from .inputs.records import input_spec_with_scale, load_input
+    from .model.config import load_config, load_yaml
+    from .model.design import design_from_config
+    from .tools.optimize import engage_defaults, tune_linear, tune_table, tuned_config
 
     cfg = load_config(config)
     design = design_from_config(cfg)
@@ -390,11 +390,11 @@ def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
 def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_in2, robust, fmt):
     """The silicone bump stop design of Fig 7-1 for the config's isolator design (Tables 7-2/7-4),
     under the config's inputs (its shocks first: the first is the severe one)."""
-    from .config import load_config, load_yaml
-    from .design import design_from_config
-    from .errors import EmptyResultError
-    from .inputs import load_input
-    from .optimize import (
+    from .core.errors import EmptyResultError
+    from .inputs.records import load_input
+    from .model.config import load_config, load_yaml
+    from .model.design import design_from_config
+    from .tools.optimize import (
         design_to_config,
         engage_defaults,
         exhaustive_tables,
@@ -413,7 +413,7 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
     base = resolve_config(config).resolve().parent
     inputs = shocks_first([load_input(s, base_dir=base, key=f"inputs[{i}]", mass_kg=cfg.battery.mass_kg)
                            for i, s in enumerate(cfg.inputs)])
-    from .config import UncertaintyConfig
+    from .model.config import UncertaintyConfig
 
     unc = (cfg.uncertainty or UncertaintyConfig()) if robust else None
     _compile_notice()
@@ -425,9 +425,9 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
     _write_config(out / "optimized.yaml", design_to_config(res.design, {**load_yaml(config), "name": f"{cfg.name}-optimized"}))
     wrote = [out / "optimized.yaml"]
     if exhaustive:
-        from .optimize import DIRECTIONS, exhaustive as search
-        from .plots import plot_pareto, save
-        from .space import design_id, design_params
+        from .analysis.plots import plot_pareto, save
+        from .model.space import design_id, design_params
+        from .tools.optimize import DIRECTIONS, exhaustive as search
 
         front = search(design, inputs, eng, mats, areas_in2, skip={g for g in DIRECTIONS if g not in res.design.bumps})
         pick = design_id(design_params(res.design))
@@ -446,8 +446,8 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
 def report(out_dir, top, fmt):
     """A Markdown report of a sweep's dataset: feasible counts, best designs, trade-off, SRS/PSD overlays;
     prints its summary (designs and feasible designs per input, the best design per metric)."""
-    from .report import write_report
     from .sweep import read_results, summary_tables
+    from .tools.report import write_report
 
     path = write_report(out_dir, top)
     _emit(summary_tables(read_results(out_dir)), fmt)
@@ -471,7 +471,7 @@ _SPECTRUM_OUT_HELP = ("Folder for {0}.png and {0}.csv [default: beside FILE; for
 @_format_option
 def srs(file, q, f_min, f_max, per_octave, out, fmt):
     """Shock response spectrum of a time history (a shipped input, a record, or a timeseries.parquet)."""
-    from .spectra import default_folder, srs_spectrum, write_spectrum
+    from .analysis.spectra import default_folder, srs_spectrum, write_spectrum
 
     spec = srs_spectrum(file, q, f_min, f_max, per_octave)
     _emit(spec.table, fmt)
@@ -486,7 +486,7 @@ def srs(file, q, f_min, f_max, per_octave, out, fmt):
 @_format_option
 def psd(file, resolution_hz, at_hz, out, fmt):
     """Power spectral density of a time history, and the isolation at 35 Hz when it has a response."""
-    from .spectra import default_folder, psd_spectrum, write_spectrum
+    from .analysis.spectra import default_folder, psd_spectrum, write_spectrum
 
     spec = psd_spectrum(file, resolution_hz, at_hz)
     _emit(spec.table, fmt)
@@ -500,14 +500,14 @@ def psd(file, resolution_hz, at_hz, out, fmt):
 @_format_option
 def modes(config, stiffness, out, fmt):
     """Natural frequencies and mode directions of every statically feasible design of a config."""
-    from .config import load_config
-    from .space import modes_table
+    from .analysis.signals import modes_table
+    from .model.config import load_config
 
     cfg = load_config(config)
     table, results = modes_table(cfg, stiffness)
     _emit(table, fmt)
     if out:
-        from .plots import plot_modes, save
+        from .analysis.plots import plot_modes, save
 
         path = save(plot_modes(results, f"Natural frequencies — {cfg.name} ({stiffness} stiffness)"), Path(out) / "modes.png")
         _say(f"wrote {path}", fmt)
@@ -530,7 +530,7 @@ def catalog():
 @_format_option
 def catalog_list(what, kind, family, fmt):
     """List catalogued parts; the estimates column counts values that are estimates."""
-    from .catalog import list_tables
+    from .model.catalog import list_tables
 
     if kind is None and what != "all":
         kind = what.removesuffix("s")
@@ -543,7 +543,7 @@ def catalog_list(what, kind, family, fmt):
 @_format_option
 def catalog_show(part, fmt):
     """Every value of one part or material (case-insensitive), in SI and inch-pound units, with its source."""
-    from .catalog import show_table
+    from .model.catalog import show_table
 
     _emit(show_table(part), fmt)
 
@@ -559,7 +559,7 @@ def standards():
 @_format_option
 def standards_list(fmt):
     """The shipped profiles: name, what, kind, status (read in the standard | secondary source), source."""
-    from .standards import standards_table
+    from .inputs.standards import standards_table
 
     _emit(standards_table(), fmt)
 
@@ -572,10 +572,10 @@ def standards_list(fmt):
               help="Folder for the figure NAME.png [default: the current folder].")
 def standards_show(name, mass_kg, options, out_dir):
     """Levels, durations and the source of every value of one profile, and its figure (PNG in --out)."""
-    from .errors import ConfigError
-    from .plots import save
-    from .standards import describe, profile
-    from .standards_plots import plot_profile
+    from .analysis.plots import save
+    from .analysis.standards_plots import plot_profile
+    from .core.errors import ConfigError
+    from .inputs.standards import describe, profile
 
     opts = {}
     for text in options:
@@ -604,7 +604,7 @@ def configs():
 @_format_option
 def configs_list(fmt):
     """Every shipped config: the name to pass, its assembly, design or sweep, and what it is."""
-    from .shipped import configs_table
+    from .inputs.shipped import configs_table
 
     _emit(configs_table(), fmt)
 
@@ -615,7 +615,7 @@ def configs_list(fmt):
 @click.option("--force", is_flag=True, help="Overwrite DEST (and the input files copied beside it).")
 def configs_copy(name, dest, force):
     """Copy the shipped config NAME to DEST (a file, or a folder for NAME.yaml), comments and all."""
-    from .shipped import copy_config
+    from .inputs.shipped import copy_config
 
     for path in copy_config(name, dest, force=force):
         click.echo(f"wrote {path}")
@@ -632,7 +632,7 @@ def configs_copy(name, dest, force):
               help="The kind of test (picks the stiffness set unless the config fixes stiffness:).")
 def calibrate(config, record, out_dir, kind):
     """Fit stiffness scales and damping to a measured RECORD (t_s, x_g…, resp_x_g…)."""
-    from .calibrate import calibration_text, run_calibrate
+    from .tools.calibrate import calibration_text, run_calibrate
 
     click.echo(calibration_text(run_calibrate(config, record, out_dir, kind=kind)))
 

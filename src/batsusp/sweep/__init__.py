@@ -1,9 +1,9 @@
 """The sweep engine: every design of a space under every input, metrics to a Parquet dataset.
 
 ``run_sweep(config_path, out_dir)`` plans the sweep (:mod:`.plan`: enumerate and prune the
-space, :mod:`batsusp.space`, and cut it into chunks) and hands the chunks to an executor
+space, :mod:`batsusp.model.space`, and cut it into chunks) and hands the chunks to an executor
 (:mod:`.executors`: local threads or Dask). Each chunk integrates all its designs with the
-batched numba kernel (:mod:`.batch`, :func:`batsusp.kernel.sweep_batch`), metrics fused in, no
+batched numba kernel (:mod:`.batch`, :func:`batsusp.model.kernel.sweep_batch`), metrics fused in, no
 time history kept, and becomes rows (:mod:`.rows`; vibration inputs share runs exactly,
 :mod:`.vibration`) written to one Parquet part file (:mod:`.store`: atomic writes and a
 manifest, so an interrupted run resumes with only the missing chunks). :mod:`.summary` reads

@@ -1,7 +1,7 @@
 """Batches: several designs' compiled arrays padded into one structure-of-arrays kernel call.
 
 :func:`make_batch` pads; :func:`run_batch` integrates a batch under one input with every sweep
-metric fused in (:func:`batsusp.kernel.sweep_batch`).
+metric fused in (:func:`batsusp.model.kernel.sweep_batch`).
 """
 
 from __future__ import annotations
@@ -10,10 +10,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import analysis, kernel
-from ..design import Design, compile_design
-from ..errors import BatsuspError
-from ..inputs import TrayInput
+from ..analysis import signals as analysis
+from ..core.errors import BatsuspError
+from ..inputs.records import TrayInput
+from ..model import kernel
+from ..model.design import Design, compile_design
 
 #: the sweep's SRS: 1–200 Hz at 1/12 octave, Q = 10 (its frequencies are in every chunk's metadata)
 SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE, SRS_Q = 1.0, 200.0, 12, 10.0
@@ -21,7 +22,7 @@ SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE, SRS_Q = 1.0, 200.0, 12, 10.0
 
 @dataclass
 class Batch:
-    """Several designs' kernel bundles padded into one :class:`batsusp.kernel.Designs`."""
+    """Several designs' kernel bundles padded into one :class:`batsusp.model.kernel.Designs`."""
 
     designs: kernel.Designs
     arrays: list  # DesignArrays per design
@@ -43,10 +44,10 @@ def _padded(per_design: list, dtype, shape=()) -> tuple[np.ndarray, np.ndarray]:
 
 def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None, arrays=None, substeps=None) -> Batch:
     """Pad the compiled bundles of ``designs`` into one batch; ``probes[d]``: design d's
-    :data:`batsusp.kernel.PROBE` array (none by default).
+    :data:`batsusp.model.kernel.PROBE` array (none by default).
 
     ``arrays``: the designs' :func:`compile_design` results when the caller has them already;
-    ``substeps``: RK4 steps per sample per design (default 1; :func:`batsusp.steps.plan_steps`).
+    ``substeps``: RK4 steps per sample per design (default 1; :func:`batsusp.model.steps.plan_steps`).
     """
     if arrays is None:
         arrays = [compile_design(d, s) for d, s in zip(designs, stiffness_sets)]

@@ -17,7 +17,7 @@ import socket
 from pathlib import Path
 from typing import Callable, Iterable, Protocol
 
-from ..errors import BatsuspError
+from ..core.errors import BatsuspError
 
 #: seconds to wait for a Dask scheduler given by --scheduler before giving up
 _CONNECT_TIMEOUT_S = 5

@@ -11,14 +11,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import analysis
-from ..config import DesignConfig, load_yaml, parse_config
-from ..design import compile_design, stiffness_set_for
-from ..errors import BatsuspError, ConfigError
-from ..inputs import TrayInput, load_input
-from ..shipped import resolve_config
-from ..space import Space, build_space
-from ..steps import plan_steps
+from ..analysis import signals as analysis
+from ..core.errors import BatsuspError, ConfigError
+from ..inputs.records import TrayInput, load_input
+from ..inputs.shipped import resolve_config
+from ..model.config import DesignConfig, load_yaml, parse_config
+from ..model.design import compile_design, stiffness_set_for
+from ..model.space import Space, build_space
+from ..model.steps import plan_steps
 from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch
 from .rows import evaluate_designs
 from .store import catalog_hashes, input_hashes, sha256_file
@@ -66,7 +66,7 @@ def plan_sweep(config_path, chunk_size: int = DEFAULT_CHUNK) -> SweepPlan:
 
     Raises
     ------
-    batsusp.errors.ConfigError
+    batsusp.core.errors.ConfigError
         One line naming the config key or sweep axis at fault.
 
     Examples

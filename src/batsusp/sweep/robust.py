@@ -1,5 +1,5 @@
 """Feasibility under tolerances in the sweep (issue 13, docs/model.md §16): every design is run
-at ``uncertainty.samples`` draws of its uncertain catalogue values (:mod:`batsusp.uncertainty`)
+at ``uncertainty.samples`` draws of its uncertain catalogue values (:mod:`batsusp.analysis.uncertainty`)
 in the same batched kernel as the nominal designs (designs × samples as one list of designs,
 so the vibration reuse and the step check apply to the samples as they do to the designs), and
 each nominal row gains the robust columns (:data:`ROBUST_COLUMNS`).
@@ -19,10 +19,10 @@ import json
 
 import numpy as np
 
-from ..design import Design, stiffness_set_for
-from ..geometry import GROUPS
-from ..space import design_params
-from ..uncertainty import MODES, PARAMS, draw_unit, largest, sample_design, tolerances_for
+from ..analysis.uncertainty import MODES, PARAMS, draw_unit, largest, sample_design, tolerances_for
+from ..model.design import Design, stiffness_set_for
+from ..model.geometry import GROUPS
+from ..model.space import design_params
 from .rows import evaluate_designs
 
 #: the columns every row gains under ``uncertainty:``
@@ -82,7 +82,7 @@ def robust_columns(designs: list[Design], inputs, unc, step_check: bool = True, 
     ----------
     designs : list of Design
     inputs : list of TrayInput
-    unc : batsusp.config.UncertaintyConfig
+    unc : batsusp.model.config.UncertaintyConfig
         Samples, seed, tolerance overrides, p_required.
     step_check, reuse_vibration : bool
         As :func:`batsusp.sweep.evaluate_designs`, which runs the samples.

@@ -3,10 +3,10 @@
 :func:`evaluate_designs` is the work of one chunk: it compiles each design once per stiffness
 set, plans its steps, runs shock inputs as one batch and vibration inputs through
 :func:`batsusp.sweep.vibration.vibration_results`, turns the kernel's metrics into a row
-(:func:`metric_row`, the same definitions as :func:`batsusp.simulation.summarize`) and re-runs
+(:func:`metric_row`, the same definitions as :func:`batsusp.analysis.simulation.summarize`) and re-runs
 feasible rows that touched a stop at a finer step (:func:`check_steps`).
 
-A chunk's designs share most of their parts (:meth:`batsusp.space.Space.designs`), so by
+A chunk's designs share most of their parts (:meth:`batsusp.model.space.Space.designs`), so by
 default the parameter columns and ids, the compiled arrays and the step plans are computed
 once per shared part, and the rows of an input from its kernel metrics read as columns
 (:func:`_metric_rows`); ``shared=False`` takes the per-design path (:func:`metric_row` and
@@ -19,15 +19,16 @@ import dataclasses
 
 import numpy as np
 
-from .. import analysis, geometry, kernel
-from ..design import Design, compile_design, compile_designs, stiffness_set_for
-from ..feasibility import verdict
-from ..frequency import input_spectrum, linear_system, verdicts
-from ..inputs import DEFAULT_METHOD, TrayInput, has_spectrum
-from ..requirements import Response
-from ..space import design_id, design_params, designs_params, silicone_area_in2
-from ..steps import STEP_CHECK_FACTOR, plan_steps, step_check_reason, stiffest_mode, stiffest_modes
-from ..units import IN_M
+from ..analysis import signals as analysis
+from ..analysis.frequency import input_spectrum, linear_system, verdicts
+from ..core.units import IN_M
+from ..inputs.records import DEFAULT_METHOD, TrayInput, has_spectrum
+from ..model import geometry, kernel
+from ..model.design import Design, compile_design, compile_designs, stiffness_set_for
+from ..model.feasibility import verdict
+from ..model.requirements import Response
+from ..model.space import design_id, design_params, designs_params, silicone_area_in2
+from ..model.steps import STEP_CHECK_FACTOR, plan_steps, step_check_reason, stiffest_mode, stiffest_modes
 from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch
 from .vibration import vibration_results
 
@@ -43,11 +44,11 @@ _CORNER_FIELDS = tuple(f"corner_{ax}_{end}_m" for ax in "xyz" for end in ("max",
 
 def metric_row(design: Design, arrays, inp: TrayInput, met, srs_peak, pen_max, isolation_db=None,
                peak_input_g=None, step=None, stats=None, linear_valid=None) -> dict:
-    """The sweep metrics of one design under one input (the same definitions as :func:`batsusp.simulation.summarize`).
+    """The sweep metrics of one design under one input (the same definitions as :func:`batsusp.analysis.simulation.summarize`).
 
-    ``met``: the design's :data:`batsusp.kernel.METRICS` record; ``srs_peak`` (3, nf) its SRS;
+    ``met``: the design's :data:`batsusp.model.kernel.METRICS` record; ``srs_peak`` (3, nf) its SRS;
     ``pen_max`` its stop elements' largest penetrations. ``step``: the
-    :class:`batsusp.steps.StepPlan` it ran with (its substeps and ω·h become columns; an
+    :class:`batsusp.model.steps.StepPlan` it ran with (its substeps and ω·h become columns; an
     explicit substeps too coarse for the design is a reason); ``stats``: a vibration record's
     RMS, expected peak and isolation at the requirements' frequencies
     (:func:`batsusp.sweep.vibration.vibration_results`); ``linear_valid``: the frequency
@@ -60,12 +61,12 @@ def metric_row(design: Design, arrays, inp: TrayInput, met, srs_peak, pen_max, i
 
 def _kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
     """The kernel's metrics of many runs as columns: the one place the chunked rows read the
-    fields of :data:`batsusp.kernel.METRICS`.
+    fields of :data:`batsusp.model.kernel.METRICS`.
 
     Parameters
     ----------
     metrics : (n,) array of kernel.METRICS
-        :attr:`batsusp.kernel.Outputs.metrics` of a batch (or those records of several batches).
+        :attr:`batsusp.model.kernel.Outputs.metrics` of a batch (or those records of several batches).
     srs : (n, 3, nf) array
         The maximax SRS per axis (g).
 
@@ -88,9 +89,9 @@ def _metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: n
                  pen_max: list, isolation_db: list, peak_input_g, steps: list, stats: list, linear_valid: list) -> list[dict]:
     """The rows of many runs under one input (:func:`metric_row` is one of them): the
     kernel's arrays are read as columns once (:func:`_kernel_columns`), the input's peaks once;
-    the verdict is still one call per design (:func:`batsusp.feasibility.verdict`).
+    the verdict is still one call per design (:func:`batsusp.model.feasibility.verdict`).
 
-    ``metrics`` (n,) :data:`batsusp.kernel.METRICS` and ``srs`` (n, 3, nf) stack the runs; the lists hold one entry
+    ``metrics`` (n,) :data:`batsusp.model.kernel.METRICS` and ``srs`` (n, 3, nf) stack the runs; the lists hold one entry
     per run (``pen_max[i]`` its stop elements' penetrations; ``isolation_db[i]``,
     ``stats[i]`` None for a shock; ``linear_valid[i]`` None unless method ``auto`` sent it here).
     """
@@ -134,7 +135,7 @@ def _metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: n
 
 def _frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: dict, n_srs: int,
                    peak_input_g=None) -> dict:
-    """A row of the frequency method (:func:`batsusp.frequency.verdicts`), with the columns of
+    """A row of the frequency method (:func:`batsusp.analysis.frequency.verdicts`), with the columns of
     :func:`metric_row`: the peaks are the expected peaks over the full test (random) or the
     largest steady-state amplitudes (sine), the SRS lists NaN (no record), no stop touched."""
     v = result["verdict"]
@@ -183,7 +184,7 @@ _SRS_FREQS_HZ = analysis.srs_freqs(SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE)
 
 
 def _time_response(design: Design, inp: TrayInput, peak_accel_g, srs_peak, stats) -> Response:
-    """What the requirements judge of a kernel run (as :func:`batsusp.simulation.summarize` does)."""
+    """What the requirements judge of a kernel run (as :func:`batsusp.analysis.simulation.summarize` does)."""
     random = inp.kind == "vibration" and getattr(input_spectrum(inp), "kind", "random") == "random"
     out = Response(inp.kind, random=random, peak_accel_g=np.asarray(peak_accel_g, dtype=float))
     if inp.kind == "shock":
@@ -215,20 +216,20 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
 
     Parameters
     ----------
-    designs : list of batsusp.design.Design
+    designs : list of batsusp.model.design.Design
     inputs : list of TrayInput
     reuse_vibration : bool
         Share vibration runs between designs that differ only in stops the run never touches
         (exact: :func:`batsusp.sweep.vibration.vibration_results`).
     step_check : bool
         Every row that comes out feasible with a stop in contact is run again at
-        :data:`batsusp.steps.STEP_CHECK_FACTOR` × its substeps, and stays feasible only if its
-        metrics move by at most :data:`batsusp.steps.STEP_CHECK_TOL` (:func:`check_steps`).
+        :data:`batsusp.model.steps.STEP_CHECK_FACTOR` × its substeps, and stays feasible only if its
+        metrics move by at most :data:`batsusp.model.steps.STEP_CHECK_TOL` (:func:`check_steps`).
     shared : bool
         Compute parameter columns, ids, compiled arrays and step plans once per part the
-        designs share (:func:`batsusp.space.designs_params`, :func:`batsusp.design.compile_designs`,
-        :func:`batsusp.steps.stiffest_modes`: a sweep's chunk, built by
-        :meth:`batsusp.space.Space.designs`, shares most of them). False computes each per
+        designs share (:func:`batsusp.model.space.designs_params`, :func:`batsusp.model.design.compile_designs`,
+        :func:`batsusp.model.steps.stiffest_modes`: a sweep's chunk, built by
+        :meth:`batsusp.model.space.Space.designs`, shares most of them). False computes each per
         design (the reference ``tests/test_rows_chunked.py`` holds the shared path equal to).
 
     Returns
@@ -343,7 +344,7 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True):
     damper force starts at contact, the damping ratio switches at the breakpoint), so RK4 drops
     to first order there, and a battery rattling between stiff stops is sensitive to every step
     (benchmarks/README.md, "Step control"); no step chosen beforehand can promise such a run.
-    ``step_check_diff`` records the largest change (:func:`batsusp.steps.step_difference`); above
+    ``step_check_diff`` records the largest change (:func:`batsusp.model.steps.step_difference`); above
     STEP_CHECK_TOL, or when the finer run is not feasible, the row is not feasible, with that as
     its reason."""
     todo = [i for i, r in enumerate(rows) if r["feasible"] and r["stop_touched"]]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..errors import EmptyResultError
-from ..shipped import resolve_config
+from ..core.errors import EmptyResultError
+from ..inputs.shipped import resolve_config
 from .executors import ChunkTask, DaskExecutor, make_executor
 from .plan import DEFAULT_CHUNK, SweepPlan, empty_space_message, plan_sweep
 from .store import MANIFEST, atomic_write_text, chunk_metadata, manifest, prepare_out
@@ -16,8 +16,8 @@ def warm_up(plan: SweepPlan) -> None:
     """Compile (or load from numba's cache) the kernels a local sweep of ``plan`` calls: one
     design of the plan over the first 8 samples of each input. The CLI calls it before starting
     its clock, so the time it prints excludes the compile (a cold cache takes ~30 s)."""
-    from ..design import compile_design, stiffness_set_for
-    from ..inputs import TrayInput
+    from ..inputs.records import TrayInput
+    from ..model.design import compile_design, stiffness_set_for
     from .batch import make_batch, run_batch
 
     if len(plan.space) == 0:
@@ -63,9 +63,9 @@ def run_sweep(config_path, out_dir=None, *, chunk_size: int = DEFAULT_CHUNK, wor
 
     Raises
     ------
-    batsusp.errors.EmptyResultError
+    batsusp.core.errors.EmptyResultError
         Static pruning removed every design.
-    batsusp.errors.BatsuspError
+    batsusp.core.errors.BatsuspError
         A bad config, an unreachable scheduler, or ``out_dir`` holding another config's sweep.
 
     See Also

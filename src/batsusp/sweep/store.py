@@ -15,9 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-from ..errors import BatsuspError
-from ..inputs import TrayInput
-from ..paths import catalog_dir
+from ..core.errors import BatsuspError
+from ..core.paths import catalog_dir
+from ..inputs.records import TrayInput
 from .batch import SRS_Q
 
 #: the manifest's name: the leading underscore makes pyarrow (and so ``pandas.read_parquet(OUT)``)
@@ -131,7 +131,7 @@ def prepare_out(plan, out_dir: Path, overwrite: bool) -> dict:
 
 
 #: the key under ``DataFrame.attrs`` where :func:`read_results` leaves the dataset's folder
-#: (for :func:`batsusp.export.design_config`; pandas carries attrs into filtered copies)
+#: (for :func:`batsusp.tools.export.design_config`; pandas carries attrs into filtered copies)
 ATTRS_KEY = "batsusp_out_dir"
 
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..labels import design_label, varying_columns
+from ..model.labels import design_label, varying_columns
 
 #: metrics for the end-of-sweep table: column, lower is better
 BEST_METRICS = ("peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g", "srs_max_z_g", "max_iso_comp_frac",
@@ -52,7 +52,7 @@ def feasible_all_inputs(df, column: str = "feasible"):
 
 
 def summary_tables(df) -> list:
-    """The end-of-sweep summary as tables (:class:`batsusp.tables.Table`): ``inputs``, designs
+    """The end-of-sweep summary as tables (:class:`batsusp.core.tables.Table`): ``inputs``, designs
     and feasible designs per input (and under all inputs), and ``best``, the best design per
     metric and input among the designs feasible under every input (a design that fails one
     input is no candidate). A sweep with ``uncertainty:`` adds a ``robust`` count per input and
@@ -65,11 +65,11 @@ def summary_tables(df) -> list:
 
     Returns
     -------
-    list of batsusp.tables.Table
+    list of batsusp.core.tables.Table
         ``inputs`` (columns ``input``, ``designs``, ``feasible``) and ``best`` (``input``,
         ``metric``, ``value``, ``design_id``, ``label``), as ``batsusp report --format`` prints them.
     """
-    from ..tables import Column, Table
+    from ..core.tables import Column, Table
 
     robust = "feasible_robust" in df.columns
     counts = [{"input": name, "designs": len(g), "feasible": int(g["feasible"].sum()),
@@ -111,13 +111,13 @@ def summary_table(df) -> str:
     str
         The table ``batsusp sweep`` prints at its end: counts per input and for all inputs, then
         per input and metric of :data:`BEST_METRICS` (lower is better) the best design's value,
-        id and label (:func:`batsusp.labels.design_label`); :func:`summary_tables` rendered as text.
+        id and label (:func:`batsusp.model.labels.design_label`); :func:`summary_tables` rendered as text.
 
     Examples
     --------
     See :func:`batsusp.sweep.run_sweep`.
     """
-    from ..tables import render
+    from ..core.tables import render
 
     return render(summary_tables(df))
 
@@ -126,7 +126,7 @@ def robust_ranking(df, n: int = 10):
     """The ``n`` most robust designs as a table (``robust``): by the share of tolerance samples
     feasible under every input (``p_feasible_all_inputs``), then nominally feasible first, then
     the lowest peak acceleration under the first input."""
-    from ..tables import Column, Table
+    from ..core.tables import Column, Table
 
     first = df["input"].iloc[0]
     d = df[df["input"] == first].copy()

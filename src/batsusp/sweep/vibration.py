@@ -12,9 +12,10 @@ import dataclasses
 
 import numpy as np
 
-from .. import analysis, geometry, kernel
-from ..frequency import input_spectrum, record_statistics
-from ..inputs import TrayInput
+from ..analysis import signals as analysis
+from ..analysis.frequency import input_spectrum, record_statistics
+from ..inputs.records import TrayInput
+from ..model import geometry, kernel
 from .batch import make_batch, run_batch
 
 #: the cells' resonance, where the sweep reports the isolation (dB per axis)
@@ -35,7 +36,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full):
     RK4 steps per sample (runs are shared only at equal substeps, so sharing stays exact).
 
     Returns per design ``(arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats)``,
-    ``stats`` the record's :func:`batsusp.frequency.record_statistics` (the expected peak over
+    ``stats`` the record's :func:`batsusp.analysis.frequency.record_statistics` (the expected peak over
     the input's full test) and ``isolation_db`` {Hz: (3,) dB} at the requirements' frequencies.
     """
     n = len(designs)

@@ -1,0 +1,267 @@
+"""Long vibration tests judged in the frequency domain: an input's spectrum, a record's statistics,
+and the verdicts of the linear answer (random: :mod:`batsusp.analysis.random_vibration`; sine:
+:mod:`batsusp.analysis.sine`; the system: :mod:`batsusp.analysis.linear`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.errors import BatsuspError
+from ..inputs.tray import psd_at
+from ..model.design import stiffness_set_for
+from .linear import AXES, LinearSystem, linear_system
+from .random_vibration import peak_factor, random_response, trapezoid_weights
+from .sine import sine_response
+
+# --------------------------------------------------------------------------- a test input's spectrum
+
+#: analysis lines per octave of the frequency method (a 5 % damped mode's half-power band 2ζf
+#: spans 14 of them)
+_LINES_PER_OCTAVE = 96
+#: the 1/3-octave band of the isolation metric (as :func:`batsusp.analysis.signals.isolation_at`)
+_ISOLATION_BAND_OCTAVE = 1 / 3
+
+
+@dataclass
+class Spectrum:
+    """A vibration input as the frequency method reads it.
+
+    ``kind`` ``random`` (``level`` the tray PSD, g²/Hz) or ``sine`` (``level`` the tray
+    amplitude, 0-to-peak g, of a sweep's or dwell's steady state at each line); ``freq_hz``
+    (nf,) the analysis lines, ``level`` (nf, 3) per tray axis; ``duration_s`` the exposure per
+    axis the expected peaks are taken over (a standard's full test: 12 h for GB 38031 random;
+    a generator's record length). ``bp_freq_hz``, ``bp_level`` the breakpoints (for figures).
+    """
+
+    kind: str
+    freq_hz: np.ndarray
+    level: np.ndarray
+    duration_s: float
+    bp_freq_hz: np.ndarray
+    bp_level: np.ndarray
+
+
+def _analysis_lines(f_lo_hz: float, f_hi_hz: float, extra_hz=()) -> np.ndarray:
+    """:data:`_LINES_PER_OCTAVE` geometric lines over [f_lo, f_hi], with ``extra_hz`` (breakpoints) added."""
+    n = max(2, int(np.ceil(_LINES_PER_OCTAVE * np.log2(f_hi_hz / f_lo_hz))) + 1)
+    f = np.concatenate([np.geomspace(f_lo_hz, f_hi_hz, n), [x for x in extra_hz if f_lo_hz < x < f_hi_hz]])
+    return np.unique(f)
+
+
+def _axis_columns(axis: str) -> list[int]:
+    a = axis.lower()
+    return [0, 1, 2] if a in ("all", "xyz") else ["xyz".index(c) for c in a]
+
+
+def input_spectrum(inp) -> Spectrum | None:
+    """The spectrum of a vibration input built from one (None for a shock or a record file).
+
+    Reads ``inp.meta``: a named standard (:func:`batsusp.inputs.standards.standard_input`: random
+    PSD, sine sweep or dwell on its axis, exposure the standard's full test per axis) or a
+    generator (``random``: its breakpoints over ``length_s``; ``sine``: one line;
+    ``swept_sine``: lines over its band at its amplitude). ``meta['scale']`` multiplies the
+    amplitudes (the PSD by its square).
+
+    Examples
+    --------
+    >>> from batsusp.inputs.records import load_input
+    >>> s = input_spectrum(load_input({"standard": "gb38031-2025-random", "axis": "z", "length_s": 4}))
+    >>> s.kind, s.duration_s / 3600, float(s.freq_hz[0]), float(s.freq_hz[-1]), bool((s.level[:, :2] == 0).all())
+    ('random', 12.0, 5.0, 200.0, True)
+    """
+    from ..inputs.records import has_spectrum
+
+    if not has_spectrum(inp):
+        return None
+    meta = inp.meta
+    scale = float(meta.get("scale", 1.0))
+    if "standard" in meta:
+        from ..inputs.standards import profile
+
+        prof = profile(meta["standard"], meta.get("mass_kg"), **meta.get("profile_options", {}))
+        axis = meta["options"]["axis"]
+        cols = _axis_columns(axis)
+        if prof.psd is not None:
+            p = prof.psd[axis]
+            f = _analysis_lines(p.freq_hz[0], p.freq_hz[-1], p.freq_hz)
+            out = Spectrum("random", f, np.zeros((f.size, 3)), p.duration_s, p.freq_hz, p.psd_g2_hz * scale**2)
+            out.level[:, cols] = (psd_at(f, p.freq_hz, p.psd_g2_hz) * scale**2)[:, None]
+            return out
+        if prof.sweep is not None:
+            sw = prof.sweep
+            sc = sw.schedule
+            f = _analysis_lines(sw.f_start_hz, sw.f_end_hz, np.concatenate([sc.freq_lo_hz, sc.freq_hi_hz]))
+            out = Spectrum("sine", f, np.zeros((f.size, 3)), sw.duration_per_axis_s, f, sc.peak_g(f) * scale)
+            out.level[:, cols] = out.bp_level[:, None]
+            return out
+        if prof.dwell is not None:
+            d = prof.dwell
+            level = np.zeros((1, 3))
+            level[0, cols] = d.peak_g[axis] * scale
+            return Spectrum("sine", np.array([d.freq_hz]), level, d.duration_per_axis_s, np.array([d.freq_hz]),
+                            level[:, cols[0]])
+        return None
+    gen = meta.get("generator")
+    if not gen:
+        return None
+    cols = _axis_columns(gen["axis"])
+    if gen["type"] == "random":
+        fb, pb = np.asarray(gen["freq_hz"], dtype=float), np.asarray(gen["psd_g2_hz"], dtype=float) * scale**2
+        f = _analysis_lines(fb[0], fb[-1], fb)
+        level = np.zeros((f.size, 3))
+        level[:, cols] = psd_at(f, fb, pb)[:, None]
+        return Spectrum("random", f, level, float(gen["length_s"]), fb, pb)
+    if gen["type"] in ("sine", "swept_sine"):
+        f = (np.array([float(gen["freq_hz"])]) if gen["type"] == "sine"
+             else _analysis_lines(float(gen["f_start_hz"]), float(gen["f_end_hz"])))
+        level = np.zeros((f.size, 3))
+        level[:, cols] = abs(float(gen["amplitude_g"])) * scale
+        return Spectrum("sine", f, level, float(gen["length_s"]), f, level[:, cols[0]])
+    return None
+
+
+def record_statistics(accel_g, sample_rate_hz: float, duration_s: float) -> dict:
+    """RMS, ν₀ and expected peak of a recorded response, per axis (the time method's numbers).
+
+    Parameters
+    ----------
+    accel_g : (n, 3) array_like
+        The battery acceleration history, g.
+    sample_rate_hz : float
+    duration_s : float
+        Exposure to extrapolate the expected peak to (the standard's full test).
+
+    Returns
+    -------
+    dict
+        ``response_grms_g`` (3,) the record's RMS about its mean; ``nu0_hz`` (3,) from the RMS
+        of the first difference (ν₀ = σ_ẋ/(2πσ), Rice); ``expected_peak_accel_g`` (3,)
+        σ·:func:`peak_factor`(ν₀, ``duration_s``).
+    """
+    x = np.asarray(accel_g, dtype=float)
+    x = x - x.mean(axis=0)
+    sigma = np.sqrt((x**2).mean(axis=0))
+    rate = np.sqrt((np.diff(x, axis=0) ** 2).mean(axis=0)) * sample_rate_hz
+    with np.errstate(divide="ignore", invalid="ignore"):
+        nu0 = np.where(sigma > 0, rate / (2 * np.pi * sigma), 0.0)
+    return {"response_grms_g": sigma, "nu0_hz": nu0, "expected_peak_accel_g": sigma * peak_factor(nu0, duration_s)}
+
+
+def _band_ratio_db(f, s_out, s_in, at_hz: float):
+    """10·log10 of ∫S_out / ∫S_in over the 1/3-octave band around ``at_hz`` (trapezoid on the lines).
+
+    ``s_out`` (n, nf, 3), ``s_in`` (nf, 3): (n, 3) dB; NaN where the input has no power there.
+    For a single line (a dwell) its own ratio, if it lies in the band.
+    """
+    lo, hi = at_hz * 2 ** (-_ISOLATION_BAND_OCTAVE / 2), at_hz * 2 ** (_ISOLATION_BAND_OCTAVE / 2)
+    band = (f >= lo) & (f <= hi)
+    if not band.any():
+        return np.full((s_out.shape[0], 3), np.nan)
+    w = trapezoid_weights(f[band]) if band.sum() > 1 else np.ones(1)
+    p_in = s_in[band].T @ w
+    p_out = s_out[:, band, :].transpose(0, 2, 1) @ w
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(p_in > 0, 10 * np.log10(p_out / np.where(p_in > 0, p_in, 1.0)), np.nan)
+
+
+def verdicts(designs, inp, spectrum: Spectrum | None = None, isolation_hz: float = 35.0,
+             system: LinearSystem | None = None) -> list[dict]:
+    """The frequency method's verdict on each design under one vibration input.
+
+    Parameters
+    ----------
+    designs : sequence of Design
+    inp : batsusp.inputs.records.TrayInput
+        A vibration input with a spectrum (:func:`input_spectrum`).
+    spectrum : Spectrum, optional
+        Its spectrum (default :func:`input_spectrum`).
+    isolation_hz : float
+        Where the ``isolation_db`` column is taken (the sweep's 35 Hz).
+    system : LinearSystem, optional
+        ``linear_system(designs)`` when the caller has it (a sweep chunk under several inputs).
+
+    Returns
+    -------
+    list of dict, one per design, with
+        ``verdict`` (:func:`batsusp.model.feasibility.verdict` of the expected peaks, random, or the
+        largest steady-state amplitudes, sine, with the design's requirements); ``method``
+        ``'frequency'``; ``linear_valid`` (:func:`linear_valid`); per axis (3,) arrays
+        ``peak_accel_g`` (the expected peak or the largest amplitude), ``expected_peak_accel_g``,
+        ``response_grms_g`` (NaN for a sine), ``isolation_db`` at ``isolation_hz``.
+
+    Notes
+    -----
+    The expected peaks enter the verdict as symmetric extremes: an isolator's ±peak along x
+    and y, s = D_static ± peak in z, a corner's ±peak along each axis; stops stay unengaged,
+    so silicone strain is 0. Where :func:`linear_valid` is false the linear answer does not
+    hold and the verdict says so as a reason ("frequency method: not linear …"); method
+    ``auto`` runs the time domain for exactly those designs instead.
+
+    Examples
+    --------
+    Stacked Design E under a flat 0.24 grms random input on z: linear, and statically
+    infeasible (its Y stack does not fit the wall with the engage gap):
+
+    >>> from batsusp import design_from_config, load_config, load_input
+    >>> e = design_from_config(load_config("stacked_E"))
+    >>> inp = load_input({"type": "random", "axis": "z", "freq_hz": [5, 200], "psd_g2_hz": [3e-4, 3e-4], "length_s": 1})
+    >>> (r,) = verdicts([e], inp)
+    >>> r["method"], r["linear_valid"], round(float(r["response_grms_g"][2]), 2), r["verdict"]["feasible"]
+    ('frequency', True, 0.24, False)
+    """
+    from ..model.feasibility import verdict
+    from ..model.requirements import Response
+
+    designs = list(designs)
+    spectrum = spectrum or input_spectrum(inp)
+    if spectrum is None:
+        raise BatsuspError(f"input {inp.name}: the frequency method needs a vibration input given by its spectrum")
+    sets = {stiffness_set_for(d, "vibration") for d in designs}
+    if len(sets) > 1 and system is None:  # a config's stiffness: shock on some designs: one batch per set, in order
+        by = {st: [i for i, d in enumerate(designs) if stiffness_set_for(d, "vibration") == st] for st in sets}
+        parts = {st: verdicts([designs[i] for i in idx], inp, spectrum, isolation_hz) for st, idx in by.items()}
+        out = [None] * len(designs)
+        for st, idx in by.items():
+            for i, r in zip(idx, parts[st]):
+                out[i] = r
+        return out
+    system = system if system is not None else linear_system(designs, sets.pop())
+    if spectrum.kind == "random":
+        res = random_response(system, spectrum.freq_hz, spectrum.level, spectrum.duration_s)
+        stat, s_out, s_in = "expected_peak", res["response_psd_g2_hz"], spectrum.level
+        peak = np.column_stack([res[f"expected_peak_accel_{a}_g"] for a in AXES])
+        grms = np.column_stack([res[f"response_grms_{a}"] for a in AXES])
+    else:
+        res = sine_response(system, spectrum.freq_hz, spectrum.level)
+        stat, s_out, s_in = "max_amplitude", res["accel_amplitude_g"] ** 2, spectrum.level**2
+        peak = np.column_stack([res[f"max_accel_amplitude_{a}_g"] for a in AXES])
+        grms = np.full_like(peak, np.nan)
+    iso_db = _band_ratio_db(spectrum.freq_hz, s_out, s_in, isolation_hz)
+    at_hz = {d.requirements.isolation_hz for d in designs if d.requirements is not None} - {isolation_hz}
+    req_db = {f: _band_ratio_db(spectrum.freq_hz, s_out, s_in, f) for f in at_hz}
+    req_db[isolation_hz] = iso_db
+    sh = system.shear_axis == 0
+    ax_x = np.where(sh, res[f"iso_shear_{stat}_m"], res[f"iso_roll_{stat}_m"])
+    ax_y = np.where(sh, res[f"iso_roll_{stat}_m"], res[f"iso_shear_{stat}_m"])
+    comp = res[f"iso_comp_{stat}_m"]
+    tens = res[f"iso_tension_{stat}_m"]
+    corner = np.column_stack([res[f"corner_{stat}_{a}_m"] for a in AXES])
+    valid = res["linear_valid"]
+    out = []
+    for i, d in enumerate(designs):
+        strain = {g: (None if b.is_linear else 0.0) for g, b in d.bumps.items()}
+        cx, cy, cz = corner[i]
+        r = req_db[d.requirements.isolation_hz][i] if d.requirements is not None else iso_db[i]
+        response = Response("vibration", random=spectrum.kind == "random", peak_accel_g=peak[i], isolation_db=r,
+                            response_grms_g=grms[i])
+        v = verdict(d, (ax_x[i], ax_y[i], comp[i], tens[i]), (cx, -cx, cy, -cy, cz, -cz), strain, response=response)
+        if not valid[i]:
+            v["reasons"].append("frequency method: not linear (an expected peak passes the damping breakpoint or a "
+                                "stop's engage distance, or puts an isolator in tension); use method: auto or time")
+            v["feasible"] = False
+        out.append({"verdict": v, "method": "frequency", "linear_valid": bool(valid[i]), "peak_accel_g": peak[i],
+                    "expected_peak_accel_g": peak[i], "response_grms_g": grms[i], "isolation_db": iso_db[i]})
+    return out

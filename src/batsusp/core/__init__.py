@@ -1,0 +1,1 @@
+"""The foundation: units, one-line errors, where the shipped data lives, the Table type the commands print."""

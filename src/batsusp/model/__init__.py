@@ -1,0 +1,1 @@
+"""The physics of one design: catalogues, the config schema, geometry, the design and its compilation, static feasibility, requirements, step control, the numba kernel, the design space and its labels."""

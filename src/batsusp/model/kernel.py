@@ -1,0 +1,884 @@
+"""The numba kernels: the 6-DOF right-hand side and the fixed-step RK4 integrator.
+
+Knows nothing of YAML, catalogues or pandas: it takes the named bundles built by
+:func:`batsusp.model.design.compile_design` (one design) or :class:`Designs` (a padded batch) and
+fills arrays. Every bundle is a NumPy structured dtype (below), so its fields are read by name,
+``body.mass_kg``, in compiled code and in Python alike (``arrays.bumps["engage_m"]`` is a column):
+
+:data:`BODY`
+    the battery as a rigid body, one record per design.
+:data:`ISOLATOR`
+    the isolators' properties by named mode (``x, y, comp, tension``: :data:`ISO_MODES`),
+    one record per design; their attachment points are an (n_iso, 3) float array, body frame.
+:data:`BUMP`
+    one record per bump stop element (its point, face normal, engage distance, force law).
+:data:`PROBE`
+    one record per watched body point (vibration reuse, :mod:`batsusp.sweep.vibration`).
+:data:`METRICS`
+    what :func:`sweep_batch` folds per design (peaks, travels, corners, contacts, divergence).
+
+Why structured dtypes and not NamedTuples of arrays: a record array is one array, and a record
+is a pointer into it, so the RK4 loop reads ``bump.engage_m`` at a fixed offset with no
+reference counting; NamedTuples of per-field arrays (tried, branch ``bundles``) made each
+stage extract and reference-count a dozen arrays and the kernel 11–25 % slower
+(docs/model.md §13.1). :class:`Designs` and :class:`Outputs` (NamedTuples of those arrays) group
+the batch at :func:`sweep_batch`'s boundary, where they are unpacked once per design.
+
+State ``x = [Dx, Dy, Dz, φ, θ, ψ, Ḋx, Ḋy, Ḋz, p, q, r]`` (docs/model.md §1). SI units throughout.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit, prange
+
+#: let LLVM fuse multiply-adds (and nothing else): the same code runs simulate and the sweep,
+#: so both give the same numbers; results move by rounding only (~1e-16 relative per operation)
+FAST = {"contract"}
+
+
+def _record(fields) -> np.dtype:
+    """An aligned structured dtype; a bare name is a float64 field."""
+    return np.dtype([(f, "f8") if isinstance(f, str) else f for f in fields], align=True)
+
+
+#: the battery as a rigid body (one record per design)
+BODY = _record([
+    "mass_kg", "jx_kg_m2", "jy_kg_m2", "jz_kg_m2",  # mass and principal inertias (Eq 5-44..5-46)
+    "d_static_m",  # static deflection of the isolators under the battery's weight (Eq 5-27)
+    "breakpoint_frac",  # |δ| / rated travel where the damping turns high (Fig 4-5)
+    "diverge_m",  # the runaway bound of _state_ok: a displacement far beyond any physical one
+    "half_x_m", "half_y_m", "half_z_m",  # the battery box's half lengths: its corners are at (±, ±, ±)
+])
+
+#: the isolator modes, by the tray direction that loads them (the catalogue's shear or roll mode
+#: per lateral axis is the design's choice, docs/model.md §3)
+ISO_MODES = ("x", "y", "comp", "tension")
+
+#: the isolators' properties per mode: stiffness, damping below and above the breakpoint, rated
+#: travel (Eq 4-6, Fig 4-5); field ``k_x_n_m`` is the x mode's stiffness, and so on
+ISOLATOR = _record([f"{q}_{mode}_{unit}" for q, unit in (("k", "n_m"), ("c_low", "n_s_m"), ("c_high", "n_s_m"),
+                                                         ("travel", "m")) for mode in ISO_MODES])
+
+def iso_mode(isolators, mode: str) -> tuple:
+    """``(k_n_m, c_low_n_s_m, c_high_n_s_m, travel_m)`` of mode ``mode`` (:data:`ISO_MODES`) of an
+    :data:`ISOLATOR` record, or columns of an array of them (Python side)."""
+    return tuple(isolators[f"{q}_{mode}_{unit}"] for q, unit in (("k", "n_m"), ("c_low", "n_s_m"),
+                                                                 ("c_high", "n_s_m"), ("travel", "m")))
+
+
+#: one bump stop element: its point (body frame), the tray axis and sign of its face's outward
+#: normal, the deflection along it where it starts to push, and its force law
+#: ``a1·e + a2·e² + a3·e³ + c·ė`` at penetration e (silicone Eq 4-7 rewritten in metres; a linear
+#: stop has a1 = k); stack thickness 0 marks a linear stop
+BUMP = _record(["x_m", "y_m", "z_m", ("axis", "i8"), "sigma", "engage_m", "a1_n_m", "a2_n_m2", "a3_n_m3",
+                "c_n_s_m", "thickness_m"])
+
+#: a body point watched along one tray axis and sign (the largest sigma·δ_axis it reaches)
+PROBE = _record(["x_m", "y_m", "z_m", ("axis", "i8"), "sigma"])
+
+#: what :func:`_run_design` folds per design: peak body accelerations (g, body axes), the largest
+#: isolator travels (|δx|, |δy|, compression s, tension −s over every isolator and sample), the
+#: extreme corner deflections per tray axis, the samples with a stop touching, the sample at
+#: which the state diverged (−1: never) and whether a stop was touched at any RK4 stage
+METRICS = _record(["peak_x_g", "peak_y_g", "peak_z_g", "iso_x_m", "iso_y_m", "iso_comp_m", "iso_tension_m",
+                   "corner_x_max_m", "corner_x_min_m", "corner_y_max_m", "corner_y_min_m",
+                   "corner_z_max_m", "corner_z_min_m", ("contact_samples", "i8"), ("diverged_at", "i8"),
+                   ("stop_touched", "b1")])
+
+#: what :func:`design_aux` derives once per design from the isolator points: their count, sums
+#: and second moments, the box around them, and the body's inverse mass and inertias (a divide
+#: costs ~10 multiplies)
+_ISO_SUMS = _record(["n", "sx", "sy", "sz", "sxx", "sxy", "sxz", "syy", "syz", "szz",
+                    "centre_x_m", "centre_y_m", "centre_z_m", "half_x_m", "half_y_m", "half_z_m",
+                    "inv_m", "inv_jx", "inv_jy", "inv_jz"])
+
+#: one face's run of bump elements (``start:stop`` of the design's :data:`BUMP` array, one
+#: axis and sign), its smallest engage distance and the box around its points
+_FACE = _record([("start", "i8"), ("stop", "i8"), ("axis", "i8"), "sigma", "engage_m",
+                "centre_x_m", "centre_y_m", "centre_z_m", "half_x_m", "half_y_m", "half_z_m"])
+
+
+class Designs(NamedTuple):
+    """A batch of designs padded to common lengths, first axis the design (:func:`sweep_batch`).
+
+    Design d uses the first ``n_iso[d]`` rows of ``iso_pos_m[d]``, ``n_bump[d]`` of
+    ``bumps[d]`` and ``n_probe[d]`` of ``probes[d]``.
+    """
+
+    substeps: np.ndarray  # (n,) int64: RK4 steps per input sample (batsusp.model.steps)
+    x0: np.ndarray  # (n, 12) initial states
+    body: np.ndarray  # (n,) BODY
+    isolators: np.ndarray  # (n,) ISOLATOR
+    iso_pos_m: np.ndarray  # (n, max_iso, 3) body frame
+    n_iso: np.ndarray  # (n,) int64
+    bumps: np.ndarray  # (n, max(max_bump, 1)) BUMP
+    n_bump: np.ndarray  # (n,) int64
+    probes: np.ndarray  # (n, max(max_probe, 1)) PROBE
+    n_probe: np.ndarray  # (n,) int64
+
+
+class Outputs(NamedTuple):
+    """What :func:`sweep_batch` fills, first axis the design (:meth:`empty` allocates it)."""
+
+    metrics: np.ndarray  # (n,) METRICS
+    srs_peak_g: np.ndarray  # (n, 3, n_freq) maximax SRS of the body accelerations, body axes
+    pen_max_m: np.ndarray  # (n, max_bump) largest penetration per bump element
+    probe_max_m: np.ndarray  # (n, max_probe) largest sigma·δ_axis per probe
+    hist_g: np.ndarray  # (n, len(u), 3) body accelerations when kept, else (n, 0, 3)
+
+    @classmethod
+    def empty(cls, n: int, n_freq: int, max_bump: int, max_probe: int, n_hist: int) -> "Outputs":
+        """Outputs for ``n`` designs (:func:`_run_design` initialises every field)."""
+        return cls(np.zeros(n, METRICS), np.zeros((n, 3, n_freq)), np.zeros((n, max_bump)),
+                   np.zeros((n, max_probe)), np.zeros((n, n_hist, 3)))
+
+
+#: the runaway bound on the Euler angles (rad): the small-angle model means nothing near it,
+#: and no battery in a tray of inch clearances turns a tenth of it
+_DIVERGE_ANGLE_RAD = 1.0
+
+
+@njit(cache=True, inline="always")
+def _state_ok(x, bound_m):
+    """False once the state is non-finite or has run away: a displacement beyond ``bound_m`` or
+    an angle beyond :data:`_DIVERGE_ANGLE_RAD` (NaN fails every comparison, so it fails here)."""
+    ok = (abs(x[0]) < bound_m) & (abs(x[1]) < bound_m) & (abs(x[2]) < bound_m)
+    ok &= (abs(x[3]) < _DIVERGE_ANGLE_RAD) & (abs(x[4]) < _DIVERGE_ANGLE_RAD) & (abs(x[5]) < _DIVERGE_ANGLE_RAD)
+    v = abs(x[6]) + abs(x[7]) + abs(x[8]) + abs(x[9]) + abs(x[10]) + abs(x[11])
+    return ok & (v < np.inf)
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def rotation(phi, th, psi):
+    """Small-angle 3-2-1 rotation body→tray, Eq 5-12, as its nine entries (row major)."""
+    return (1.0, phi * th - psi, th + phi * psi,
+            psi, phi * th * psi + 1.0, th * psi - phi,
+            -th, phi, 1.0)
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _rotation_rate(phi, th, psi, dphi, dth, dpsi):
+    """Time derivative of Eq 5-12, Eq 5-18, row major."""
+    return (0.0, phi * dth + th * dphi - dpsi, dth + phi * dpsi + psi * dphi,
+            dpsi, phi * psi * dth + phi * th * dpsi + th * psi * dphi, th * dpsi + psi * dth - dphi,
+            -dth, dphi, 0.0)
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _euler_rates(phi, th, p, q, r):
+    """Eq 5-21..5-23 (small-angle Euler kinematics)."""
+    return p + q * phi * th + r * th, q - r * phi, q * phi + r
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _along(b0, b1, b2, m, px, py, pz, axis):
+    """Component ``axis`` of b + M·r, M a row-major 9-tuple: a point's deflection
+    (b = D, M = R − I) or velocity (b = Ḋ, M = Ṙ) along one tray axis (Eq 5-13..5-20)."""
+    if axis == 0:
+        return b0 + m[0] * px + m[1] * py + m[2] * pz
+    if axis == 1:
+        return b1 + m[3] * px + m[4] * py + m[5] * pz
+    return b2 + m[6] * px + m[7] * py + m[8] * pz
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _deflection_along(x, rot, px, py, pz, axis):
+    """Component ``axis`` of δ = D + (R − I)·r at body point r."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    return _along(x[0], x[1], x[2], (r00 - 1.0, r01, r02, r10, r11 - 1.0, r12, r20, r21, r22 - 1.0), px, py, pz, axis)
+
+
+#: what a bound must clear by (m) before it may skip exact per-point work: far above rounding
+#: (~1e-18 m on these deflections), far below any physical length
+BOUND_MARGIN_M = 1e-12
+#: the ``travel`` argument of :func:`_rhs_core` when the travel maxima are not wanted
+_NO_TRAVEL = (np.inf, np.inf, np.inf, np.inf)
+
+
+@njit(cache=True, inline="always")
+def _box(xs, ys, zs):
+    """Centre and half sizes of the box around the points (``xs``, ``ys``, ``zs``), zeros when
+    there are none: ``(cx, cy, cz, hx, hy, hz)``."""
+    out = np.zeros(6)
+    if xs.shape[0] == 0:
+        return out
+    for b, v in enumerate((xs, ys, zs)):
+        lo, hi = v.min(), v.max()
+        out[b] = 0.5 * (lo + hi)
+        out[3 + b] = 0.5 * (hi - lo)
+    return out
+
+
+@njit(cache=True)
+def design_aux(body, iso_pos, bumps):
+    """What :func:`_rhs_core` derives once per design from the points: ``(sums, faces)``, one
+    :data:`_ISO_SUMS` record in a (1,) array and a :data:`_FACE` array.
+
+    The isolator sums let the isolators' summed force and moment in their common regime cost
+    the same for 4 isolators or 40; the boxes bound every point's deflection so that whole
+    groups of points can be skipped when they provably stay in that regime or off their stops.
+    """
+    n_bump = bumps.shape[0]
+    starts = [0]  # where each run of elements with one (axis, sigma), i.e. one face, begins
+    for j in range(1, n_bump):
+        if bumps[j].axis != bumps[j - 1].axis or bumps[j].sigma != bumps[j - 1].sigma:
+            starts.append(j)
+    n_faces = len(starts) if n_bump else 0
+    sums_arr = np.zeros(1, _ISO_SUMS)
+    s = sums_arr[0]
+    s.n = iso_pos.shape[0]
+    s.inv_m = 1.0 / body.mass_kg
+    s.inv_jx = 1.0 / body.jx_kg_m2
+    s.inv_jy = 1.0 / body.jy_kg_m2
+    s.inv_jz = 1.0 / body.jz_kg_m2
+    for i in range(iso_pos.shape[0]):
+        px, py, pz = iso_pos[i, 0], iso_pos[i, 1], iso_pos[i, 2]
+        s.sx += px
+        s.sy += py
+        s.sz += pz
+        s.sxx += px * px
+        s.sxy += px * py
+        s.sxz += px * pz
+        s.syy += py * py
+        s.syz += py * pz
+        s.szz += pz * pz
+    box = _box(iso_pos[:, 0], iso_pos[:, 1], iso_pos[:, 2])
+    s.centre_x_m, s.centre_y_m, s.centre_z_m = box[0], box[1], box[2]
+    s.half_x_m, s.half_y_m, s.half_z_m = box[3], box[4], box[5]
+    faces = np.zeros(n_faces, _FACE)
+    for f in range(n_faces):
+        start, stop = starts[f], (starts[f + 1] if f + 1 < n_faces else n_bump)
+        face = faces[f]
+        face.start = start
+        face.stop = stop
+        face.axis = bumps[start].axis
+        face.sigma = bumps[start].sigma
+        run = bumps[start:stop]
+        face.engage_m = run.engage_m.min()
+        box = _box(run.x_m, run.y_m, run.z_m)
+        face.centre_x_m, face.centre_y_m, face.centre_z_m = box[0], box[1], box[2]
+        face.half_x_m, face.half_y_m, face.half_z_m = box[3], box[4], box[5]
+    return sums_arr, faces
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _abs_r_minus_i(rot):
+    """|R − I| entrywise, row major: how far a box's half sizes can move its points per axis."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    return (abs(r00 - 1.0), abs(r01), abs(r02), abs(r10), abs(r11 - 1.0), abs(r12), abs(r20), abs(r21), abs(r22 - 1.0))
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _box_reach(x, rot, box, axis):
+    """(δ_axis at the centre of ``box`` (a record with ``centre_*_m``, ``half_*_m``), the most
+    Σ_b |(R − I)_ab|·h_b any point of the box adds)."""
+    centre = _deflection_along(x, rot, box.centre_x_m, box.centre_y_m, box.centre_z_m, axis)
+    reach = _along(0.0, 0.0, 0.0, _abs_r_minus_i(rot), box.half_x_m, box.half_y_m, box.half_z_m, axis)
+    return centre, reach
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def face_clear(x, rot, face):
+    """True when no bump element of ``face`` (a :data:`_FACE` record) can touch: the box around
+    its points, moved by the state, stays short of the smallest engage distance."""
+    centre, reach = _box_reach(x, rot, face, face.axis)
+    return face.sigma * centre + reach + BOUND_MARGIN_M < face.engage_m
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def isolator_bounds(x, rot, body, sums):
+    """Bounds over every isolator from the box around their points: ``(max |δx|, max |δy|,
+    min s, max s)`` are within these, give or take rounding (well inside ``BOUND_MARGIN_M``)."""
+    ex, rx = _box_reach(x, rot, sums, 0)
+    ey, ry = _box_reach(x, rot, sums, 1)
+    ez, rz = _box_reach(x, rot, sums, 2)
+    sz = ez + body.d_static_m
+    return abs(ex) + rx, abs(ey) + ry, sz - rz, sz + rz
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdot, force):
+    """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
+
+    ``body`` (:data:`BODY`) and ``iso`` (:data:`ISOLATOR`) are records, ``iso_pos`` (n_iso, 3)
+    the isolator points, ``bumps`` the :data:`BUMP` elements; ``sums`` and ``faces`` are what
+    :func:`design_aux` derived from them. Writes ``xdot`` (12,) and ``force`` (3,): the total
+    suspension force on the battery in tray axes, so that ``force / m`` is the battery's
+    absolute acceleration (Eq 5-48).
+
+    ``travel`` holds running maxima of the isolators' ``(|δx|, |δy|, s, −s)`` (the sweep's travel
+    metrics), returned raised to this state's, followed by whether any stop is touching;
+    ``pen_max`` (n_bump) running maxima of the stops' penetrations, raised in place. Pass
+    :data:`_NO_TRAVEL` and a zero-length ``pen_max`` where they are not wanted (RK4's stages).
+
+    Every isolator force is linear in its point r_i in the common regime (low damping,
+    compression): g_i = g0 + M·r_i with g0 = −K·D − C·Ḋ and M = −K·(R − I) − C·Ṙ (Eq 5-13..5-29).
+    So Σg_i = n·g0 + M·Σr and the moment Σ r_i × Rᵀg_i (Eq 5-47) = Σ_c W_c × R_c (R_c the c-th
+    row of R) with W_c = Σ_i g_ci r_i = g0_c·Σr + Σ_b M_cb·(Σ r_b r), from :func:`design_aux`.
+    A loop then adds each isolator's difference from that regime (high damping past the
+    breakpoint, tension stiffness), skipped when the box around the isolators proves every one
+    in it; and the bump stops, face by face, skipping faces whose box cannot reach its stops.
+    """
+    dstat = body.d_static_m
+    brk = body.breakpoint_frac
+    phi, th, psi = x[3], x[4], x[5]
+    p, q, r = x[9], x[10], x[11]
+    dphi, dth, dpsi = _euler_rates(phi, th, p, q, r)
+    rot = rotation(phi, th, psi)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    a00, a11, a22 = r00 - 1.0, r11 - 1.0, r22 - 1.0  # R − I
+    d00, d01, d02, d10, d11, d12, d20, d21, d22 = _rotation_rate(phi, th, psi, dphi, dth, dpsi)
+    kx, ky, kc, kt = iso.k_x_n_m, iso.k_y_n_m, iso.k_comp_n_m, iso.k_tension_n_m
+    cx, cy, cc = iso.c_low_x_n_s_m, iso.c_low_y_n_s_m, iso.c_low_comp_n_s_m
+    # the common regime, summed in closed form
+    g0x = -kx * x[0] - cx * x[6]
+    g0y = -ky * x[1] - cy * x[7]
+    g0z = -kc * x[2] - cc * x[8]
+    m00, m01, m02 = -kx * a00 - cx * d00, -kx * r01 - cx * d01, -kx * r02 - cx * d02
+    m10, m11, m12 = -ky * r10 - cy * d10, -ky * a11 - cy * d11, -ky * r12 - cy * d12
+    m20, m21, m22 = -kc * r20 - cc * d20, -kc * r21 - cc * d21, -kc * a22 - cc * d22
+    n, sx, sy, sz = sums.n, sums.sx, sums.sy, sums.sz
+    sxx, sxy, sxz = sums.sxx, sums.sxy, sums.sxz
+    syy, syz, szz = sums.syy, sums.syz, sums.szz
+    fx = n * g0x + m00 * sx + m01 * sy + m02 * sz
+    fy = n * g0y + m10 * sx + m11 * sy + m12 * sz
+    fz = n * g0z + m20 * sx + m21 * sy + m22 * sz
+    wxx = g0x * sx + m00 * sxx + m01 * sxy + m02 * sxz  # W_x = Σ g_xi r_i
+    wxy = g0x * sy + m00 * sxy + m01 * syy + m02 * syz
+    wxz = g0x * sz + m00 * sxz + m01 * syz + m02 * szz
+    wyx = g0y * sx + m10 * sxx + m11 * sxy + m12 * sxz
+    wyy = g0y * sy + m10 * sxy + m11 * syy + m12 * syz
+    wyz = g0y * sz + m10 * sxz + m11 * syz + m12 * szz
+    wzx = g0z * sx + m20 * sxx + m21 * sxy + m22 * sxz
+    wzy = g0z * sy + m20 * sxy + m21 * syy + m22 * syz
+    wzz = g0z * sz + m20 * sxz + m21 * syz + m22 * szz
+    # each isolator's departure from it: ζ by |δ| against the mode's rated travel (Fig 4-5);
+    # vertical bilinear about the unloaded point s = δz + D_static (docs/model.md §3)
+    bx = brk * iso.travel_x_m
+    by = brk * iso.travel_y_m
+    bc = brk * iso.travel_comp_m
+    bt = brk * iso.travel_tension_m
+    dcx = iso.c_high_x_n_s_m - cx
+    dcy = iso.c_high_y_n_s_m - cy
+    dcc = iso.c_high_comp_n_s_m - cc
+    ct_lo, ct_hi = iso.c_low_tension_n_s_m, iso.c_high_tension_n_s_m
+    # skip the loop when the isolators' box proves it would add nothing: every isolator in the
+    # common regime, and no travel above the running maxima
+    lim_x, lim_y, s_lo, s_hi = isolator_bounds(x, rot, body, sums)
+    common = ((lim_x + BOUND_MARGIN_M < bx) & (lim_y + BOUND_MARGIN_M < by)
+              & (s_lo - BOUND_MARGIN_M >= 0.0) & (s_hi + BOUND_MARGIN_M < bc))
+    covered = ((lim_x + BOUND_MARGIN_M <= travel[0]) & (lim_y + BOUND_MARGIN_M <= travel[1])
+               & (s_hi + BOUND_MARGIN_M <= travel[2]) & (BOUND_MARGIN_M - s_lo <= travel[3]))
+    n_loop = 0 if common & covered else iso_pos.shape[0]
+    max_dx, max_dy, max_s, max_tens = travel
+    for i in range(n_loop):
+        px, py, pz = iso_pos[i, 0], iso_pos[i, 1], iso_pos[i, 2]
+        # δ = D + (R − I)·r_i (Eq 5-13..5-17)
+        dx = x[0] + a00 * px + r01 * py + r02 * pz
+        dy = x[1] + r10 * px + a11 * py + r12 * pz
+        s = x[2] + r20 * px + r21 * py + a22 * pz + dstat
+        max_dx = max(max_dx, abs(dx))
+        max_dy = max(max_dy, abs(dy))
+        max_s = max(max_s, s)
+        max_tens = max(max_tens, -s)
+        if abs(dx) >= bx:
+            h = -dcx * (x[6] + d00 * px + d01 * py + d02 * pz)  # δ̇ = Ḋ + Ṙ·r_i (Eq 5-18..5-20)
+            fx += h
+            wxx += h * px
+            wxy += h * py
+            wxz += h * pz
+        if abs(dy) >= by:
+            h = -dcy * (x[7] + d10 * px + d11 * py + d12 * pz)
+            fy += h
+            wyx += h * px
+            wyy += h * py
+            wyz += h * pz
+        if (s >= bc) | (s < 0.0):
+            vz = x[8] + d20 * px + d21 * py + d22 * pz
+            if s >= 0.0:
+                h = -dcc * vz
+            else:  # tension: −k_t·s + k_c·D_static − c_t·δ̇z in place of −k_c·δz − c_c·δ̇z
+                h = (kc - kt) * s - ((ct_lo if -s < bt else ct_hi) - cc) * vz
+            fz += h
+            wzx += h * px
+            wzy += h * py
+            wzz += h * pz
+    a_mat = (a00, r01, r02, r10, a11, r12, r20, r21, a22)  # R − I
+    d_mat = (d00, d01, d02, d10, d11, d12, d20, d21, d22)  # Ṙ
+    touching = False
+    for f in range(faces.shape[0]):
+        face = faces[f]
+        if face_clear(x, rot, face):
+            continue
+        for j in range(face.start, face.stop):
+            bump = bumps[j]
+            px, py, pz = bump.x_m, bump.y_m, bump.z_m
+            axis = bump.axis
+            sigma = bump.sigma
+            e = sigma * _along(x[0], x[1], x[2], a_mat, px, py, pz, axis) - bump.engage_m  # docs/model.md §4
+            if e <= 0.0:
+                continue
+            touching = True
+            if pen_max.shape[0] and e > pen_max[j]:
+                pen_max[j] = e
+            va = _along(x[6], x[7], x[8], d_mat, px, py, pz, axis)
+            mag = e * (bump.a1_n_m + e * (bump.a2_n_m2 + e * bump.a3_n_m3))
+            mag += bump.c_n_s_m * sigma * va
+            if mag <= 0.0:
+                continue  # a stop pushes, never pulls
+            g = -sigma * mag
+            if axis == 0:
+                fx += g
+                wxx += g * px
+                wxy += g * py
+                wxz += g * pz
+            elif axis == 1:
+                fy += g
+                wyx += g * px
+                wyy += g * py
+                wyz += g * pz
+            else:
+                fz += g
+                wzx += g * px
+                wzy += g * py
+                wzz += g * pz
+    # Σ_c W_c × R_c  (Eq 5-47 summed)
+    tx = (wxy * r02 - wxz * r01) + (wyy * r12 - wyz * r11) + (wzy * r22 - wzz * r21)
+    ty = (wxz * r00 - wxx * r02) + (wyz * r10 - wyx * r12) + (wzz * r20 - wzx * r22)
+    tz = (wxx * r01 - wxy * r00) + (wyx * r11 - wyy * r10) + (wzx * r21 - wzy * r20)
+    jx, jy, jz = body.jx_kg_m2, body.jy_kg_m2, body.jz_kg_m2
+    xdot[0] = x[6]
+    xdot[1] = x[7]
+    xdot[2] = x[8]
+    xdot[3] = dphi
+    xdot[4] = dth
+    xdot[5] = dpsi
+    inv_m = sums.inv_m
+    xdot[6] = fx * inv_m - u[0]  # Eq 5-43 without the printed extra m
+    xdot[7] = fy * inv_m - u[1]
+    xdot[8] = fz * inv_m - u[2]
+    xdot[9] = ((jy - jz) * q * r + tx) * sums.inv_jx  # Eq 5-44..5-46
+    xdot[10] = ((jz - jx) * p * r + ty) * sums.inv_jy
+    xdot[11] = ((jx - jy) * p * q + tz) * sums.inv_jz
+    force[0] = fx
+    force[1] = fy
+    force[2] = fz
+    return max_dx, max_dy, max_s, max_tens, touching
+
+
+@njit(cache=True, fastmath=FAST)
+def rhs(x, u, body, iso, iso_pos, bumps, xdot, force):
+    """:func:`_rhs_core` for one call (notebooks, tests), deriving its sums and faces here."""
+    sums, faces = design_aux(body, iso_pos, bumps)
+    _rhs_core(x, u, body, iso, iso_pos, bumps, sums[0], faces, _NO_TRAVEL, np.zeros(0), xdot, force)
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _update_probes(x, probes, probe_max):
+    """Track max σ·δ_axis of the :data:`PROBE` points over every state the integrator evaluates.
+
+    Probes let a stops-free run prove that a stop would never have engaged (vibration reuse).
+    """
+    if probes.shape[0] == 0:
+        return
+    rot = rotation(x[3], x[4], x[5])
+    for j in range(probes.shape[0]):
+        pr = probes[j]
+        v = pr.sigma * _deflection_along(x, rot, pr.x_m, pr.y_m, pr.z_m, pr.axis)
+        if v > probe_max[j]:
+            probe_max[j] = v
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _rk4_step(x, u, k, h, substeps, body, iso, iso_pos, bumps, sums, faces,
+             k1, k2, k3, k4, tmp, um, fscratch, no_pen, probes, probe_max):
+    """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps; returns
+    whether any stage's state touched a stop (contacts shorter than a sample show up only here).
+
+    The design is as in :func:`_rhs_core`; ``k1``..``k4``, ``tmp`` (12,), ``um``, ``fscratch``
+    (3,) are scratch, ``no_pen`` a zero-length array; ``probes`` (:data:`PROBE`) are watched
+    at every stage, their maxima raised in ``probe_max``.
+
+    On entry ``k1`` must hold ``rhs(x, u[k])`` (the caller needs that force for its outputs).
+    The input is linearly interpolated between the samples ``u[k]`` and ``u[k + 1]``
+    (docs/model.md §6); indexed in place, since a row view per step would cost reference counting.
+    """
+    hs = h / substeps
+    touched = False
+    for s in range(substeps):
+        # one loop over the four stages, so the right-hand side is compiled once here, not four times
+        for stage in range(4):
+            if stage == 0:
+                k_in, k_out, c, at = k1, k1, 0.0, 0.0  # the step's start: tmp = x
+            elif stage == 1:
+                k_in, k_out, c, at = k1, k2, 0.5, 0.5
+            elif stage == 2:
+                k_in, k_out, c, at = k2, k3, 0.5, 0.5
+            else:
+                k_in, k_out, c, at = k3, k4, 1.0, 1.0
+            for i in range(12):
+                tmp[i] = x[i] + c * hs * k_in[i]
+            _update_probes(tmp, probes, probe_max)
+            if stage > 0 or s > 0:  # on entry k1 is given
+                a = (s + at) / substeps
+                for i in range(3):
+                    um[i] = u[k, i] + a * (u[k + 1, i] - u[k, i])
+                touched |= _rhs_core(tmp, um, body, iso, iso_pos, bumps, sums, faces, _NO_TRAVEL, no_pen,
+                                    k_out, fscratch)[4]
+        for i in range(12):
+            x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    return touched
+
+
+@njit(cache=True, inline="always")
+def _rk4_scratch():
+    """k1..k4, the stage state, the interpolated input, two force vectors and a zero-length
+    array (the ``pen_max`` of right-hand sides that track no penetrations)."""
+    return (np.empty(12), np.empty(12), np.empty(12), np.empty(12), np.empty(12), np.empty(3), np.empty(3),
+            np.empty(3), np.empty(0))
+
+
+@njit(cache=True, fastmath=FAST)
+def integrate(x0, u, dt, substeps, body, iso, iso_pos, bumps, states, forces):
+    """Integrate over every sample of ``u`` (n, 3); fills ``states`` (n, 12) and ``forces`` (n, 3).
+
+    The design: ``body`` (:data:`BODY` record), ``iso`` (:data:`ISOLATOR` record), ``iso_pos``
+    (n_iso, 3) and ``bumps`` (:data:`BUMP` array); ``dt`` the sample interval (s), ``substeps``
+    the RK4 steps per sample.
+
+    Row k holds the state at sample k and the suspension force there. ``x0`` is the state at
+    sample 0; call again with the last state to continue (blocks for a progress bar).
+
+    Returns ``(x, n_ok, touched)``: the last state, the number of rows filled and whether a
+    stop was touched at any state RK4 evaluated (between samples too, as the sweep's
+    ``stop_touched``). ``n_ok < n`` means the state diverged (:func:`_state_ok`) at sample
+    ``n_ok``; rows from there on are left untouched.
+    """
+    n = u.shape[0]
+    x = x0.copy()
+    k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
+    no_probes = np.zeros(0, PROBE)
+    sums_arr, faces = design_aux(body, iso_pos, bumps)
+    sums = sums_arr[0]
+    bound = body.diverge_m
+    touched = False
+    for k in range(n):
+        if not _state_ok(x, bound):
+            return x, k, touched
+        for i in range(3):
+            um[i] = u[k, i]
+        touched |= _rhs_core(x, um, body, iso, iso_pos, bumps, sums, faces, _NO_TRAVEL, no_pen, k1, f)[4]
+        states[k, :] = x
+        forces[k, :] = f
+        if k < n - 1:
+            touched |= _rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
+                                 k1, k2, k3, k4, tmp, um, fs, no_pen, no_probes, no_pen)
+    return x, n, touched
+
+
+@njit(cache=True, fastmath=FAST)
+def point_deflections(states, pts, out):
+    """Deflection δ = D + (R − I)·r (tray axes) of body points ``pts`` (p, 3) for every state.
+
+    ``out`` has shape (n, p, 3).
+    """
+    for k in range(states.shape[0]):
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(states[k, 3], states[k, 4], states[k, 5])
+        for i in range(pts.shape[0]):
+            px, py, pz = pts[i, 0], pts[i, 1], pts[i, 2]
+            out[k, i, 0] = states[k, 0] + (r00 - 1.0) * px + r01 * py + r02 * pz
+            out[k, i, 1] = states[k, 1] + r10 * px + (r11 - 1.0) * py + r12 * pz
+            out[k, i, 2] = states[k, 2] + r20 * px + r21 * py + (r22 - 1.0) * pz
+
+
+@njit(cache=True, fastmath=FAST)
+def body_accel(states, accel_tray, out):
+    """Battery acceleration in body axes, Rᵀ·a (docs/model.md §5, Eq 5-49 with Rᵀ)."""
+    for k in range(states.shape[0]):
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(states[k, 3], states[k, 4], states[k, 5])
+        ax, ay, az = accel_tray[k, 0], accel_tray[k, 1], accel_tray[k, 2]
+        out[k, 0] = r00 * ax + r10 * ay + r20 * az
+        out[k, 1] = r01 * ax + r11 * ay + r21 * az
+        out[k, 2] = r02 * ax + r12 * ay + r22 * az
+
+
+def cache_is_warm(dispatcher) -> bool:
+    """Whether numba's on-disk cache holds ``dispatcher`` already (so its first call loads in
+    well under a second instead of compiling); True when that cannot be told. A Python
+    wrapper (:func:`sweep_batch`) is judged by the compiled function it calls."""
+    dispatcher = getattr(dispatcher, "kernel", None) or dispatcher
+    try:
+        return os.path.exists(dispatcher._cache._cache_file._index_path)
+    except AttributeError:
+        return True
+
+
+# --------------------------------------------------------------------------- batched sweep kernel
+
+G_M_S2 = 9.81  # the same g as batsusp.core.units, for outputs in g
+
+#: SRS work array (:func:`srs_work`): rows b0, b1, b2, a1, a2, then per axis c the rows
+#: ``SRS_STATE + 3c + (0, 1, 2)`` = last output y1, the one before y2, running max |y|
+SRS_STATE = 5
+#: samples the SRS filters take per pass: four keep each filter's state in registers over the
+#: pass (memory traffic per sample ÷ 4) and still vectorise across filters
+SRS_BLOCK = 4
+
+
+@njit(cache=True)
+def srs_work(coef, n_axes):
+    """The SRS filters' coefficients ``coef`` (5, nf) (:func:`batsusp.analysis.signals.srs_filter_bank`)
+    and, for ``n_axes`` inputs, their states at rest, as one array (one array lets LLVM vectorise
+    the filter loop across frequencies without pointer checks)."""
+    w = np.zeros((SRS_STATE + 3 * n_axes, coef.shape[1]))
+    w[:SRS_STATE] = coef
+    return w
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _srs_filter(w, c, xs):
+    """Run every filter of axis ``c`` over the inputs ``xs`` (a tuple: the two previous inputs,
+    then the new ones, oldest first), tracking max |y|: the ramp-invariant recursion
+    ``y0 = b0 x0 + b1 x1 + b2 x2 − a1 y1 − a2 y2`` (Smallwood; :func:`batsusp.analysis.signals.srs`)."""
+    r = SRS_STATE + 3 * c
+    for j in range(w.shape[1]):
+        b0, b1, b2, a1, a2 = w[0, j], w[1, j], w[2, j], w[3, j], w[4, j]
+        y1, y2, peak = w[r, j], w[r + 1, j], w[r + 2, j]
+        for t in range(len(xs) - 2):
+            y0 = b0 * xs[t + 2] + b1 * xs[t + 1] + b2 * xs[t] - a1 * y1 - a2 * y2
+            y2 = y1
+            y1 = y0
+            peak = max(peak, abs(y0))
+        w[r, j] = y1
+        w[r + 1, j] = y2
+        w[r + 2, j] = peak
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def srs_push(w, xb, nb, g):
+    """Queue one sample ``g`` (n_axes,) for the SRS filters, filtering once a block is full.
+
+    ``xb`` (2 + SRS_BLOCK, n_axes) holds the two inputs before the queue, then the queue; ``nb``
+    is the queue's length. Returns the new length.
+    """
+    for c in range(xb.shape[1]):
+        xb[2 + nb, c] = g[c]
+    nb += 1
+    if nb == SRS_BLOCK:
+        for c in range(xb.shape[1]):
+            _srs_filter(w, c, (xb[0, c], xb[1, c], xb[2, c], xb[3, c], xb[4, c], xb[5, c]))
+            xb[0, c] = xb[4, c]
+            xb[1, c] = xb[5, c]
+        nb = 0
+    return nb
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _srs_flush(w, xb, nb):
+    """Filter a part-full queue one sample at a time (the same arithmetic); returns 0."""
+    for t in range(nb):
+        for c in range(xb.shape[1]):
+            _srs_filter(w, c, (xb[t, c], xb[t + 1, c], xb[t + 2, c]))
+    for c in range(xb.shape[1]):
+        xb[0, c] = xb[nb, c]
+        xb[1, c] = xb[nb + 1, c]
+    return 0
+
+
+#: a filter's residual run stops once its free-decay envelope is below its peak by this factor
+#: (rounding moves the envelope and the recursion by ~1e-13 relative over the padding)
+_SRS_ENVELOPE_MARGIN = 1e-9
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def srs_residual(w, xb, nb, n_pad):
+    """Fold in the filters' response to ``n_pad`` zeros after the record (the residual SRS,
+    "total" time frame of :func:`batsusp.analysis.signals.srs`); leaves only the peaks meaningful.
+
+    Two zeros in, the input terms vanish and each filter rings freely: y_k = −a1·y_{k−1} −
+    a2·y_{k−2} = ρ^k·(C cos kθ + D sin kθ), ρ² = a2, 2ρ cos θ = −a1, so |y_k| ≤ ρ^k·√(C² + D²).
+    A filter runs on only while that envelope could still beat its peak — usually not at all,
+    since a shock's response has decayed by the record's end — so the result is exactly that of
+    running every filter through every zero, at a fraction of the cost.
+    """
+    zero = np.zeros(xb.shape[1])
+    head = min(n_pad, 2)
+    for _ in range(head):
+        nb = srs_push(w, xb, nb, zero)
+    nb = _srs_flush(w, xb, nb)
+    rest = n_pad - head
+    for c in range(xb.shape[1]):
+        r = SRS_STATE + 3 * c
+        for j in range(w.shape[1]):
+            b0, b1, b2, a1, a2 = w[0, j], w[1, j], w[2, j], w[3, j], w[4, j]
+            y1, y2, peak = w[r, j], w[r + 1, j], w[r + 2, j]
+            rho = np.sqrt(a2)
+            cos_t = -a1 / (2.0 * rho)
+            sin_t = np.sqrt(max(1.0 - cos_t * cos_t, 0.0))
+            env = np.inf  # not oscillatory: no envelope, run it through
+            if sin_t > 0.0:
+                d = (y1 * cos_t - rho * y2) / sin_t
+                env = np.sqrt(y1 * y1 + d * d)
+            limit = peak * (1.0 - _SRS_ENVELOPE_MARGIN)
+            k = 0
+            while k < rest and env >= limit:
+                y0 = b0 * 0.0 + b1 * 0.0 + b2 * 0.0 - a1 * y1 - a2 * y2  # _srs_filter's arithmetic
+                y2 = y1
+                y1 = y0
+                peak = max(peak, abs(y0))
+                env *= rho
+                k += 1
+            w[r, j] = y1
+            w[r + 1, j] = y2
+            w[r + 2, j] = peak
+    return nb
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _sample_metrics(x, force, travel, touching, body, sums, met, g):
+    """Fold the outputs at one sample into the running metrics ``met`` (a :data:`METRICS`
+    record; the same formulas as simulate).
+
+    ``travel`` (running maxima) and ``touching`` are what :func:`_rhs_core` returned at this
+    state; it also folded in the stops' penetrations. The corners of the box are at
+    (±lx, ±ly, ±lz) (``body.half_*_m``), so the extreme deflection along axis c over the eight
+    of them is ``D_c ± Σ_b |(R − I)_cb|·l_b``.
+    """
+    rot = rotation(x[3], x[4], x[5])
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    per_g = sums.inv_m / G_M_S2
+    ax, ay, az = force[0] * per_g, force[1] * per_g, force[2] * per_g
+    g[0] = r00 * ax + r10 * ay + r20 * az  # body axes, Rᵀ·F/m, in g
+    g[1] = r01 * ax + r11 * ay + r21 * az
+    g[2] = r02 * ax + r12 * ay + r22 * az
+    if abs(g[0]) > met.peak_x_g:  # a comparison, not max(): a NaN never becomes the peak
+        met.peak_x_g = abs(g[0])
+    if abs(g[1]) > met.peak_y_g:
+        met.peak_y_g = abs(g[1])
+    if abs(g[2]) > met.peak_z_g:
+        met.peak_z_g = abs(g[2])
+    met.iso_x_m, met.iso_y_m, met.iso_comp_m, met.iso_tension_m = travel
+    abs_a = _abs_r_minus_i(rot)
+    lx, ly, lz = body.half_x_m, body.half_y_m, body.half_z_m
+    reach = _along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 0)
+    met.corner_x_max_m = max(met.corner_x_max_m, x[0] + reach)
+    met.corner_x_min_m = min(met.corner_x_min_m, x[0] - reach)
+    reach = _along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 1)
+    met.corner_y_max_m = max(met.corner_y_max_m, x[1] + reach)
+    met.corner_y_min_m = min(met.corner_y_min_m, x[1] - reach)
+    reach = _along(0.0, 0.0, 0.0, abs_a, lx, ly, lz, 2)
+    met.corner_z_max_m = max(met.corner_z_max_m, x[2] + reach)
+    met.corner_z_min_m = min(met.corner_z_min_m, x[2] - reach)
+    if touching:
+        met.contact_samples += 1
+
+
+@njit(cache=True, fastmath=FAST)
+def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
+               met, srs_peak, pen_max, probe_max, hist):
+    """Integrate one design over the whole input, folding every metric in as it goes.
+
+    The design is as in :func:`integrate`; ``srs_coef`` (5, nf) the SRS filter bank
+    (:func:`batsusp.analysis.signals.srs_filter_bank`) and ``n_pad`` the samples of free decay the SRS
+    runs on after the record; ``probes`` (:data:`PROBE`) the points watched. Fills ``met`` (a
+    :data:`METRICS` record), ``srs_peak`` (3, nf, g), ``pen_max`` (n_bump, m), ``probe_max``
+    (n_probe, m) and, when ``hist`` has a row per sample, the body accelerations (g).
+    A state that diverges (:func:`_state_ok`) ends the run there, its sample in
+    ``met.diverged_at``; the metrics then cover the samples before it.
+    """
+    n = u.shape[0]
+    x = x0.copy()
+    k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
+    g = np.empty(3)
+    w = srs_work(srs_coef, 3)
+    xb = np.zeros((2 + SRS_BLOCK, 3))
+    nb = 0
+    met.peak_x_g = met.peak_y_g = met.peak_z_g = 0.0
+    met.iso_x_m = met.iso_y_m = 0.0
+    met.iso_comp_m = met.iso_tension_m = -np.inf
+    met.corner_x_max_m = met.corner_y_max_m = met.corner_z_max_m = -np.inf
+    met.corner_x_min_m = met.corner_y_min_m = met.corner_z_min_m = np.inf
+    met.contact_samples = 0
+    met.diverged_at = -1
+    met.stop_touched = False
+    pen_max[:] = 0.0
+    probe_max[:] = -np.inf
+    keep = hist.shape[0] == n
+    sums_arr, faces = design_aux(body, iso_pos, bumps)
+    sums = sums_arr[0]
+    bound = body.diverge_m
+    for k in range(n):
+        if not _state_ok(x, bound):
+            met.diverged_at = k
+            break
+        for i in range(3):
+            um[i] = u[k, i]
+        ix, iy, icomp, itens, touching = _rhs_core(
+            x, um, body, iso, iso_pos, bumps, sums, faces,
+            (met.iso_x_m, met.iso_y_m, met.iso_comp_m, met.iso_tension_m), pen_max, k1, f)
+        _sample_metrics(x, f, (ix, iy, icomp, itens), touching, body, sums, met, g)
+        nb = srs_push(w, xb, nb, g)
+        if keep:
+            hist[k, 0] = g[0]
+            hist[k, 1] = g[1]
+            hist[k, 2] = g[2]
+        if touching:
+            met.stop_touched = True
+        if k < n - 1:
+            if _rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
+                        k1, k2, k3, k4, tmp, um, fs, no_pen, probes, probe_max):
+                met.stop_touched = True
+    _update_probes(x, probes, probe_max)
+    srs_residual(w, xb, nb, n_pad)
+    for c in range(3):
+        srs_peak[c, :] = w[SRS_STATE + 3 * c + 2]
+
+
+def sweep_batch(u, dt, srs_coef, n_pad, designs, out):
+    """Integrate every design of a padded batch under one input, every sweep metric fused in.
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        (n_samples, 3) tray acceleration, m/s², tray axes.
+    dt : float
+        Its sample interval, s.
+    srs_coef : numpy.ndarray
+        (5, n_freq) the SRS filter bank (:func:`batsusp.analysis.signals.srs_filter_bank`).
+    n_pad : int
+        Samples of free decay the SRS filters run on after the record.
+    designs : Designs
+        The batch (first axis the design).
+    out : Outputs
+        Filled in place, entry d per design (:meth:`Outputs.empty` allocates it).
+
+    Notes
+    -----
+    A Python wrapper over the compiled :func:`_sweep_batch`, which takes the bundles' fields
+    as named arguments: NamedTuples reaching numba's ``prange`` lowering cost ~10 s more cold
+    compile (measured: 36 s against 25 s), unpacking them here costs nothing. Designs are
+    spread over numba's threads; the kernel releases the GIL, so another Python thread can
+    prepare the next batch meanwhile.
+    """
+    _sweep_batch(u, dt, srs_coef, n_pad, *designs, *out)
+
+
+@njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
+def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_m, n_iso, bumps, n_bump, probes,
+                 n_probe, metrics, srs_peak_g, pen_max_m, probe_max_m, hist_g):
+    """:func:`_run_design` for every design d, in parallel: the fields of :class:`Designs`
+    (``substeps`` … ``n_probe``) and of :class:`Outputs` (``metrics`` … ``hist_g``), in their
+    order, as :func:`sweep_batch` documents them. Each design's slices are cut once, outside
+    its integration loop."""
+    for d in prange(x0.shape[0]):
+        nb, npr = n_bump[d], n_probe[d]
+        _run_design(u, dt, substeps[d], x0[d], body[d], isolators[d], iso_pos_m[d, :n_iso[d]], bumps[d, :nb],
+                    srs_coef, n_pad, probes[d, :npr], metrics[d], srs_peak_g[d], pen_max_m[d, :nb],
+                    probe_max_m[d, :npr], hist_g[d])
+
+
+sweep_batch.kernel = _sweep_batch  # the compiled function behind the wrapper (cache_is_warm reads it)
