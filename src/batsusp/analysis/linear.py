@@ -23,14 +23,14 @@ carry their units; the per-design ones are (n_design,) and go straight into a Da
     pd.DataFrame({k: v for k, v in res.items() if np.ndim(v) == 1})
 
 Designs are batched: all designs × frequencies are solved in one compiled loop, threaded over
-designs (:func:`_solve6`: Gaussian elimination with partial pivoting on each 6×6 complex
+designs (:func:`solve6`: Gaussian elimination with partial pivoting on each 6×6 complex
 system, in real arithmetic), and reduced as they are solved, so memory stays O(n·nf):
-:func:`random_response` keeps the 6×6 spectral moment matrices of q (any number of points then
+:func:`batsusp.analysis.random_vibration.random_response` keeps the 6×6 spectral moment matrices of q (any number of points then
 costs two quadratic forms each) and solves each distinct linear system once (designs that differ
-only in their stops share one); :func:`sine_response` keeps the running maxima over points.
+only in their stops share one); :func:`batsusp.analysis.sine.sine_response` keeps the running maxima over points.
 :func:`frf` returns the full complex FRFs, for inspection of a modest batch.
 
-Whether the linear answer holds is :func:`_linear_valid`'s question; it says so per design.
+Whether the linear answer holds is :func:`linear_valid`'s question; it says so per design.
 """
 
 from __future__ import annotations
