@@ -96,6 +96,17 @@ def main():
     evaluate_designs(sub[:8], [std], step_check=False)
     res["rows_designs"] = len(sub)
     res["rows_s"] = best_of(lambda: evaluate_designs(sub, [std], step_check=False), 2)
+    # end to end as the sweep does it: each chunk of 256 built from its shared parts
+    # (Space.designs) and evaluated, every design of the space, one thread (a sweep runs a chunk per core)
+    numba.set_num_threads(1)
+
+    def chunks():
+        for start in range(0, len(plan.space), 256):
+            evaluate_designs(plan.space.designs(start, min(start + 256, len(plan.space))), [std], step_check=False)
+
+    res["rows_chunked_s"] = best_of(chunks, 2)
+    res["rows_one_by_one_1t_s"] = best_of(lambda: evaluate_designs(sub, [std], step_check=False), 2)
+    numba.set_num_threads(2)
     # baseline: the time-domain kernel on one design, 60-s record
     inp = random_from_psd(BP_HZ, BP_G2_HZ, length_s=60.0, sample_rate_hz=2000.0, axis="xyz", seed=1)
     simulate(designs[0], inp)
@@ -132,7 +143,16 @@ def section_text(res) -> str:
             f"| the sweep's frequency path: `frequency.verdicts` (GB 38031 random z, 12 h; from the Designs to "
             f"each verdict with requirements) | {res['verdicts_s']:.3f} | **{rate(res['verdicts_s']):,.0f}** |",
             f"| sweep rows of `method: frequency` (`sweep.evaluate_designs`, {res['rows_designs']} designs, "
-            f"parameters and ids included) | {res['rows_s']:.3f} | {res['rows_designs'] / res['rows_s']:,.0f} |"]
+            f"parameters and ids included, designs built one by one) | {res['rows_s']:.3f} | "
+            f"{res['rows_designs'] / res['rows_s']:,.0f} |"]
+    if "rows_chunked_s" in res:
+        one = res["rows_designs"] / res["rows_one_by_one_1t_s"]
+        chunked = n / res["rows_chunked_s"]
+        lines += [
+            f"| the same rows, 1 thread, designs built one by one | {res['rows_one_by_one_1t_s']:.3f} | {one:,.0f} |",
+            f"| **sweep rows end to end**: every design of the space in the sweep's chunks of 256 "
+            f"(`Space.designs`, `evaluate_designs`), 1 thread | {res['rows_chunked_s']:.3f} | **{chunked:,.0f}** "
+            f"({chunked / one:.1f}× one by one) |"]
     for th, r in res["all_distinct"].items():
         lines.append(f"| every design a distinct system: `random_response`, {th} thread(s) | {r['random_s']:.3f} | "
                      f"{rate(r['random_s']):,.0f} |")

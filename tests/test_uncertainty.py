@@ -215,3 +215,75 @@ def test_summary_ranks_by_robustness(robust_runs):
     ranked = [r["p_feasible_all_inputs"] for r in robust_ranking(a, n=50).rows]
     assert ranked == sorted(ranked, reverse=True)
     assert ranked[0] == a["p_feasible_all_inputs"].max()
+
+
+# --------------------------------------------------------------------------- sequential sampling (issue 18)
+
+def test_clopper_pearson_bounds_are_the_binomial_tails():
+    """Each bound is where the binomial tail of the observed count is α/2 (the interval's
+    definition, checked against scipy.stats.binom, not the beta quantiles it is computed by)."""
+    from scipy.stats import binom
+
+    from batsusp.analysis.uncertainty import clopper_pearson
+
+    for s, n, conf in ((0, 2, 0.95), (3, 7, 0.95), (7, 7, 0.9), (12, 32, 0.99), (31, 32, 0.95)):
+        lo, hi = clopper_pearson(s, n, conf)
+        a = (1 - conf) / 2
+        assert lo <= s / n <= hi
+        assert (lo == 0.0) if s == 0 else binom.sf(s - 1, n, lo) == pytest.approx(a, rel=1e-9)
+        assert (hi == 1.0) if s == n else binom.cdf(s, n, hi) == pytest.approx(a, rel=1e-9)
+    assert clopper_pearson(3, 7, 1.0) == (0.0, 1.0)
+
+
+@pytest.fixture(scope="module")
+def near_the_line(bare):
+    """One design under pulses that use 85 %..120 % of its compression travel: under ±10 %
+    stiffness its p_feasible runs from 1 through p_required = 0.6 to 0 (~ (1 − 10·(f − 1)) / 2 for
+    a pulse reaching f), so rows lie on both sides of p_required and next to it; and every
+    sample's own verdict, by the same draws run in full."""
+    from batsusp.sweep import evaluate_designs
+
+    inputs = []
+    for f in (0.85, 0.93, 0.96, 0.98, 1.0, 1.02, 1.06, 1.2):
+        inp = _pulse_reaching(bare, f)
+        inputs.append(TrayInput(f"reach-{f:g}", inp.accel_m_s2, inp.sample_rate_hz, "shock"))
+    unc = dict(samples=32, seed=3, tolerance=STIFFNESS_10, p_required=0.6)
+    samples, _, _ = sample_designs(bare, UncertaintyConfig(**unc), ("shock",))
+    per_sample = evaluate_designs(samples, inputs)
+    return inputs, unc, [per_sample[k * 32:(k + 1) * 32] for k in range(len(inputs))]
+
+
+def test_sequential_sampling_decides_as_full_sampling_does(bare, near_the_line):
+    """``feasible_robust`` of the sequential rule equals full sampling's on every row, both at
+    the default 95 % interval and with confidence 1. What the rule guarantees: with confidence 1
+    a design stops only when the samples left cannot change the verdict, so equality holds for
+    every space; at 95 % an interval can stop a design whose remaining samples would have moved
+    it across p_required (the chance at each look is within 5 %), so equality here is a
+    property of this space and seed, and the test pins it. What it always holds: the draws are
+    the same, in the same order, so a stopped row is the full row's first ``samples_used``
+    samples (its p_feasible and worst margins are theirs) and the rule stopped at its first
+    decided look."""
+    from batsusp.sweep.robust import robust_columns
+    from batsusp.analysis.uncertainty import decided
+
+    inputs, unc, per_sample = near_the_line
+    full = robust_columns([bare], inputs, UncertaintyConfig(**unc, batch=32))
+    ok = [np.array([r["feasible"] for r in rows]) for rows in per_sample]
+    p_full = np.array([c["p_feasible"] for c in full])
+    assert [c["samples_used"] for c in full] == [32] * len(inputs)
+    assert np.array_equal(p_full, [o.mean() for o in ok])
+    assert (p_full >= 0.6).sum() >= 3 and (p_full < 0.6).sum() >= 3  # both sides of p_required
+    assert (np.abs(p_full - 0.6) <= 0.1).sum() >= 2  # and next to it
+    for confidence in (0.95, 1.0):
+        seq = robust_columns([bare], inputs, UncertaintyConfig(**unc, confidence=confidence))
+        assert [c["feasible_robust"] for c in seq] == [c["feasible_robust"] for c in full]
+        used = np.array([c["samples_used"] for c in seq])
+        assert used.sum() < 0.75 * 32 * len(inputs) and used.max() == 32  # it skips, and not everywhere
+        for c, o, rows in zip(seq, ok, per_sample):
+            n = c["samples_used"]
+            assert n % 2 == 0 or n == 32  # rounds of unc.batch = 2
+            assert c["p_feasible"] == o[:n].mean()
+            assert c["p_feasible_lo"] <= c["p_feasible"] <= c["p_feasible_hi"]
+            assert c["worst_iso_comp_frac"] == max(r["max_iso_comp_frac"] for r in rows[:n])
+            assert decided(int(o[:n].sum()), n, 32, 0.6, confidence)
+            assert not any(decided(int(o[:k].sum()), k, 32, 0.6, confidence) for k in range(2, n, 2))

@@ -508,7 +508,8 @@ def robustness_report(robust: dict) -> str:
     for r in robust["inputs"]:
         verdict = "robust" if r["feasible_robust"] else "NOT robust"
         lines.append(f"  {r['input']}: nominal {'feasible' if r['feasible'] else 'infeasible'}, "
-                     f"p_feasible {r['p_feasible']:.2f} ({verdict})"
+                     f"p_feasible {r['p_feasible']:.2f} ({verdict}; {r['samples_used']} samples, "
+                     f"{100 * robust['confidence']:g} % interval {r['p_feasible_lo']:.2f}–{r['p_feasible_hi']:.2f})"
                      + (f", fragile to {r['fragile_to']}" if r["fragile_to"] else ""))
         worst = ", ".join(f"{m} {100 * r[f'worst_iso_{m}_frac']:.0f} %" for m in ("shear", "roll", "comp", "tension"))
         lines.append(f"    worst isolator travel: {worst}")

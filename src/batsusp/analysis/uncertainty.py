@@ -141,3 +141,63 @@ def sample_design(design: Design, z, tol: dict) -> Design:
     s = {p: _scaled(float(v), tol.get(p, 0.0)) for p, v in zip(PARAMS, z)}
     return perturbed_design(design, k_scale={m: s[f"k_{m}"] for m in MODES}, zeta_scale=s["zeta"],
                             travel_scale=s["travel"], silicone_scale=s["silicone_pressure"])
+
+
+def clopper_pearson(successes: int, n: int, confidence: float) -> tuple[float, float]:
+    """The two-sided Clopper–Pearson interval on a binomial share from ``successes`` of ``n``.
+
+    Parameters
+    ----------
+    successes, n : int
+        Feasible samples and samples run (``0 ≤ successes ≤ n``).
+    confidence : float
+        In (0, 1]: each bound is a one-sided bound at ``(1 + confidence) / 2``; 1 gives [0, 1].
+
+    Returns
+    -------
+    (lo, hi) : tuple of float
+        The bounds; ``(0, 1)`` for ``n = 0``.
+
+    Notes
+    -----
+    The exact ("conservative") interval: lo is the α/2 quantile of Beta(s, n − s + 1), hi the
+    1 − α/2 quantile of Beta(s + 1, n − s), α = 1 − confidence (lo = 0 at s = 0, hi = 1 at
+    s = n). Its coverage is at least ``confidence`` for every true share.
+
+    References
+    ----------
+    C. J. Clopper, E. S. Pearson, "The use of confidence or fiducial limits illustrated in the
+    case of the binomial", Biometrika 26 (1934) 404–413.
+
+    Examples
+    --------
+    >>> lo, hi = clopper_pearson(0, 2, 0.95)
+    >>> lo, round(hi, 4)
+    (0.0, 0.8419)
+    """
+    from scipy.stats import beta
+
+    alpha = 1.0 - float(confidence)
+    lo = 0.0 if successes == 0 else float(beta.ppf(alpha / 2, successes, n - successes + 1))
+    hi = 1.0 if successes == n else float(beta.ppf(1 - alpha / 2, successes + 1, n - successes))
+    return lo, hi
+
+
+def decided(successes: int, n: int, n_max: int, p_required: float, confidence: float) -> bool:
+    """Whether a design's sequential sampling stops after ``successes`` of ``n`` samples
+    (docs/model.md §16.2): all ``n_max`` run; or the ``n_max − n`` samples left cannot change
+    the full-sample verdict p ≥ ``p_required`` (even if all pass, or all fail); or the
+    :func:`clopper_pearson` interval at ``confidence`` lies wholly above or below ``p_required``.
+
+    In each case the verdict is ``successes / n ≥ p_required``; the first two stops give the
+    full-sample verdict exactly, the third at the interval's confidence.
+
+    >>> decided(0, 2, 32, 0.95, 0.95), decided(2, 2, 32, 0.95, 0.95), decided(29, 31, 32, 0.95, 1.0)
+    (True, False, True)
+    """
+    if n >= n_max:
+        return True
+    if successes / n_max >= p_required or (successes + n_max - n) / n_max < p_required:
+        return True
+    lo, hi = clopper_pearson(successes, n, confidence)
+    return lo > p_required or hi < p_required

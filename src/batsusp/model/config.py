@@ -92,12 +92,17 @@ class ToleranceConfig(_Strict):
 
 
 class UncertaintyConfig(_Strict):
-    """Feasibility under tolerances: ``samples`` Latin hypercube draws per design (issue 13)."""
+    """Feasibility under tolerances: up to ``samples`` Latin hypercube draws per design (issue 13),
+    run ``batch`` at a time until the verdict is decided (docs/model.md §16.2): ``confidence`` is
+    that of the Clopper–Pearson interval that stops a design early (1: only a verdict the samples
+    left cannot change stops it); ``batch`` ≥ ``samples`` runs every sample."""
 
     samples: int = Field(default=64, ge=1, le=4096)
     seed: int = Field(default=1, ge=0)
     tolerance: ToleranceConfig = ToleranceConfig()
     p_required: float = Field(default=0.95, gt=0, le=1)
+    confidence: float = Field(default=0.95, gt=0, le=1)
+    batch: int = Field(default=2, ge=1, le=4096)
 
 
 class AxisLimitsConfig(_Strict):

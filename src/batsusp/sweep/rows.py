@@ -253,8 +253,9 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
     else:
         params = [design_params(d) for d in designs]
         ids = [design_id(p) for p in params]
-    # the vibration runs are shared by these keys; shock inputs never read them
-    keys = [_param_keys(p) for p in params] if any(i.kind == "vibration" for i in inputs) else None
+    # the vibration runs are shared by these keys: made for the designs a vibration input runs
+    # in the time domain, once (shock inputs and the frequency method never read them)
+    keys: dict = {}
     compiled: dict = {}  # (design, stiffness set) -> arrays: the shock inputs share theirs
     modes: dict = {}  # (design, stiffness set) -> its stiffest mode, for the step plan of each input
     linear_sys = None
@@ -279,9 +280,11 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
             d, s = designs[i], sets[i]
             arrays[i] = compiled[(i, s)]
             steps[i] = plan_steps(d, compiled[(i, s)], inp.dt_s, mode=modes[(i, s)])
+            if inp.kind == "vibration" and i not in keys:
+                keys[i] = _param_keys(params[i])
         results = dict(zip(timed, _time_results([designs[i] for i in timed], [sets[i] for i in timed], inp,
                                                 [steps[i] for i in timed], reuse_vibration,
-                                                None if keys is None else [keys[i] for i in timed],
+                                                [keys[i] for i in timed] if inp.kind == "vibration" else None,
                                                 [arrays[i] for i in timed])))
         if shared and timed:
             res = [results[i] for i in timed]

@@ -161,7 +161,13 @@ def read_results(out_dir):
     See :func:`batsusp.sweep.run_sweep`.
     """
     import pandas as pd
+    import pyarrow as pa
+    import pyarrow.parquet as pq
 
-    df = pd.read_parquet(out_dir)
+    # a column that is None in every row of one chunk (fragile_to when no sample failed) is
+    # written as Arrow's null type there: read under the schema the chunks agree on
+    parts = sorted(Path(out_dir).glob("part-*.parquet"))
+    schema = pa.unify_schemas([pq.read_schema(p) for p in parts], promote_options="permissive") if parts else None
+    df = pd.read_parquet(out_dir, schema=schema)
     df.attrs[ATTRS_KEY] = str(Path(out_dir).resolve())
     return df
