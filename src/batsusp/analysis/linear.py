@@ -43,7 +43,7 @@ from numba import njit, prange
 from ..core.errors import BatsuspError
 from ..core.units import IN_M
 from ..model import geometry, kernel
-from ..model.design import Design, compile_design
+from ..model.design import Design, compile_designs
 from ..model.geometry import GROUPS
 from . import signals as analysis
 
@@ -153,7 +153,7 @@ def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     designs = [designs] if isinstance(designs, Design) else list(designs)
     if not designs:
         raise BatsuspError("linear_system: no designs")
-    arrays = [compile_design(d, stiffness_set) for d in designs]
+    arrays = compile_designs(designs, stiffness_set)  # once per part the designs share
     group_index = {g: i for i, g in enumerate(GROUPS)}
     face_group = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
     p = max(a.iso_pos_m.shape[0] for a in arrays)
@@ -165,8 +165,13 @@ def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     per_mode = {q: np.column_stack([iso[f"{q}_{m}_{unit}"] for m in kernel.ISO_MODES])
                 for q, unit in (("k", "n_m"), ("c_low", "n_s_m"), ("travel", "m"))}  # (n, 4) per quantity
     inertia = np.column_stack([body["jx_kg_m2"], body["jy_kg_m2"], body["jz_kg_m2"]])
-    mass, stiff, damp = analysis.linear_matrices_batch([d.mass_kg for d in designs], inertia, iso_pos,
-                                                       per_mode["k"][:, :3], per_mode["c_low"][:, :3], mask)
+    # M, K, C depend on the body and isolator records and points alone: assembled once per
+    # distinct triple (designs that share those parts share the objects, compile_designs)
+    first: dict = {}
+    which = np.array([first.setdefault((id(a.body), id(a.isolators), id(a.iso_pos_m)), i) for i, a in enumerate(arrays)])
+    u = np.unique(which)
+    mass, stiff, damp = (m[np.searchsorted(u, which)] for m in analysis.linear_matrices_batch(
+        [designs[i].mass_kg for i in u], inertia[u], iso_pos[u], per_mode["k"][u, :3], per_mode["c_low"][u, :3], mask[u]))
     return LinearSystem(
         mass, stiff, damp, iso_pos, mask,
         np.stack([geometry.corners(d.size_m) for d in designs]),
