@@ -128,8 +128,11 @@ def _compare(a, b):
 def test_worker_count_and_chunk_size_do_not_change_results(tmp_path, clean):
     run_sweep(SMALL, tmp_path / "a", chunk_size=2, workers=1)
     run_sweep(SMALL, tmp_path / "b", chunk_size=7, workers=2)
+    # one chunk on two workers: its kernel runs its designs on both cores (LocalExecutor)
+    run_sweep(SMALL, tmp_path / "c", chunk_size=10_000, workers=2)
     _compare(table(tmp_path / "a"), clean)
     _compare(table(tmp_path / "b"), clean)
+    _compare(table(tmp_path / "c"), clean)
 
 
 def test_kill_and_resume_gives_the_clean_table(tmp_path):

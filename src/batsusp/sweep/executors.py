@@ -79,6 +79,14 @@ class LocalExecutor:
         single-threaded kernel. The kernel releases the GIL, so one chunk's Python work
         (designs, arrays, metric rows, Parquet) runs while another integrates, instead of every
         core waiting on it (stacked sweep: ~10 % faster than one chunk at a time on two threads).
+
+    Notes
+    -----
+    A sweep with fewer chunks than workers (a handful of designs, or one long test) would leave
+    workers idle: each chunk's kernel then gets the idle workers' cores as threads of its own
+    (it runs its designs in parallel, one design per thread), ``workers // chunks`` each. A
+    design's run is one trajectory and cannot be split, so n designs on w cores scale by
+    n / ⌈n / w⌉ at best: 2 designs on 2 cores 2×, 3 designs 1.5× (benchmarks/README.md).
     """
 
     def __init__(self, workers: int | None = None):
@@ -92,8 +100,13 @@ class LocalExecutor:
 
         n_workers = max(1, min(self.workers or numba.config.NUMBA_NUM_THREADS, numba.config.NUMBA_NUM_THREADS))
 
+        todo = list(todo)
+        # a per-thread setting: the workers, not one kernel, share the cores, unless there are
+        # fewer chunks than workers (then each kernel takes its share of the idle ones)
+        kernel_threads = max(1, n_workers // max(1, min(len(todo), n_workers)))
+
         def work(i):
-            numba.set_num_threads(1)  # a per-thread setting: the workers, not one kernel, share the cores
+            numba.set_num_threads(kernel_threads)
             return task(i)
 
         queue = iter(todo)
