@@ -5,6 +5,7 @@ its linear regime (below the damping breakpoint, in compression), which each tes
 its time-domain run before comparing.
 """
 
+import dataclasses
 import doctest
 
 import numpy as np
@@ -218,6 +219,29 @@ def test_batched_and_distinct_systems_agree_with_single_designs():
             assert sine_batch[key][i] == pytest.approx(one[key][0], rel=1e-12)
     assert batch["response_grms_z"][2] != pytest.approx(batch["response_grms_z"][0], rel=1e-3)
     assert np.isnan(batch["bump_x_expected_peak_over_engage"][0]) and batch["bump_x_expected_peak_over_engage"][1] > 0
+
+
+def test_linear_system_shares_parts_by_value_and_equals_each_design_alone():
+    """linear_system compiles the parts its designs have equal by value once (designs built one by
+    one share no objects): every field equals the design's own one-design system, across
+    isolator parts and counts, stop materials, sheets, engage fractions and damping."""
+    from batsusp.sweep import plan_sweep
+
+    from conftest import TESTS
+
+    plan = plan_sweep(TESTS / "data" / "sweep_small.yaml")
+    designs = [plan.space.design(i) for i in range(len(plan.space))]
+    designs[1] = dataclasses.replace(designs[1], damping=dataclasses.replace(designs[1].damping, zeta_low=0.07))
+    batch = linear.linear_system(designs)
+    assert len(np.unique(batch.stiffness.reshape(len(designs), -1), axis=0)) > 1
+    assert len(np.unique(batch.damping.reshape(len(designs), -1), axis=0)) > 2
+    for i, d in enumerate(designs):
+        one = linear.linear_system([d])
+        for f in linear._ARRAY_FIELDS:
+            mine, ref = getattr(batch, f)[i], getattr(one, f)[0]
+            if mine.ndim:  # padded to the batch's longest: the design's own rows first
+                mine = mine[:ref.shape[0]]
+            assert np.array_equal(mine, ref), (i, f)
 
 
 def test_docstring_examples():

@@ -35,6 +35,7 @@ Whether the linear answer holds is :func:`linear_valid`'s question; it says so p
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -117,6 +118,31 @@ def _padded(rows, width, fill, tail=()):
     return out
 
 
+def _sharing_parts(designs: list) -> list:
+    """Shallow copies of ``designs`` in which parts equal by value are one object (the isolator,
+    the clearances, the damping, the travel factors, each stop group), so that
+    :func:`batsusp.model.design.compile_designs`, which shares its work by identity, compiles
+    each once: designs built one by one (``Space.design``) share no objects but most values."""
+    reps: dict = {}
+    out = []
+    for d in designs:
+        c = copy.copy(d)
+        iso = d.isolator
+        c.isolator = reps.setdefault(("isolator", iso.part, iso.analogue, tuple(sorted(iso.values.items())),
+                                      tuple(sorted(iso.sources.items()))), iso)
+        c.clearance_m = reps.setdefault(("clearance", tuple(sorted(d.clearance_m.items()))), d.clearance_m)
+        dm = d.damping
+        c.damping = reps.setdefault(("damping", dm.zeta_low, dm.zeta_high, dm.breakpoint_frac, dm.extra_zeta,
+                                     dm.constant_zeta), dm)
+        if d.travel_scale is not None:
+            c.travel_scale = reps.setdefault(("travel", tuple(sorted(d.travel_scale.items()))), d.travel_scale)
+        c.bumps = {g: reps.setdefault(("group", g, id(b.material), tuple(b.points), b.engage_frac, b.sheets,
+                                       b.sheet_thickness_m, b.area_m2, b.stiffness_n_m, b.zeta), b)
+                   for g, b in d.bumps.items()}
+        out.append(c)
+    return out
+
+
 def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     """Stack designs' linearised matrices, isolator, corner and stop points, and limits.
 
@@ -153,7 +179,7 @@ def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     designs = [designs] if isinstance(designs, Design) else list(designs)
     if not designs:
         raise BatsuspError("linear_system: no designs")
-    arrays = compile_designs(designs, stiffness_set)  # once per part the designs share
+    arrays = compile_designs(_sharing_parts(designs), stiffness_set)  # once per part equal by value
     group_index = {g: i for i, g in enumerate(GROUPS)}
     face_group = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
     p = max(a.iso_pos_m.shape[0] for a in arrays)
