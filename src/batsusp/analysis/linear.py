@@ -123,21 +123,27 @@ def _sharing_parts(designs: list) -> list:
     the clearances, the damping, the travel factors, each stop group), so that
     :func:`batsusp.model.design.compile_designs`, which shares its work by identity, compiles
     each once: designs built one by one (``Space.design``) share no objects but most values."""
-    reps: dict = {}
+    reps: dict = {}  # value key -> the part that stands for it
+    seen: dict = {}  # id(part) -> its representative (every design lives through this call)
+
+    def rep(part, key):
+        got = seen.get(id(part))
+        if got is None:
+            got = seen[id(part)] = reps.setdefault(key(part), part)
+        return got
+
     out = []
     for d in designs:
         c = copy.copy(d)
-        iso = d.isolator
-        c.isolator = reps.setdefault(("isolator", iso.part, iso.analogue, tuple(sorted(iso.values.items())),
-                                      tuple(sorted(iso.sources.items()))), iso)
-        c.clearance_m = reps.setdefault(("clearance", tuple(sorted(d.clearance_m.items()))), d.clearance_m)
-        dm = d.damping
-        c.damping = reps.setdefault(("damping", dm.zeta_low, dm.zeta_high, dm.breakpoint_frac, dm.extra_zeta,
-                                     dm.constant_zeta), dm)
+        c.isolator = rep(d.isolator, lambda i: ("isolator", i.part, i.analogue, tuple(sorted(i.values.items())),
+                                                tuple(sorted(i.sources.items()))))
+        c.clearance_m = rep(d.clearance_m, lambda m: ("clearance", tuple(sorted(m.items()))))
+        c.damping = rep(d.damping, lambda m: ("damping", m.zeta_low, m.zeta_high, m.breakpoint_frac, m.extra_zeta,
+                                              m.constant_zeta))
         if d.travel_scale is not None:
-            c.travel_scale = reps.setdefault(("travel", tuple(sorted(d.travel_scale.items()))), d.travel_scale)
-        c.bumps = {g: reps.setdefault(("group", g, id(b.material), tuple(b.points), b.engage_frac, b.sheets,
-                                       b.sheet_thickness_m, b.area_m2, b.stiffness_n_m, b.zeta), b)
+            c.travel_scale = rep(d.travel_scale, lambda t: ("travel", tuple(sorted(t.items()))))
+        c.bumps = {g: rep(b, lambda b, g=g: ("group", g, id(b.material), tuple(b.points), b.engage_frac, b.sheets,
+                                             b.sheet_thickness_m, b.area_m2, b.stiffness_n_m, b.zeta))
                    for g, b in d.bumps.items()}
         out.append(c)
     return out
