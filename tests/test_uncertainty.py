@@ -210,7 +210,7 @@ def test_summary_ranks_by_robustness(robust_runs):
 
     a, _, _ = robust_runs
     text = summary_table(a)
-    assert "designs by robustness (6 tolerance samples each" in text
+    assert "designs by robustness (up to 6 tolerance samples each, until decided" in text
     assert text.splitlines()[0].split() == ["input", "designs", "feasible", "robust"]
     ranked = [r["p_feasible_all_inputs"] for r in robust_ranking(a, n=50).rows]
     assert ranked == sorted(ranked, reverse=True)

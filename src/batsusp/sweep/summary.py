@@ -142,7 +142,8 @@ def robust_ranking(df, n: int = 10):
     return Table("robust", rows, [Column("p_feasible_all_inputs", "p", fmt=".2f"), Column("feasible_robust", "robust"),
                                   Column("feasible", "nominal"), Column("fragile_to", align="<"),
                                   Column("design_id", align="<"), Column("label", align="<")],
-                 title=f"designs by robustness ({samples} tolerance samples each; p = share feasible under every input):")
+                 title=f"designs by robustness (up to {samples} tolerance samples each, until decided; "
+                       "p = share feasible under every input):")
 
 
 #: the trade-off's objectives, all minimised (columns of :func:`trade_table`)

@@ -415,12 +415,13 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
     {'top': ('HT-1260', 3, 4), 'bottom': ('HT-1260', 3, 4)}
     """
     def robust_ok(d, rows, inps):
+        """(robust under ``inps``, tolerance samples run): sampling stops once decided."""
         if robust is None or not inps:
-            return True
+            return True, 0
         from ..sweep.robust import add_robust_columns
 
         add_robust_columns(rows, [d], inps, robust)
-        return all(r["feasible_robust"] for r in rows)
+        return all(r["feasible_robust"] for r in rows), sum(r["samples_used"] for r in rows)
 
     severe = inputs[0]
     options = {g: _direction_options(design, g, engage_frac[g], materials, areas_in2) for g in DIRECTIONS}
@@ -470,13 +471,16 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
         first_failure = first_failure or next((r["reasons"] for r in rows if not r["feasible"]), None)
         severe_ok += sum(bool(r["feasible"]) for r in rows)
         for k in (k for k, r in enumerate(rows) if r["feasible"]):
-            if not robust_ok(designs[k], [rows[k]], [severe]):
-                n_eval += robust.samples
+            ok, used = robust_ok(designs[k], [rows[k]], [severe])
+            n_eval += used
+            if not ok:
                 continue
             # "best" means feasible under every input: a pick that fails another one is passed over
             others = evaluate_designs([designs[k]], inputs[1:])
-            n_eval += len(others) * (1 + (robust.samples if robust is not None else 0))
-            if all(r["feasible"] for r in others) and robust_ok(designs[k], others, inputs[1:]):
+            n_eval += len(others)
+            ok, used = robust_ok(designs[k], others, inputs[1:]) if all(r["feasible"] for r in others) else (False, 0)
+            n_eval += used
+            if ok:
                 pick, out = designs[k], {severe.name: rows[k], **{r["input"]: r for r in others}}
                 break
         if pick is not None:

@@ -126,8 +126,9 @@ def write_report(out_dir, top: int = _TOP) -> Path:
         figures.append(path)
         lines += ["## Trade-off", "", f"{int(t['feasible_all'].sum())} designs are feasible under every input, "
                   f"{int(t['pareto'].sum())} of them on the Pareto front of {sev} peak, {typ} peak and silicone area.",
-                  *([f"Colour: p_feasible, the share of each design's {int(t['robust_samples'].iloc[0])} tolerance "
-                     f"samples feasible under every input; {int(feasible_all_inputs(df, 'feasible_robust').sum())} designs are "
+                  *([f"Colour: p_feasible, the share of each design's tolerance samples (up to "
+                     f"{int(t['robust_samples'].iloc[0])}, sampled until the verdict is decided) feasible under every "
+                     f"input; {int(feasible_all_inputs(df, 'feasible_robust').sum())} designs are "
                      "feasible_robust under every input."] if "p_feasible_all_inputs" in t.columns else []),
                   "", f"![trade-off]({path.name})", ""]
     if study:
