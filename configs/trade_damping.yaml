@@ -1,5 +1,5 @@
 # Trade study of section 7.5.2 (Figs 7-39/7-40): supplementary damping. Single-battery Design F
-# with its silicone stops from `batsusp optimize-bumpstop configs/single_F.yaml` (top HT-1260),
+# with its silicone stops from `batsusp optimize-bumpstop configs/single_F.yaml --engage 0.5` (top HT-1260),
 # the overall damping ratio raised by 5, 10, 15 and 25 %. `batsusp sweep` then
 # `batsusp report results/trade-damping` overlays the severe-shock SRS and the vibration PSD.
 name: trade-damping

@@ -141,6 +141,7 @@ def _short_config(tmp_path, **change):
     cfg = yaml.safe_load((CONFIGS / "single_F.yaml").read_text())
     cfg["inputs"] = SHORT
     cfg["bump_stops"] = {"x": {**cfg["bump_stops"]["x"], "engage_frac": 0.4}}
+    del cfg["engage_frac"]  # single_F searches its engage (test_engage_auto); these test the given ones
     cfg.update(change)
     path = tmp_path / "f.yaml"
     path.write_text(yaml.safe_dump(cfg))

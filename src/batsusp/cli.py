@@ -41,26 +41,35 @@ _BatsuspGroup.group_class = _BatsuspGroup
 # --------------------------------------------------------------------------- option types
 
 class _EngageType(click.ParamType):
-    """``x=0.5,top=0.75``: engage fractions (0..1 of rated travel) by direction; the directions
-    not given keep their defaults (the config's, else 0.5)."""
+    """``x=0.5,top=auto``: engage fractions (0..1 of rated travel) by direction, ``auto`` to
+    search one (docs/engage_auto.md), or ``auto`` or one fraction alone for every direction; the directions not
+    given keep their defaults (the config's ``engage_frac:``, else its stop's, else 0.5)."""
 
-    name = "DIR=FRAC,…"
+    name = "auto|FRAC|DIR=FRAC|auto,…"
 
     def convert(self, value, param, ctx):
         if isinstance(value, dict):
             return value
-        from .tools.optimize import DIRECTIONS
+        from .tools.optimize import AUTO, DIRECTIONS
 
+        if str(value).strip() == AUTO:
+            return {g: AUTO for g in DIRECTIONS}
+        if "=" not in str(value):  # one fraction for every direction
+            value = ",".join(f"{g}={str(value).strip()}" for g in DIRECTIONS)
         out = {}
         for part in str(value).split(","):
             key, _, text = part.partition("=")
             key = key.strip()
             if key not in DIRECTIONS:
-                self.fail(f"{value!r}: direction {key!r}; allowed: {', '.join(DIRECTIONS)} (e.g. x=0.5,top=0.75)", param, ctx)
+                self.fail(f"{value!r}: direction {key!r}; allowed: {', '.join(DIRECTIONS)} (e.g. x=0.5,top=auto, "
+                          f"or auto alone)", param, ctx)
+            if text.strip() == AUTO:
+                out[key] = AUTO
+                continue
             try:
                 out[key] = float(text)
             except ValueError:
-                self.fail(f"{value!r}: {part!r} needs a number, e.g. {key}=0.5", param, ctx)
+                self.fail(f"{value!r}: {part!r} needs a number or auto, e.g. {key}=0.5", param, ctx)
             if not 0 <= out[key] <= 1:
                 self.fail(f"{value!r}: {key}={out[key]:g} must lie in 0..1 (fraction of rated travel)", param, ctx)
         return out
@@ -339,7 +348,8 @@ def _write_config(path: Path, data: dict):
     path.write_text(yaml.safe_dump(data, sort_keys=False))
 
 
-_ENGAGE_HELP = "Engage fractions, e.g. x=0.5,y=0.5,top=0.5,bottom=0.5 [default: the config's, else 0.5]."
+_ENGAGE_HELP = ("Engage fractions, e.g. x=0.5,top=auto, or auto (search every direction's on a 0.05 grid: "
+                "docs/engage_auto.md) [default: the config's engage_frac:, else its stops', else 0.5].")
 
 
 @main.command("tune-linear")
@@ -357,7 +367,7 @@ def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
     from .inputs.records import input_spec_with_scale, load_input
     from .model.config import load_config, load_yaml
     from .model.design import design_from_config
-    from .tools.optimize import engage_defaults, tune_linear, tune_table, tuned_config
+    from .tools.optimize import resolve_engage, tune_linear, tune_table, tuned_config
 
     cfg = load_config(config)
     design = design_from_config(cfg)
@@ -365,8 +375,9 @@ def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
     inp = load_input(spec, base_dir=resolve_config(config).resolve().parent, key="--input",
                      mass_kg=cfg.battery.mass_kg)
     _compile_notice()
-    res = tune_linear(design, inp, {**engage_defaults(design), **(engage or {})})
-    _emit(tune_table(res, design, inp.name), fmt)
+    eng, source = resolve_engage(design, cfg.engage_frac, engage)
+    res = tune_linear(design, inp, eng)
+    _emit(tune_table(res, design, inp.name, source), fmt)
     out = Path(out_dir)
     _write_config(out / "tuned.yaml", tuned_config(res.design, {**load_yaml(config), "name": f"{cfg.name}-tuned"},
                                                    input_name, spec))
@@ -379,7 +390,7 @@ def tune_linear_cmd(config, out_dir, engage, input_name, input_scale, fmt):
 @click.argument("config", type=click.Path(dir_okay=False))
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True)
 @click.option("--engage", type=_EngageType(), default=None, help=_ENGAGE_HELP)
-@click.option("--exhaustive", is_flag=True, help="Also search the whole discrete stop space and report its Pareto front.")
+@click.option("--exhaustive", is_flag=True, help="Also search the whole discrete stop space (at the pick's engage where it was searched) and report its Pareto front.")
 @click.option("--materials", type=_MaterialsType(), default=None,
               help="Comma-separated materials to consider [default: the whole catalogue].")
 @click.option("--areas-in2", type=_NumbersType(), default="6,12,18", show_default=True,
@@ -396,11 +407,11 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
     from .model.design import design_from_config
     from .tools.optimize import (
         design_to_config,
-        engage_defaults,
         exhaustive_tables,
         flow_chart,
         flow_table,
         materials_soft_to_hard,
+        resolve_engage,
         shocks_first,
         with_bumps,
     )
@@ -408,7 +419,7 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
     cfg = load_config(config)
     full = design_from_config(cfg)
     design = with_bumps(full, {})
-    eng = {**engage_defaults(full), **(engage or {})}
+    eng, source = resolve_engage(full, cfg.engage_frac, engage)
     mats = materials or materials_soft_to_hard()
     base = resolve_config(config).resolve().parent
     inputs = shocks_first([load_input(s, base_dir=base, key=f"inputs[{i}]", mass_kg=cfg.battery.mass_kg)
@@ -421,7 +432,7 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
     out = Path(out_dir)
     if res.design is None:
         raise EmptyResultError(f"no feasible bump stop design after {res.evaluations} simulations: {res.reason}")
-    tables = [flow_table(res, cfg.name)]
+    tables = [flow_table(res, cfg.name, source)]
     _write_config(out / "optimized.yaml", design_to_config(res.design, {**load_yaml(config), "name": f"{cfg.name}-optimized"}))
     wrote = [out / "optimized.yaml"]
     if exhaustive:
@@ -429,7 +440,9 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
         from .model.space import design_id, design_params
         from .tools.optimize import DIRECTIONS, exhaustive as search
 
-        front = search(design, inputs, eng, mats, areas_in2, skip={g for g in DIRECTIONS if g not in res.design.bumps})
+        # a searched engage is the pick's here: the exhaustive search spans the stop options at it
+        fixed = {g: res.design.bumps[g].engage_frac if g in res.design.bumps else eng[g] for g in DIRECTIONS}
+        front = search(design, inputs, fixed, mats, areas_in2, skip={g for g in DIRECTIONS if g not in res.design.bumps})
         pick = design_id(design_params(res.design))
         tables += exhaustive_tables(front, pick)
         front.to_parquet(out / "exhaustive.parquet")

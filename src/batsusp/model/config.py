@@ -76,6 +76,7 @@ class BumpStopConfig(_Strict):
 
 
 _GroupName = Literal["x", "y", "top", "bottom"]
+_Fraction = Annotated[float, Field(ge=0, le=1)]
 
 
 class ToleranceConfig(_Strict):
@@ -184,7 +185,29 @@ class DesignConfig(_Strict):
 
 
     requirements: RequirementsConfig | None = None  # the battery's limits (batsusp.model.requirements)
+    #: the engage fractions tune-linear and optimize-bumpstop design the stops with (their
+    #: ``--engage`` overrides it): ``auto`` (searched on a grid, docs/engage_auto.md), a fraction
+    #: of the rated travel, or per direction (x, y, top, bottom) either; a direction left out
+    #: keeps its stop's own engage_frac, else 0.5. simulate and sweep use the stops' own.
+    engage_frac: Union[Literal["auto"], _Fraction, dict[_GroupName, Union[Literal["auto"], _Fraction]]] | None = None
     sweep: dict[str, Any] | None = None
+
+    @field_validator("engage_frac", mode="before")
+    @classmethod
+    def _engage(cls, v):
+        allowed = "allowed: auto, a fraction 0..1 of the rated travel, or a mapping of x, y, top, bottom to either"
+        if v is None or v == "auto":
+            return v
+        if isinstance(v, dict):
+            for g, e in v.items():
+                if g not in ("x", "y", "top", "bottom"):
+                    raise ValueError(f"direction {g!r}; {allowed}")
+                if e != "auto" and (isinstance(e, bool) or not isinstance(e, (int, float)) or not 0 <= e <= 1):
+                    raise ValueError(f"{g}: {e!r}; {allowed}")
+            return v
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 <= v <= 1:
+            raise ValueError(allowed)
+        return v
 
     @field_validator("initial_state")
     @classmethod

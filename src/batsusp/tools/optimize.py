@@ -30,6 +30,12 @@ _POINT_SETS = {
 }
 _AREAS_IN2 = (6.0, 12.0, 18.0)
 _DEFAULT_LINEAR_POINTS = {"x": [1, 5, 11, 15], "y": [1, 5, 26, 30], "top": [1, 5, 26, 30], "bottom": [1, 5, 26, 30]}
+#: the engage fractions (of the rated travel) ``auto`` searches: 0.05 steps in (0, 1]. For the
+#: thesis' isolators (0.8-1.0 in travel) a step moves the engage gap by under 0.05 in, less than
+#: half a 0.125 in sheet, so every sheet count that fits a clearance is reached at some grid
+#: fraction (docs/engage_auto.md)
+ENGAGE_GRID = tuple(round(0.05 * k, 2) for k in range(1, 21))
+AUTO = "auto"
 
 
 def mode_of(design: Design, direction: str) -> str:
@@ -52,6 +58,11 @@ class TuneResult:
     notes: list = field(default_factory=list)
     use_frac: dict = field(default_factory=dict)  # direction -> its first limit's use (travel or wall), tuned
     row: dict = field(default_factory=dict)  # the tuned design's metric row (its verdict)
+    #: direction -> the engage fractions searched (``engage: auto``: the grid fractions whose gap
+    #: fits inside the clearance)
+    searched: dict = field(default_factory=dict)
+    #: the larger engages tuned first and not taken: (direction -> engage, why not)
+    passed_over: list = field(default_factory=list)
 
     @property
     def feasible(self) -> bool:
@@ -71,7 +82,8 @@ def _limit_use(row: dict, design: Design, direction: str) -> tuple[float, str]:
 
 
 def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = None, tol: float = 0.01,
-                k_min: float = 1e3, k_max: float = 1e10, candidates: int = 8, passes: int = 6) -> TuneResult:
+                k_min: float = 1e3, k_max: float = 1e10, candidates: int = 8, passes: int = 6,
+                grid=ENGAGE_GRID) -> TuneResult:
     """Linear stop stiffness per direction so that each direction uses its first limit — the
     rated isolator travel of the mode it loads, or its wall clearance, whichever it reaches
     first — to within ``tol`` below it (section 7.1, :func:`_limit_use`).
@@ -92,7 +104,13 @@ def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = No
         The shock the stops are tuned under.
     engage_frac : dict, optional
         Direction (x, y, top, bottom) -> engage distance as a fraction of the rated travel of
-        the mode it loads (default: the design's own stop's, else 0.5).
+        the mode it loads, or ``"auto"`` to search it on ``grid`` (default: the design's own
+        stop's, else 0.5). Linear stops have no silicone area, so every engage ties on the flow
+        chart's criterion and its tie rule decides: the largest engage whose tuned design is
+        feasible. The searched directions step down the grid together, each at the largest
+        fraction not above the step whose gap fits inside its clearance, and the first
+        feasible tuning is the result (``searched`` and ``passed_over`` say what was tried); a
+        direction a tuning left without a stop no longer makes a step a new one.
     tol : float
         Each direction ends within ``tol`` (fraction) below its first limit.
     k_min, k_max : float
@@ -101,6 +119,8 @@ def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = No
         Stiffnesses evaluated per bracketing round, as one kernel batch.
     passes : int
         Rounds over the directions (the stops couple through rotation).
+    grid : sequence of float
+        The engage fractions an ``"auto"`` direction searches (default :data:`ENGAGE_GRID`).
 
     Returns
     -------
@@ -134,6 +154,43 @@ def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = No
     """
     engage = {g: (engage_frac or {}).get(g, design.bumps[g].engage_frac if g in design.bumps else 0.5)
               for g in DIRECTIONS}
+    auto = [g for g in DIRECTIONS if engage[g] == AUTO]
+    if not auto:
+        return _tune_at(design, severe, engage, tol, k_min, k_max, candidates, passes)
+    travel = design.travel_m()
+    fits = {g: [e for e in grid if e * travel[GROUP_MODE_AXIS[g]] < design.clearance_m[g]] for g in auto}
+    for g in auto:
+        if not fits[g]:
+            raise BatsuspError(f"tune-linear: {g}: no engage fraction of the grid ({grid[0]:g}-{grid[-1]:g}) leaves its "
+                               f"gap inside the {design.clearance_m[g] / IN_M:.3f} in clearance")
+    passed, seen, res, taken = [], [], None, None
+    loose: set = set()  # searched directions a tuning left without a stop: their engage changes nothing
+    for step in sorted(grid, reverse=True):
+        trial = {**engage, **{g: max((e for e in fits[g] if e <= step), default=min(fits[g])) for g in auto}}
+        at = {g: trial[g] for g in auto if g not in loose}
+        if at in seen:
+            continue
+        seen.append(at)
+        try:
+            tuned = _tune_at(design, severe, trial, tol, k_min, k_max, candidates, passes)
+        except BatsuspError as exc:
+            passed.append((at, str(exc)))
+            continue
+        loose |= {g for g in auto if tuned.stiffness_n_m[g] is None}
+        at = {g: e for g, e in at.items() if g not in loose}
+        seen.append(at)
+        res, taken = tuned, at
+        if tuned.feasible:
+            break
+        passed.append((at, tuned.row["reasons"]))
+    if res is None:
+        raise BatsuspError(f"tune-linear: no engage fraction of the grid can be tuned; at the smallest: {passed[-1][1]}")
+    res.searched, res.passed_over = fits, [p for p in passed if p[0] != taken]
+    return res
+
+
+def _tune_at(design: Design, severe: TrayInput, engage: dict, tol, k_min, k_max, candidates, passes) -> TuneResult:
+    """:func:`tune_linear` at given engage fractions."""
     for g in DIRECTIONS:
         travel = design.travel_m()[GROUP_MODE_AXIS[g]]
         if engage[g] * travel >= design.clearance_m[g]:
@@ -252,6 +309,38 @@ def _direction_options(design: Design, direction: str, engage_frac: float, mater
     return out
 
 
+def engage_grid(design: Design, direction: str, materials=None, grid=ENGAGE_GRID) -> list[float]:
+    """The fractions of ``grid`` at which at least one sheet of some material fits beside the
+    engage gap (gap + one sheet ≤ the direction's clearance): what ``engage: auto`` searches
+    for a silicone stop.
+
+    Examples
+    --------
+    Design F's 0.94 in tension travel in a 0.75 in top clearance: with 0.125 in sheets the
+    gap may take up to 0.665 of the travel, so 0.05 ... 0.65.
+
+    >>> from batsusp import design_from_config, load_config
+    >>> d = design_from_config(load_config("single_F"))
+    >>> engage_grid(d, "top", [catalog.silicone("HT-1260")])
+    [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65]
+    """
+    mats = materials or materials_soft_to_hard()
+    return [e for e in grid if any(_fewest_sheets(design, direction, m, e) is not None for m in mats)]
+
+
+def _engage_options(design: Design, direction: str, engage, materials=None, areas_in2=_AREAS_IN2, point_sets=None,
+                    grid=ENGAGE_GRID) -> list:
+    """:func:`_direction_options` at one engage fraction, or for ``engage == "auto"`` at every
+    fraction of :func:`engage_grid`, in the flow chart's order with the searched engage
+    (:func:`_option_key`: least area, then the larger engage, fewest points, softest)."""
+    if engage != AUTO:
+        return _direction_options(design, direction, engage, materials, areas_in2, point_sets)
+    rank = {m.name: i for i, m in enumerate(materials or materials_soft_to_hard())}
+    opts = [b for e in engage_grid(design, direction, materials, grid)
+            for b in _direction_options(design, direction, e, materials, areas_in2, point_sets)[1:]]
+    return [None] + sorted(opts, key=lambda b: _option_key(b, rank, True))
+
+
 def _option_limits(design: Design, direction: str, engage_frac: float, materials=None, areas_in2=_AREAS_IN2) -> list[str]:
     """Why the flow chart has fewer options for a direction than materials × areas × point
     sets, each limit with its numbers: areas over the largest area one point carries (Eq 5-34),
@@ -318,27 +407,38 @@ class FlowResult:
     evaluations: int
     trail: list  # (options index per direction, feasible) per round
     reason: str = ""
+    #: direction -> the engage fractions searched (``engage: auto``; the grid fractions that leave
+    #: room for one sheet)
+    searched: dict = field(default_factory=dict)
+    #: designs of the pick's total area with a larger summed searched engage, simulated before it
+    #: and not feasible (the tie rule's evidence)
+    larger_engage_failed: int = 0
 
 
 def _area_in2(b) -> float:
     return 0.0 if b is None else b.area_m2 / IN2_M2 * len(b.points) * len(geometry.GROUP_FACES[b.group])
 
 
-def _option_key(b, rank) -> tuple:
-    """Flow chart order of one direction's option: least silicone, fewest points, softest material."""
+def _option_key(b, rank, searched: bool = False) -> tuple:
+    """Flow chart order of one direction's option: least silicone, then (where the engage is
+    searched, ``engage: auto``) the larger engage, fewest points, softest material. The engage
+    enters as whole percent (grid fractions are exact there), so summed keys compare exactly."""
     if b is None:
-        return (0.0, 0, 0)
-    return (round(_area_in2(b), 9), len(b.points), rank[b.material.name] + 1)
+        return (0.0, 0, 0, 0)
+    return (round(_area_in2(b), 9), -round(100 * b.engage_frac) if searched else 0, len(b.points),
+            rank[b.material.name] + 1)
 
 
-def _in_flow_order(option_lists: list, rank) -> "itertools.Iterator":
+def _in_flow_order(option_lists: list, rank, searched=None) -> "itertools.Iterator":
     """Joint options (one per direction) in order of the summed keys of :func:`_option_key`
-    (total area, then total points, then summed softness rank), generated lazily best-first,
-    so the product of the lists is never built."""
+    (total area, then the summed engage of the searched directions, largest first, then total
+    points, then summed softness rank), generated lazily best-first, so the product of the lists
+    is never built. ``searched``: per list, whether its direction's engage is searched."""
     import heapq
 
-    lists = [sorted(opts, key=lambda b: _option_key(b, rank)) for opts in option_lists]
-    keys = [[_option_key(b, rank) for b in opts] for opts in lists]
+    searched = searched or [False] * len(option_lists)
+    lists = [sorted(opts, key=lambda b, a=a: _option_key(b, rank, a)) for opts, a in zip(option_lists, searched)]
+    keys = [[_option_key(b, rank, a) for b in opts] for opts, a in zip(lists, searched)]
 
     def total(idx):
         return tuple(map(sum, zip(*(keys[d][i] for d, i in enumerate(idx)))))
@@ -357,7 +457,8 @@ def _in_flow_order(option_lists: list, rank) -> "itertools.Iterator":
 
 
 def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, materials=None,
-               areas_in2=_AREAS_IN2, max_rounds: int = 200, batch: int = 128, robust=None) -> FlowResult:
+               areas_in2=_AREAS_IN2, max_rounds: int | None = None, batch: int = 128, robust=None,
+               grid=ENGAGE_GRID) -> FlowResult:
     """The bump stop flow chart of Fig 7-1.
 
     1. Which directions need a stop: every direction starts with none; after each severe-shock
@@ -373,6 +474,14 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
        step 1 ends once no direction's constraint fails, and step 2 searches its options for
        the first design that also meets the requirements.
 
+    A direction whose engage is ``"auto"`` has its options at every fraction of ``grid`` that
+    leaves room for one sheet (:func:`engage_grid`), ordered by area, then the larger engage
+    (:func:`_option_key`); both steps then run over those options, so the pick is the least-area
+    feasible design over the grid, and of the designs of that area the one with the largest
+    summed engage (fewer contacts in typical shocks, thesis section 7.5.1), then the flow
+    chart's own order. It equals the least-area pick of the flow chart run at every grid
+    combination with ties to the larger engage (tests/test_engage_auto.py).
+
     Parameters
     ----------
     design : batsusp.model.design.Design
@@ -380,19 +489,23 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
     inputs : list of TrayInput
         The first shock is the severe one; the pick must be feasible under every input.
     engage_frac : dict
-        Direction -> engage fraction of the rated travel.
+        Direction -> engage fraction of the rated travel, or ``"auto"`` to search it on ``grid``.
     materials : list of str, optional
         Silicones to choose from, soft to hard (default: every catalogue silicone).
     areas_in2 : sequence of float
         Areas per point (in²) to choose from.
-    max_rounds : int
-        Rounds of step 1 before giving up.
+    max_rounds : int, optional
+        Rounds of step 1 before giving up (default: no limit; step 1 ends anyway once a failing
+        direction has no option left, each round moving at least one direction on by one).
     batch : int
         Joint options simulated per kernel batch in step 2.
     robust : batsusp.model.config.UncertaintyConfig, optional
         Step 2 takes the first joint option that is ``feasible_robust`` (p_feasible ≥
         p_required over its tolerance samples, :mod:`batsusp.sweep.robust`) under every input,
         not just nominally feasible; the rows then carry the robust columns. Step 1 stays nominal.
+    grid : sequence of float
+        The engage fractions an ``"auto"`` direction searches (default :data:`ENGAGE_GRID`,
+        0.05 steps in (0, 1]).
 
     Returns
     -------
@@ -423,12 +536,13 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
         return all(r["feasible_robust"] for r in rows)
 
     severe = inputs[0]
-    options = {g: _direction_options(design, g, engage_frac[g], materials, areas_in2) for g in DIRECTIONS}
+    options = {g: _engage_options(design, g, engage_frac[g], materials, areas_in2, grid=grid) for g in DIRECTIONS}
+    searched = {g: engage_grid(design, g, materials, grid) for g in DIRECTIONS if engage_frac[g] == AUTO}
     idx = {g: 0 for g in DIRECTIONS}
     trail = []
     last = None
     found = None
-    for _ in range(max_rounds):
+    for _ in (range(max_rounds) if max_rounds is not None else itertools.count()):
         cand = with_bumps(design, {g: options[g][idx[g]] for g in DIRECTIONS})
         row = evaluate_designs([cand], [severe])[0]
         trail.append((dict(idx), row["feasible"]))
@@ -441,25 +555,28 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
             found = cand  # the stops hold the pack; the battery's requirements are step 2's to meet
             break
         if not bad:
-            return FlowResult(None, {severe.name: row}, len(trail), trail, reason=row["reasons"])
+            return FlowResult(None, {severe.name: row}, len(trail), trail, reason=row["reasons"], searched=searched)
         exhausted = [g for g in bad if idx[g] + 1 >= len(options[g])]
         if exhausted:
             why = [f"{g}: all {len(options[g]) - 1} options tried" if len(options[g]) > 1 else
-                   "; ".join(_option_limits(design, g, engage_frac[g], materials, areas_in2)) or f"{g}: no option"
+                   "; ".join(_option_limits(design, g, grid[0] if engage_frac[g] == AUTO else engage_frac[g],
+                                            materials, areas_in2)) or f"{g}: no option"
                    for g in sorted(exhausted)]
             return FlowResult(None, {severe.name: row}, len(trail), trail,
                               reason=f"no option left for {', '.join(sorted(exhausted))} ({'; '.join(why)}); "
-                                     f"closest constraint: {_closest_failure(row)}")
+                                     f"closest constraint: {_closest_failure(row)}", searched=searched)
         for g in bad:
             idx[g] += 1
     if found is None:
-        return FlowResult(None, {severe.name: last}, len(trail), trail, reason="round limit reached")
+        return FlowResult(None, {severe.name: last}, len(trail), trail, reason="round limit reached", searched=searched)
     needed = [g for g in DIRECTIONS if g in found.bumps]
     rank = {m.name: i for i, m in enumerate(materials or materials_soft_to_hard())}
-    combos = _in_flow_order([options[g] for g in needed], rank)
+    auto = [engage_frac[g] == AUTO for g in needed]
+    combos = _in_flow_order([options[g] for g in needed], rank, auto)
     n_eval = len(trail)
     pick = None
     first_failure, severe_ok = None, 0
+    tried = []  # (total area, summed searched engage) of every joint option passed over
     while True:
         part = list(itertools.islice(combos, batch))
         if not part:
@@ -469,16 +586,17 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
         n_eval += len(designs)
         first_failure = first_failure or next((r["reasons"] for r in rows if not r["feasible"]), None)
         severe_ok += sum(bool(r["feasible"]) for r in rows)
-        for k in (k for k, r in enumerate(rows) if r["feasible"]):
-            if not robust_ok(designs[k], [rows[k]], [severe]):
+        for k, r in enumerate(rows):
+            if r["feasible"] and robust_ok(designs[k], [r], [severe]):
+                # "best" means feasible under every input: a pick that fails another one is passed over
+                others = evaluate_designs([designs[k]], inputs[1:])
+                n_eval += len(others) * (1 + (robust.samples if robust is not None else 0))
+                if all(o["feasible"] for o in others) and robust_ok(designs[k], others, inputs[1:]):
+                    pick, out = designs[k], {severe.name: r, **{o["input"]: o for o in others}}
+                    break
+            elif r["feasible"]:
                 n_eval += robust.samples
-                continue
-            # "best" means feasible under every input: a pick that fails another one is passed over
-            others = evaluate_designs([designs[k]], inputs[1:])
-            n_eval += len(others) * (1 + (robust.samples if robust is not None else 0))
-            if all(r["feasible"] for r in others) and robust_ok(designs[k], others, inputs[1:]):
-                pick, out = designs[k], {severe.name: rows[k], **{r["input"]: r for r in others}}
-                break
+            tried.append(_joint_key(part[k], auto, rank)[:2])
         if pick is not None:
             break
     if pick is None:
@@ -487,8 +605,15 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
                    else "feasible under every other input")) if severe_ok else
                f"no joint option of the stops for {', '.join(needed)} is feasible under {severe.name} "
                f"({n_eval - len(trail)} tried); the first in flow order fails: {first_failure}")
-        return FlowResult(None, {severe.name: last}, n_eval, trail, reason=why)
-    return FlowResult(pick, out, n_eval, trail)
+        return FlowResult(None, {severe.name: last}, n_eval, trail, reason=why, searched=searched)
+    area, engage = _joint_key([pick.bumps.get(g) for g in needed], auto, rank)[:2]
+    return FlowResult(pick, out, n_eval, trail, searched=searched,
+                      larger_engage_failed=sum(1 for a, e in tried if a == area and e < engage))
+
+
+def _joint_key(option, searched, rank) -> tuple:
+    """The summed :func:`_option_key` of one joint option (one stop or None per direction)."""
+    return tuple(map(sum, zip(*(_option_key(b, rank, a) for b, a in zip(option, searched)))))
 
 
 # --------------------------------------------------------------------------- exhaustive + Pareto
@@ -519,15 +644,31 @@ def exhaustive(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
     return out.reset_index()
 
 
-def _table_rows(design: Design) -> list[dict]:
-    """The chosen design in the form of Tables 7-2/7-4."""
+def _engage_choice(direction: str, bump, source: dict | None, searched: dict, taken: str) -> str:
+    """Why a direction has its engage, for the tables' ``engage_choice``: searched on the grid
+    (``taken``: by which rule) or where the fraction came from (:func:`resolve_engage`)."""
+    if direction in searched:
+        fit = searched[direction]
+        if bump is None:
+            return "auto: no stop needed"
+        return f"auto {fit[0]:g}-{fit[-1]:g}: {taken}"
+    if bump is None:
+        return "-"
+    return (source or {}).get(direction, "given")
+
+
+def _table_rows(design: Design, source: dict | None = None, searched: dict | None = None) -> list[dict]:
+    """The chosen design in the form of Tables 7-2/7-4, with why each engage (``engage_choice``)."""
     rows = []
     for g in DIRECTIONS:
         b = design.bumps.get(g)
+        choice = _engage_choice(g, b, source, searched or {}, "largest at least area")
         if b is None:
-            rows.append({"direction": g, "engage": "-", "material": "-", "thickness_in": "-", "sheets": 0, "points": "-"})
+            rows.append({"direction": g, "engage": "-", "engage_frac": None, "engage_choice": choice, "material": "-",
+                         "thickness_in": "-", "sheets": 0, "points": "-"})
             continue
-        rows.append({"direction": g, "engage": f"{b.engage_frac:.0%}",
+        rows.append({"direction": g, "engage": f"{b.engage_frac:.0%}", "engage_frac": float(b.engage_frac),
+                     "engage_choice": choice,
                      "material": "linear" if b.is_linear else b.material.name,
                      "thickness_in": "-" if b.is_linear else f"{b.sheet_thickness_m / IN_M:.3g}",
                      "sheets": 0 if b.is_linear else b.sheets, "points": ", ".join(map(str, b.points)),
@@ -564,10 +705,52 @@ def tuned_config(design: Design, base: dict, input_name, input_spec) -> dict:
 
 # --------------------------------------------------------------------------- the defaults both commands share
 
-def engage_defaults(design: Design, default: float = 0.5) -> dict:
-    """Engage fraction per direction: the design's own stop's, else ``default`` (0.5), as both
-    tune-linear and optimize-bumpstop start from (``--engage`` overrides them)."""
-    return {g: (design.bumps[g].engage_frac if g in design.bumps else default) for g in DIRECTIONS}
+def resolve_engage(design: Design, config=None, option=None, default: float = 0.5) -> tuple[dict, dict]:
+    """The engage fraction per direction tune-linear and optimize-bumpstop design with, and
+    where each came from, in order of precedence: ``option`` (``--engage``), ``config`` (the
+    config's top-level ``engage_frac:``), the design's own stop's, else ``default``.
+
+    Parameters
+    ----------
+    design : batsusp.model.design.Design
+        The design whose stops' engage fractions are the fallback.
+    config : str, float or dict, optional
+        ``"auto"``, a fraction, or direction -> ``"auto"`` or fraction (the config's key).
+    option : dict, optional
+        Direction -> ``"auto"`` or fraction (``--engage``; ``--engage auto`` gives every direction).
+    default : float
+        The fraction of a direction with none of the above.
+
+    Returns
+    -------
+    engage : dict
+        Direction -> fraction or ``"auto"``.
+    source : dict
+        Direction -> ``"--engage"``, ``"config engage_frac"``, ``"the config's stop"`` or
+        ``"default"``.
+
+    Examples
+    --------
+    >>> from batsusp import design_from_config, load_config
+    >>> d = design_from_config(load_config("single"))
+    >>> engage, source = resolve_engage(d, {"top": "auto"}, {"x": 0.4})
+    >>> engage
+    {'x': 0.4, 'y': 0.5, 'top': 'auto', 'bottom': 0.75}
+    >>> source["y"], source["bottom"]
+    ('default', "the config's stop")
+    """
+    if config is not None and not isinstance(config, dict):
+        config = {g: config for g in DIRECTIONS}
+    engage, source = {}, {}
+    for g in DIRECTIONS:
+        for where, values in (("--engage", option), ("config engage_frac", config)):
+            if values and g in values:
+                engage[g], source[g] = values[g], where
+                break
+        else:
+            engage[g], source[g] = ((design.bumps[g].engage_frac, "the config's stop") if g in design.bumps
+                                    else (default, "default"))
+    return engage, source
 
 
 def shocks_first(inputs: list[TrayInput]) -> list[TrayInput]:
@@ -582,19 +765,28 @@ def shocks_first(inputs: list[TrayInput]) -> list[TrayInput]:
 
 # --------------------------------------------------------------------------- the tables the CLI prints
 
-def flow_table(res: FlowResult, name: str):
-    """The flow chart's design as Tables 7-2/7-4, and its verdict per input in the notes."""
+def flow_table(res: FlowResult, name: str, source: dict | None = None):
+    """The flow chart's design as Tables 7-2/7-4, why each engage (``source``: where each fixed
+    one came from, :func:`resolve_engage`; the searched ones say so), and its verdict per input
+    in the notes."""
     from ..core.tables import Column, Table
 
-    rows = _table_rows(res.design)
+    rows = _table_rows(res.design, source, res.searched)
     notes = []
+    if res.searched:
+        area = sum(_area_in2(b) for b in res.design.bumps.values())
+        notes.append(f"  engage auto ({', '.join(res.searched)}): over the grid fractions that leave room for one sheet, "
+                     f"the least-area feasible design ({area:.0f} in²), of that area the largest summed engage"
+                     + (f" ({res.larger_engage_failed} of that area with a larger engage simulated first, none feasible)"
+                        if res.larger_engage_failed else ""))
     for inp, row in res.rows.items():
         peak = max(row[f"peak_accel_{a}_g"] for a in "xyz")
         notes.append(f"  {inp:<14} feasible: {'yes' if row['feasible'] else 'no'}   peak {peak:.2f} g"
                      + (f"   p_feasible {row['p_feasible']:.2f}" if "p_feasible" in row else "")
                      + ("" if row["feasible"] else f"   ({row['reasons']})"))
     return Table("design", rows, [
-        Column("direction", "Direction", align="<"), Column("engage", "Engage"), Column("material", "Material", align="<"),
+        Column("direction", "Direction", align="<"), Column("engage", "Engage"),
+        Column("engage_choice", "Engage choice", align="<"), Column("material", "Material", align="<"),
         Column("thickness_in", "Thickness [in]"), Column("sheets", "# Sheets"), Column("area_in2", "Area/pt [in²]"),
         Column("points", "Attachment Locations", align="<")],
         title=f"Bump stop design for {name} by the flow chart of Fig 7-1 ({res.evaluations} simulations)", notes=notes)
@@ -628,21 +820,25 @@ def exhaustive_tables(front, pick_id: str, top: int = 12) -> list:
         title=head, notes=notes)]
 
 
-def tune_table(res: TuneResult, design: Design, input_name: str):
-    """tune-linear's result per direction: mode, engage, stiffness (None: no stop needed), the
-    share of rated travel and of the first limit used."""
+def tune_table(res: TuneResult, design: Design, input_name: str, source: dict | None = None):
+    """tune-linear's result per direction: mode, engage and why (``source``: where each fixed
+    one came from, :func:`resolve_engage`), stiffness (None: no stop needed), the share of rated
+    travel and of the first limit used."""
     from ..core.tables import Column, Table
 
     rows = []
     for g in DIRECTIONS:
         b = res.design.bumps.get(g)
         rows.append({"direction": g, "mode": mode_of(design, g), "engage_frac": b.engage_frac if b else None,
+                     "engage_choice": _engage_choice(g, b, source, res.searched, "largest feasible"),
                      "stiffness_n_m": res.stiffness_n_m[g], "travel_used_frac": res.travel_frac[g],
                      "limit_used_frac": res.use_frac[g]})
+    passed = [f"  engage {', '.join(f'{g}={e:g}' for g, e in at.items())} passed over: {why}" for at, why in res.passed_over]
     pct = lambda v: f"{100 * v:.1f}%"  # noqa: E731
     return Table("tuned", rows, [
         Column("direction", align="<"), Column("mode", align="<"), Column("engage_frac", "engage", fmt=lambda v: f"{v:.0%}"),
+        Column("engage_choice", "engage choice", align="<"),
         Column("stiffness_n_m", "stiffness", "N/m", fmt=".4g"), Column("travel_used_frac", "travel used", fmt=pct),
         Column("limit_used_frac", "limit used", fmt=pct)],
         title=f"Linear bump stops tuned for {design.name} under {input_name} ({res.simulations} simulations, batched)",
-        notes=[f"  {g}: no stop needed" for g in DIRECTIONS if res.stiffness_n_m[g] is None])
+        notes=[f"  {g}: no stop needed" for g in DIRECTIONS if res.stiffness_n_m[g] is None] + passed)
