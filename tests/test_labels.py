@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from batsusp.model.labels import design_label, design_labels, varying_columns
+from batsusp.model.labels import design_label, design_labels, legend, varying_columns
 from batsusp.model.space import design_params
 
 from conftest import make_design
@@ -84,3 +84,40 @@ def test_nonstandard_isolator_points_and_varying_clearance_are_named():
     assert design_label(p).startswith("M6-140-10×10 at 1–5,26–29,31;")
     a, b = design_labels([SILICONE, {**SILICONE, "clearance_x_in": 4.5}])
     assert a.endswith("clearance x 3.25 in") and b.endswith("clearance x 4.5 in")
+
+
+@pytest.mark.parametrize("base,col", list(_cases()))
+def test_the_short_legend_tells_apart_what_the_full_labels_do(base, col):
+    """The sweep summary names designs by short labels within 100 columns (what they share once,
+    then per design what differs): two designs one parameter apart get different lines."""
+    other = {**base, col: _changed(base[col])}
+    rows = [{**base, "design_id": "a"}, {**other, "design_id": "b"}]
+    lines = legend(rows, varying_columns([base, other]))
+    a, b = (line.split(None, 1)[1] for line in lines if line.split()[0] in ("a", "b"))
+    assert a != b, (col, lines)
+    assert all(len(line) <= 100 for line in lines)
+
+
+def test_sweep_summary_fits_100_columns_and_json_keeps_the_full_labels(tmp_path):
+    """A real sweep (the small one with a milder pulse, so designs pass): every line of the printed
+    summary within 100 columns, every best design named in the legend; json has the full label."""
+    import yaml
+
+    from batsusp.sweep import read_results, run_sweep, summary_table, summary_tables
+
+    from test_sweep import SMALL
+
+    cfg = yaml.safe_load(SMALL.read_text())
+    cfg["inputs"][0]["peak_g"] = 10
+    path = tmp_path / "small.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    run_sweep(path, tmp_path / "out", chunk_size=50)
+    df = read_results(tmp_path / "out")
+    text = summary_table(df)
+    assert max(map(len, text.splitlines())) <= 100, text
+    best = summary_tables(df)[-1].rows
+    assert best and all(f"  {r['design_id']}  " in text for r in best)
+    full = {r["design_id"]: r["label"] for r in best}
+    assert all(full[d] == design_label(df[df.design_id == d].iloc[0], varying_columns(df.drop_duplicates("design_id")))
+               for d in full)
+    assert max(len(v) for v in full.values()) > 100  # the full labels would not have fitted

@@ -155,6 +155,86 @@ def design_label(params, vary: Iterable[str] = ()) -> str:
     return "; ".join(parts)
 
 
+def short_label(params, vary: Iterable[str] = (), width: int = 80) -> str:
+    """A design's label in at most ``width`` characters, for terminal tables: the content of
+    :func:`design_label` written compactly (per stop group ``top e50% HT-1260 3×0.125in
+    18in²@1,3,5,26,28,30``: engage, material, sheets × thickness, area per point @ points), cut with ``…`` where
+    it is still longer. The full label stays in the report and ``batsusp export-design``.
+
+    Examples
+    --------
+    >>> from batsusp import design_from_config, load_config
+    >>> print(short_label(design_from_config(load_config("stacked_standards")), width=120))
+    M6-140-10×10; top e50% HT-1260 3×0.125in 18in²@1,3,5,26,28,30; bottom e50% HT-1260 3×0.125in 18in²@1,5,26,30
+    >>> len(short_label(design_from_config(load_config("stacked")), width=60))
+    60
+    """
+    return _cut("; ".join(short_label_parts(params, vary)), width)
+
+
+def _cut(text: str, width: int) -> str:
+    return text if len(text) <= width else text[: width - 1].rstrip("; ") + "…"
+
+
+def short_label_parts(params, vary: Iterable[str] = ()) -> list[str]:
+    """The parts of :func:`short_label` (isolator, one per stop group, damping and context),
+    so a table of several designs can name what they share once."""
+    params = _as_params(params)
+    full = design_label(params, vary)
+    groups = []
+    for g in _GROUPS:
+        m = params.get(f"bump_{g}_material")
+        if _missing(m) or m == "":
+            continue
+        p = lambda f: params.get(f"bump_{g}_{f}")  # noqa: E731
+        at, zeta = f"@{_points(p('points'))}", p("zeta")
+        if m == "linear":
+            what = (f"linear {_stiffness(p('stiffness_n_m')).replace(' ', '')}{at}"
+                    + ("" if _missing(zeta) else f" ζ{_num(zeta)}"))
+        else:
+            what = f"{m} {int(p('sheets'))}×{_num(p('sheet_thickness_in'))}in {_num(p('area_in2'))}in²{at}"
+            if not _missing(zeta) and _material_zeta(m) != float(zeta):
+                what += f" ζ{_num(zeta)}"
+        groups.append(f"{g} e{100 * float(p('engage_frac')):.3g}% {what}")
+    head = full.split("; ")[0]
+    tail = [part for part in full.split("; ")[1:] if part.split(":")[0] not in _GROUPS]  # damping, context
+    return [head, *groups, *tail]
+
+
+def legend(rows, vary: Iterable[str] = (), width: int = 100) -> list[str]:
+    """Lines naming each design of ``rows`` (mappings with ``design_id`` and the parameter
+    columns) once, in order, every line within ``width``: first the parts of
+    :func:`short_label_parts` all of them share, then per design id the parts that differ.
+
+    Examples
+    --------
+    >>> from batsusp import design_from_config, load_config
+    >>> from batsusp.model.space import design_params
+    >>> rows = [{**design_params(design_from_config(load_config(c))), "design_id": c}
+    ...         for c in ("single_F", "trade_thickness", "trade_damping")]
+    >>> for line in legend(rows):
+    ...     print(line)
+      all:             M10-215-08×4
+      single_F         x e50% HT-1250 6×0.125in 12in²@1,5,11,15; top e75% HT-1250 2×0.125in 12in²@1,5,2…
+      trade_thickness  top e50% linear 100kN/m@1,5,26,30 ζ0.05; bottom e50% linear 1MN/m@1,5,26,30 ζ0.05
+      trade_damping    top e50% HT-1260 2×0.125in 18in²@1,5,26,30
+    """
+    seen, designs = set(), []
+    for r in rows:
+        if r["design_id"] not in seen:
+            seen.add(r["design_id"])
+            designs.append((str(r["design_id"]), short_label_parts(r, vary)))
+    if not designs:
+        return []
+    common = [p for p in designs[0][1] if all(p in parts for _, parts in designs)]
+    pad = max(len("all:"), *(len(d) for d, _ in designs))
+    out = [f"  {'all:':<{pad}}  {_cut('; '.join(common), width - pad - 4)}"] if common and len(designs) > 1 else []
+    for d, parts in designs:
+        rest = [p for p in parts if p not in common] if len(designs) > 1 else parts
+        out.append(f"  {d:<{pad}}  {_cut('; '.join(rest), width - pad - 4) if rest else '(as all)'}")
+    return out
+
+
 def _key(v):
     if _missing(v):
         return None

@@ -7,11 +7,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.labels import design_label, varying_columns
+from ..model.labels import design_label, legend, varying_columns
 
 #: metrics for the end-of-sweep table: column, lower is better
 BEST_METRICS = ("peak_accel_x_g", "peak_accel_y_g", "peak_accel_z_g", "srs_max_z_g", "max_iso_comp_frac",
                 "silicone_area_in2", "isolation_35hz_z_db")
+#: the width the printed summary keeps to (a terminal's 100 columns)
+SUMMARY_WIDTH = 100
+
+
+def _legend(rows, vary, width: int = SUMMARY_WIDTH) -> list[str]:
+    """Notes naming the designs of ``rows`` by their short labels within ``width``
+    (:func:`batsusp.labels.legend`); the full labels are in the rows (csv, json), the report
+    and ``export-design``."""
+    lines = legend(rows, vary, width)
+    return lines + ["  (full labels: batsusp report, or batsusp export-design OUT DESIGN_ID)"] if lines else []
 
 
 #: the battery's peak acceleration per body axis (g), one column each in a sweep's rows
@@ -68,6 +78,9 @@ def summary_tables(df) -> list:
     list of batsusp.core.tables.Table
         ``inputs`` (columns ``input``, ``designs``, ``feasible``) and ``best`` (``input``,
         ``metric``, ``value``, ``design_id``, ``label``), as ``batsusp report --format`` prints them.
+        The text view keeps to :data:`SUMMARY_WIDTH` columns: the best designs are named below
+        the table by their short labels (:func:`batsusp.labels.short_label`); csv and json
+        carry the full ``label``.
     """
     from ..core.tables import Column, Table
 
@@ -87,14 +100,15 @@ def summary_tables(df) -> list:
                 continue
             r = g.loc[g[col].idxmin()]
             best.append({"input": name, "metric": col, "value": float(r[col]), "design_id": r["design_id"],
-                         "label": design_label(r, vary)})
+                         "label": design_label(r, vary), "_row": r})
+    legend = _legend([b.pop("_row") for b in best], vary)
     return [Table("inputs", counts, [Column("input", align="<"), Column("designs"), Column("feasible"),
                                      *([Column("robust")] if robust else [])]),
             *([robust_ranking(df)] if robust else []),
             Table("best", best, [Column("input", align="<"), Column("metric", align="<"), Column("value", fmt=".3f"),
-                                 Column("design_id", align="<"), Column("label", align="<")],
+                                 Column("design_id", align="<")],
                   title="best design per metric, among the designs feasible under all inputs:",
-                  notes=[] if best else ["  no design is feasible under all inputs"])]
+                  notes=legend if best else ["  no design is feasible under all inputs"])]
 
 
 def summary_table(df) -> str:
@@ -135,14 +149,16 @@ def robust_ranking(df, n: int = 10):
     d["robust_all"] = d["design_id"].map(feasible_all_inputs(df, "feasible_robust"))
     d = d.sort_values(["p_feasible_all_inputs", "feasible_all", "peak"], ascending=[False, False, True], kind="stable")
     vary = varying_columns(df.drop_duplicates("design_id"))
+    top = [r for _, r in d.head(n).iterrows()]
     rows = [{"p_feasible_all_inputs": float(r["p_feasible_all_inputs"]), "feasible_robust": bool(r["robust_all"]),
              "feasible": bool(r["feasible_all"]), "fragile_to": r["fragile_to"] if isinstance(r["fragile_to"], str) else "",
-             "design_id": r["design_id"], "label": design_label(r, vary)} for _, r in d.head(n).iterrows()]
+             "design_id": r["design_id"], "label": design_label(r, vary)} for r in top]
     samples = int(d["robust_samples"].iloc[0])
     return Table("robust", rows, [Column("p_feasible_all_inputs", "p", fmt=".2f"), Column("feasible_robust", "robust"),
                                   Column("feasible", "nominal"), Column("fragile_to", align="<"),
-                                  Column("design_id", align="<"), Column("label", align="<")],
-                 title=f"designs by robustness ({samples} tolerance samples each; p = share feasible under every input):")
+                                  Column("design_id", align="<")],
+                 title=f"designs by robustness ({samples} tolerance samples each; p = share feasible under every input):",
+                 notes=_legend(top, vary))
 
 
 #: the trade-off's objectives, all minimised (columns of :func:`trade_table`)
