@@ -193,3 +193,27 @@ def test_record_without_response_columns_is_one_line_exit_2(tmp_path):
                            str(tmp_path / "out")], capture_output=True, text=True)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "resp_x_g" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_parameter_left_at_its_prior_has_no_interval(tmp_path):
+    """Issue 19: a drop test that barely enters tension (the rebound of a 1.6 g vertical pulse
+    lifts the stack 0.1 % of the rated tension travel past its free height) cannot measure the
+    tension stiffness; the fit leaves it at the catalogue value, and then its interval95 is null
+    (it was 0.21 … 1.79 around 1.0, the truth being 0.85)."""
+    from batsusp.analysis.simulation import summarize
+
+    cfg = _config(tmp_path)
+    base = design_from_config(load_config(cfg))
+    true = perturbed_design(base, k_scale={"tension": 0.85}, kinds=("ks",))
+    inp = _half_sines([(2, 0.05, 0.011, 1.6)], length_s=0.6)  # a 1.6 g vertical drop
+    assert 0 < summarize(simulate(true, inp))["max_iso_frac"]["tension"] < 0.01  # barely in tension
+    rec = _simulated_record(tmp_path / "drop.parquet", true, inp)
+    res = CliRunner().invoke(main, ["calibrate", str(cfg), str(rec), "--out", str(tmp_path / "out")])
+    assert res.exit_code == 0, res.output
+    doc = json.loads((tmp_path / "out" / "calibration.json").read_text())
+    assert not doc["identifiable"]["tension"] and doc["scales"]["tension"] == 1.0
+    assert doc["interval95"]["tension"] is None
+    assert "tension    not identifiable" in res.output and "no interval" in res.output
+    lo, hi = doc["interval95"]["comp"]  # what the record does excite keeps its interval, around the truth
+    assert doc["identifiable"]["comp"] and lo < 1.0 < hi
+    assert all(doc["interval95"][m] is None for m, ok in doc["identifiable"].items() if not ok)

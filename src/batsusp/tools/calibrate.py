@@ -78,7 +78,7 @@ class CalibrationResult:
     names: list  # fitted parameter names: shear, roll, comp, tension, zeta_low, zeta_high | zeta, [silicone]
     prior: dict
     value: dict  # fitted (identifiable) or catalogue (not identifiable) value
-    interval95: dict  # name -> [lo, hi]
+    interval95: dict  # name -> [lo, hi], None for a parameter not identifiable (left at its prior)
     identifiable: dict
     tolerance: dict  # prior ± fraction per parameter
     rms_residual_g: float
@@ -270,7 +270,9 @@ def calibrate(design: Design, record: Record, fit_silicone: bool | None = None, 
     res = (hist[0] - record.resp_g)
     rms = float(np.sqrt(np.mean(res**2)))
     value = {n: float(theta[i]) for i, n in enumerate(names)}
-    interval = {n: [float(theta[i] - hw[i]), float(theta[i] + hw[i])] if np.isfinite(hw[i]) else [None, None]
+    # a parameter left at its prior has no interval from this record: null, not the covariance's
+    # width at the catalogue value (which claims knowledge the fit found it does not have)
+    interval = {n: [float(theta[i] - hw[i]), float(theta[i] + hw[i])] if i not in fixed and np.isfinite(hw[i]) else None
                 for i, n in enumerate(names)}
     ident = {n: i not in fixed for i, n in enumerate(names)}
     out = CalibrationResult(names, {n: float(prior[n]) for n in names}, value, interval, ident,
@@ -441,14 +443,13 @@ def calibration_text(doc: dict) -> str:
     if "silicone" in doc["interval95"]:
         values["silicone"] = doc["silicone_pressure_scale"]
     for name, v in values.items():
-        lo, hi = doc["interval95"][name]
         what = "scale" if name in MODES or name == "silicone" else "ratio"
         if doc["identifiable"][name]:
+            lo, hi = doc["interval95"][name]
             lines.append(f"  {name:<10} {what} {v:.4f}  (95 %: {lo:.4f} … {hi:.4f})")
         else:
-            width = "unbounded" if lo is None else f"{lo:.3g} … {hi:.3g}"
-            lines.append(f"  {name:<10} not identifiable (95 %: {width}, wider than ±{100 * doc['tolerance'][name]:.0f} %);"
-                         f" kept at the catalogue value {v:.4g}")
+            lines.append(f"  {name:<10} not identifiable (the record does not pin it within ±"
+                         f"{100 * doc['tolerance'][name]:.0f} %; no interval); kept at the catalogue value {v:.4g}")
     for key, path in doc.get("files", {}).items():
         lines.append(f"wrote {path}")
     return "\n".join(lines)
