@@ -74,3 +74,25 @@ def test_simulate_decimate_stores_every_nth_sample_and_keeps_the_full_rate_summa
     assert a == b  # the summary comes from the full-rate run
     bad = CliRunner().invoke(main, [*args, "--out", str(tmp_path / "bad"), "--decimate", "0"])
     assert bad.exit_code == 2 and "--decimate" in bad.output and not (tmp_path / "bad").exists()
+
+
+def test_simulate_input_takes_any_input_the_config_names(tmp_path):
+    """stacked_standards' eight inputs are standards specs, not shipped names: each runs alone by
+    the name its output folder gets (or its index); an unknown name is one line listing them."""
+    from batsusp.inputs.records import config_inputs
+    from batsusp.model.config import load_config
+
+    cfg = load_config("stacked_standards")
+    names = [i.name for i in config_inputs(cfg.inputs, base_dir=CONFIGS, mass_kg=cfg.battery.mass_kg)]
+    assert len(names) == len(set(names)) == 8
+    res = CliRunner().invoke(main, ["simulate", "configs/stacked_standards.yaml", "--input", "gb38031-2025-shock-z",
+                                    "--input", "1", "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "gb38031-2025-shock-z" / "summary.json").is_file()
+    assert (tmp_path / names[1] / "summary.json").is_file()
+    res = CliRunner().invoke(main, ["simulate", "configs/stacked_standards.yaml", "--input", "gb38031-shock",
+                                    "--out", str(tmp_path / "x")])
+    assert res.exit_code == 2 and res.output.count("\n") == 1, res.output
+    assert res.output.startswith("Error: --input: 'gb38031-shock' is no input of the config; allowed: ")
+    assert all(n in res.output for n in names)
+    assert not (tmp_path / "x").exists()

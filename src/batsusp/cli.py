@@ -190,7 +190,8 @@ def main():
 @main.command()
 @click.argument("config", type=click.Path(dir_okay=False))
 @click.option("--input", "input_names", multiple=True,
-              help="Run only this input of the config (a shipped name, a file, or its index). Repeatable.")
+              help="Run only this input of the config: its name (as its output folder is named, e.g. "
+                   "gb38031-2025-random-x), its index, or else a shipped input or a record file. Repeatable.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default=None,
               help="Output folder [default: out/<config name>].")
 @click.option("--plots", is_flag=True, help="Also write the figures (PNG) into the output folder.")
@@ -199,24 +200,16 @@ def main():
 def simulate(config, input_names, out_dir, plots, decimate):
     """Simulate one design under its inputs: time histories (Parquet), summary (JSON), Collision report."""
     from .analysis.simulation import collision_report, simulate as run, warm_up, write_outputs
-    from .inputs.records import load_input
+    from .inputs.records import config_inputs
     from .model.config import load_config
     from .model.design import design_from_config
 
     cfg = load_config(config)
     design = design_from_config(cfg)
-    specs = [(f"inputs[{i}]", s) for i, s in enumerate(cfg.inputs)]
-    if input_names:
-        chosen = []
-        for name in input_names:
-            if name.isdigit() and int(name) < len(specs):
-                chosen.append(specs[int(name)])
-            else:
-                chosen.append(("--input", name))
-        specs = chosen
     out = Path(out_dir or Path("out") / cfg.name)
     base = resolve_config(config).resolve().parent
-    loaded = [load_input(spec, base_dir=base, key=key, mass_kg=cfg.battery.mass_kg) for key, spec in specs]  # every input checked before any run
+    # every input checked before any run
+    loaded = config_inputs(cfg.inputs, input_names, base_dir=base, mass_kg=cfg.battery.mass_kg)
     warm_up(echo=lambda text: click.echo(text, err=True))  # compile (or load) before any timing
     for inp in loaded:
         bar = _Progress(f"{design.name} / {inp.name}", "samples", delay_s=1.0)
@@ -224,7 +217,7 @@ def simulate(config, input_names, out_dir, plots, decimate):
             res = run(design, inp, progress=bar)
         finally:
             bar.close()
-        target = out if len(specs) == 1 else out / inp.name
+        target = out if len(loaded) == 1 else out / inp.name
         summary = write_outputs(res, target, decimate=decimate, step_check=cfg.step_check)
         click.echo(collision_report(summary, design.assembly))
         every = "" if decimate == 1 else f", every {decimate}th stored"

@@ -607,6 +607,63 @@ def load_input(spec, base_dir: Path | None = None, key: str = _NO_KEY, mass_kg: 
     _fail(key, f"not a shipped input ({', '.join(SHIPPED)}), a file (.csv, .parquet, .mat), or a mapping", spec)
 
 
+def config_inputs(specs, names=(), base_dir: Path | None = None, mass_kg: float | None = None,
+                  key: str = "--input") -> list[TrayInput]:
+    """A config's inputs, loaded (each one checked), or those of them ``names`` picks.
+
+    Parameters
+    ----------
+    specs : list
+        The config's ``inputs:`` (what :func:`load_input` takes).
+    names : sequence of str
+        Each an input's name as loaded (``gb38031-2025-random-x``, ``severe_shock``; what
+        ``simulate`` writes its folder under), its index in ``specs``, or else a shipped input
+        name or a record file, run although the config does not list it. Empty: every input.
+    base_dir : path, optional
+        The config's folder: relative file paths resolve against it.
+    mass_kg : float, optional
+        The battery's mass (the standards' mass rules).
+    key : str
+        What to call ``names`` in messages.
+
+    Returns
+    -------
+    list of TrayInput
+        In the order of ``names`` (of ``specs`` when none are given).
+
+    Raises
+    ------
+    batsusp.errors.ConfigError
+        A name that is none of these, with the config's input names.
+
+    Examples
+    --------
+    >>> from batsusp import load_config
+    >>> cfg = load_config("stacked")
+    >>> [i.name for i in config_inputs(cfg.inputs, ["typical_shock", "0"])]
+    ['typical_shock', 'severe_shock']
+    >>> config_inputs(cfg.inputs, ["shock"])
+    Traceback (most recent call last):
+    batsusp.core.errors.ConfigError: --input: 'shock' is no input of the config; allowed: severe_shock, typical_shock, vibration, an index 0-2, a shipped input or a record file
+    """
+    loaded = [load_input(spec, base_dir=base_dir, key=f"inputs[{i}]", mass_kg=mass_kg) for i, spec in enumerate(specs)]
+    if not names:
+        return loaded
+    by_name = {inp.name: inp for inp in loaded}
+    out = []
+    for name in names:
+        if name in by_name:
+            out.append(by_name[name])
+        elif name.isdigit() and int(name) < len(loaded):
+            out.append(loaded[int(name)])
+        elif name in SHIPPED or Path(name).is_file() or (base_dir is not None and (Path(base_dir) / name).is_file()):
+            out.append(load_input(name, base_dir=base_dir, key=key, mass_kg=mass_kg))
+        else:
+            raise ConfigError(f"{key}: {name!r} is no input of the config; allowed: {', '.join(by_name)}, "
+                              f"an index 0-{len(loaded) - 1}, a shipped input or a record file")
+    return out
+
+
 def input_spec_with_scale(spec, scale: float, key: str = "scale"):
     """A config-ready input spec: ``spec`` (a name, a path or a mapping) with its accelerations × ``scale``.
 
