@@ -1,8 +1,9 @@
 # Trade study of section 7.5.1 (Figs 7-35..7-37): bump stop effective thickness. Single-battery
 # Design F with linear top and bottom stops at three engage distances (effective thickness
 # = the travel left after engage: 90 %, 55 %, 25 %; engage past 0.8 of the
-# estimated 0.94 in travel would not fit the 0.75 in clearance), each tuned by `batsusp tune-linear
-# --input-scale 1.3 --engage top=E,bottom=E` under the severe shock × 1.3 (the shipped severe shock
+# estimated 0.94 in travel would not fit the 0.75 in clearance: engage 0.1, 0.45 and 0.75), each
+# tuned by `batsusp tune-linear configs/trade_thickness.yaml --out out/thickness --input-scale 1.3
+# --engage top=0.45,bottom=0.45` (and 0.1, 0.75) under the severe shock × 1.3 (the shipped severe shock
 # alone does not drive Design F's estimated M10-215 travel) to the first limit each direction
 # reaches: the 0.75 in top and bottom walls come before the isolators' rated travel. (Tuned to
 # the travel instead, as before issue 9, the stops let the battery hit the walls.) At engage 75 %
