@@ -171,6 +171,8 @@ def test_optimize_bumpstop_says_which_limit_removed_the_options(tmp_path):
 
 
 @pytest.mark.parametrize("args,option", [(["--engage", "z=0.5"], "--engage"), (["--engage", "x=2"], "--engage"),
+                                         (["--engage", "2"], "--engage"), (["--engage", "top=aut"], "--engage"),
+                                         (["--engage", "half"], "--engage"),
                                          (["--materials", "HT-12"], "--materials"), (["--areas-in2", "6,x"], "--areas-in2")])
 def test_option_types_name_the_option_and_echo_the_value(tmp_path, args, option):
     res = CliRunner().invoke(main, ["optimize-bumpstop", str(CONFIGS / "stacked_E.yaml"), "--out", str(tmp_path / "o"), *args])

@@ -42,8 +42,9 @@ _BatsuspGroup.group_class = _BatsuspGroup
 
 class _EngageType(click.ParamType):
     """``x=0.5,top=auto``: engage fractions (0..1 of rated travel) by direction, ``auto`` to
-    search one (docs/engage_auto.md), or ``auto`` or one fraction alone for every direction; the directions not
-    given keep their defaults (the config's ``engage_frac:``, else its stop's, else 0.5)."""
+    search one (docs/engage_auto.md), or ``auto`` or one fraction alone for every direction;
+    the directions not given keep their defaults (the config's ``engage_frac:``, else its
+    stop's, else 0.5)."""
 
     name = "auto|FRAC|DIR=FRAC|auto,…"
 
@@ -52,12 +53,18 @@ class _EngageType(click.ParamType):
             return value
         from .tools.optimize import AUTO, DIRECTIONS
 
-        if str(value).strip() == AUTO:
-            return {g: AUTO for g in DIRECTIONS}
-        if "=" not in str(value):  # one fraction for every direction
-            value = ",".join(f"{g}={str(value).strip()}" for g in DIRECTIONS)
+        text = str(value).strip()
+        # `auto` or one fraction alone: every direction
+        alone = "=" not in text and "," not in text
+        if alone and text != AUTO:
+            try:
+                float(text)
+            except ValueError:
+                self.fail(f"{value!r}: a fraction 0..1 or auto for every direction, or DIR=FRAC|auto pairs "
+                          f"(e.g. x=0.5,top=auto)", param, ctx)
+        parts = [f"{g}={text}" for g in DIRECTIONS] if alone else text.split(",")
         out = {}
-        for part in str(value).split(","):
+        for part in parts:
             key, _, text = part.partition("=")
             key = key.strip()
             if key not in DIRECTIONS:
