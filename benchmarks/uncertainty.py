@@ -5,7 +5,9 @@ sweep's unit of work) under its three inputs, in one process, compile excluded:
 
 1. nominal: :func:`batsusp.sweep.evaluate_designs` (the chunk's rows, step check on);
 2. robust: :func:`batsusp.sweep.robust.robust_columns` with ``uncertainty: {samples: S}``
-   (the designs × samples as one list through the same batched kernel), on top of 1.
+   (the designs × samples through the same batched kernel, sequentially: each design stops
+   once its verdict is decided, docs/model.md §16.2; ``benchmarks/robust.py`` compares that
+   with full sampling), on top of 1.
 
 The issue's bound: the robust part costs at most S × the nominal. Writes
 ``benchmarks/results_uncertainty.json``; the machine may be shared, so the ratio (both

@@ -263,8 +263,8 @@ def test_sequential_sampling_decides_as_full_sampling_does(bare, near_the_line):
     the same, in the same order, so a stopped row is the full row's first ``samples_used``
     samples (its p_feasible and worst margins are theirs) and the rule stopped at its first
     decided look."""
-    from batsusp.sweep.robust import robust_columns
     from batsusp.analysis.uncertainty import decided
+    from batsusp.sweep.robust import robust_columns
 
     inputs, unc, per_sample = near_the_line
     full = robust_columns([bare], inputs, UncertaintyConfig(**unc, batch=32))

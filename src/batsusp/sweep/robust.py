@@ -26,8 +26,7 @@ import json
 
 import numpy as np
 
-from ..analysis.uncertainty import (MODES, PARAMS, clopper_pearson, decided, draw_unit, largest, sample_design,
-                                    tolerances_for)
+from ..analysis.uncertainty import MODES, PARAMS, clopper_pearson, decided, draw_unit, largest, sample_design, tolerances_for
 from ..model.design import Design, stiffness_set_for
 from ..model.geometry import GROUPS
 from ..model.space import design_params, designs_params
