@@ -60,6 +60,24 @@ def _srs_maximax(x, coef, n_pad, out):
         out[:, c] = w[SRS_STATE + 3 * c + 2]
 
 
+def resampled_for(x, sample_rate_hz: float, f_max_hz: float, per_cycle: int, upsample: bool, who: str):
+    """``(x, sample_rate_hz)`` with at least ``per_cycle`` samples per cycle of ``f_max_hz``:
+    ``x`` (n, k) resampled along axis 0 by the smallest integer factor that reaches it
+    (:func:`scipy.signal.resample_poly`: Kaiser-windowed FIR anti-imaging, i.e. band-limited
+    interpolation), or as it is when it has them. Short of them with ``upsample=False``,
+    :class:`~batsusp.core.errors.BatsuspError` names ``who``."""
+    sr = float(sample_rate_hz)
+    if f_max_hz <= sr / per_cycle * (1 + 1e-12):
+        return x, sr
+    if not upsample:
+        raise BatsuspError(f"{who}: {f_max_hz:g} Hz is above sample_rate/{per_cycle} = {sr / per_cycle:g} Hz; "
+                           "upsample the signal or lower the frequencies")
+    from scipy.signal import resample_poly
+
+    factor = int(np.ceil(per_cycle * f_max_hz / sr))
+    return resample_poly(x, factor, 1, axis=0), sr * factor
+
+
 def srs_filter_bank(freqs_hz, sample_rate_hz: float, q: float = 10.0) -> np.ndarray:
     """The coefficients of :func:`srs_coefficients` as one (5, nf) array: b0, b1, b2, a1, a2."""
     b, a = srs_coefficients(freqs_hz, sample_rate_hz, q)
@@ -121,16 +139,7 @@ def srs(accel, sample_rate_hz: float, freqs_hz, q: float = 10.0, upsample: bool 
     freqs = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
     if freqs.min() <= 0:
         raise BatsuspError("srs: natural frequencies must be > 0 Hz")
-    sr = float(sample_rate_hz)
-    if freqs.max() > sr / 10 * (1 + 1e-12):
-        if not upsample:
-            raise BatsuspError(f"srs: {freqs.max():g} Hz is above sample_rate/10 = {sr / 10:g} Hz; "
-                               "upsample the signal or lower the frequencies")
-        from scipy.signal import resample_poly
-
-        factor = int(np.ceil(10 * freqs.max() / sr))
-        x = resample_poly(x, factor, 1, axis=0)
-        sr *= factor
+    x, sr = resampled_for(x, float(sample_rate_hz), float(freqs.max()), 10, upsample, "srs")
     out = np.empty((freqs.size, x.shape[1]))
     _srs_maximax(np.ascontiguousarray(x), srs_filter_bank(freqs, sr, q), int(np.ceil(sr / freqs.min())), out)
     return out[:, 0] if one_d else out
