@@ -110,3 +110,26 @@ def test_bad_arguments_are_one_line_errors():
         fds(np.zeros(10), 100.0, [1.0], b=0)
     with pytest.raises(BatsuspError, match="> 0 Hz"):
         fds(np.zeros(10), 100.0, [0.0])
+
+
+def test_fds_command_prints_and_writes_the_spectrum(tmp_path):
+    """``batsusp fds FILE``: a frequency column and a damage column per axis in fds.csv (the
+    library's fds of the record), fds.png beside it; a bad b is one line."""
+    import pandas as pd
+    from click.testing import CliRunner
+
+    from batsusp.cli import main
+    from batsusp.inputs.records import load_input
+
+    res = CliRunner().invoke(main, ["fds", "typical_shock", "--per-octave", "1", "--f-max", "64", "--b", "4",
+                                    "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    assert "FDS (rainflow, absolute acceleration, Q = 10, b = 4" in res.output
+    frame = pd.read_csv(tmp_path / "fds.csv")
+    assert list(frame.columns) == ["f_n_hz", "input_x_damage", "input_y_damage", "input_z_damage"]
+    inp = load_input("typical_shock")
+    np.testing.assert_allclose(frame[["input_x_damage", "input_y_damage", "input_z_damage"]].to_numpy(),
+                               fds(inp.accel_g, inp.sample_rate_hz, frame["f_n_hz"], b=4.0), rtol=1e-12)
+    assert (tmp_path / "fds.png").stat().st_size > 0
+    bad = CliRunner().invoke(main, ["fds", "typical_shock", "--b", "0"])
+    assert bad.exit_code == 2 and "--b" in bad.output

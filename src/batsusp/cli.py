@@ -460,22 +460,52 @@ _SPECTRUM_OUT_HELP = ("Folder for {0}.png and {0}.csv [default: beside FILE; for
                       "the current folder].")
 
 
+def _natural_frequencies(stem: str, per_octave: int):
+    """The options of a spectrum over natural frequencies (``srs``, ``fds``): --q, --f-min,
+    --f-max, --per-octave, --out and --format."""
+    def wrap(fn):
+        for opt in reversed([
+            click.option("--q", "q", type=float, default=10.0, show_default=True, help="Dynamic amplification Q = 1/(2ζ)."),
+            click.option("--f-min", "f_min", type=float, default=1.0, show_default=True, help="Lowest natural frequency [Hz]."),
+            click.option("--f-max", "f_max", type=float, default=200.0, show_default=True, help="Highest natural frequency [Hz]."),
+            click.option("--per-octave", type=click.IntRange(min=1), default=per_octave, show_default=True,
+                         help="Natural frequencies per octave (every one is printed and saved)."),
+            click.option("--out", type=click.Path(file_okay=False), default=None, help=_SPECTRUM_OUT_HELP.format(stem)),
+            _format_option]):
+            fn = opt(fn)
+        return fn
+    return wrap
+
+
+def _print_and_write(spec, file, out, stem: str, fmt: str) -> None:
+    """Print a spectrum's table and write ``<stem>.png`` and ``<stem>.csv``."""
+    from .analysis.spectra import default_folder, write_spectrum
+
+    _emit(spec.table, fmt)
+    _say(f"wrote {' and '.join(map(str, write_spectrum(spec, out or default_folder(file), stem)))}", fmt)
+
+
 @main.command()
 @click.argument("file", type=click.Path(dir_okay=False))
-@click.option("--q", "q", type=float, default=10.0, show_default=True, help="Dynamic amplification Q = 1/(2ζ).")
-@click.option("--f-min", "f_min", type=float, default=1.0, show_default=True, help="Lowest natural frequency [Hz].")
-@click.option("--f-max", "f_max", type=float, default=200.0, show_default=True, help="Highest natural frequency [Hz].")
-@click.option("--per-octave", type=click.IntRange(min=1), default=12, show_default=True,
-              help="Natural frequencies per octave (every one is printed and saved).")
-@click.option("--out", type=click.Path(file_okay=False), default=None, help=_SPECTRUM_OUT_HELP.format("srs"))
-@_format_option
+@_natural_frequencies("srs", 12)
 def srs(file, q, f_min, f_max, per_octave, out, fmt):
     """Shock response spectrum of a time history (a shipped input, a record, or a timeseries.parquet)."""
-    from .analysis.spectra import default_folder, srs_spectrum, write_spectrum
+    from .analysis.spectra import srs_spectrum
 
-    spec = srs_spectrum(file, q, f_min, f_max, per_octave)
-    _emit(spec.table, fmt)
-    _say(f"wrote {' and '.join(map(str, write_spectrum(spec, out or default_folder(file), 'srs')))}", fmt)
+    _print_and_write(srs_spectrum(file, q, f_min, f_max, per_octave), file, out, "srs", fmt)
+
+
+@main.command()
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--b", "b", type=click.FloatRange(min=0, min_open=True), default=6.0, show_default=True,
+              help="Basquin exponent of the S-N curve N·A^b = C (3-8 in practice).")
+@_natural_frequencies("fds", 6)
+def fds(file, b, q, f_min, f_max, per_octave, out, fmt):
+    """Fatigue damage spectrum (rainflow, Σ n·A^b of each resonator's absolute acceleration) of a time history
+    (a shipped input, a record, or a timeseries.parquet)."""
+    from .analysis.spectra import fds_spectrum
+
+    _print_and_write(fds_spectrum(file, q, b, f_min, f_max, per_octave), file, out, "fds", fmt)
 
 
 @main.command()
@@ -486,11 +516,9 @@ def srs(file, q, f_min, f_max, per_octave, out, fmt):
 @_format_option
 def psd(file, resolution_hz, at_hz, out, fmt):
     """Power spectral density of a time history, and the isolation at 35 Hz when it has a response."""
-    from .analysis.spectra import default_folder, psd_spectrum, write_spectrum
+    from .analysis.spectra import psd_spectrum
 
-    spec = psd_spectrum(file, resolution_hz, at_hz)
-    _emit(spec.table, fmt)
-    _say(f"wrote {' and '.join(map(str, write_spectrum(spec, out or default_folder(file), 'psd')))}", fmt)
+    _print_and_write(psd_spectrum(file, resolution_hz, at_hz), file, out, "psd", fmt)
 
 
 @main.command()

@@ -382,6 +382,13 @@ def plot_srs(freqs_hz, srs_input, srs_response, title: str, labels=("input", "re
                     "natural frequency [Hz]", "peak absolute acceleration [g] (Q = 10)", key_table)
 
 
+def plot_fds(freqs_hz, fds_input, fds_response, title: str, b: float = 6.0, labels=("input", "response"), key_table=None):
+    """Fatigue damage spectra of input and response per axis, log-log (relative damage gᵇ;
+    :func:`batsusp.analysis.fds.fds`). Arguments as :func:`plot_srs`; ``b`` the Basquin exponent."""
+    return _spectra(freqs_hz, fds_input, _as_responses(fds_response, labels[1]), title, labels[0],
+                    "natural frequency [Hz]", f"relative damage Σ n·A^b [g^{b:g}]", key_table, decades=12.0)
+
+
 def plot_psd(freq_hz, psd_input, psd_response, title: str, labels=("input", "response"), key_table=None,
              decades: float = 8.0):
     """PSD of input and response per axis (as Fig 7-10; overlays as Figs 7-15..7-17).

@@ -1,7 +1,7 @@
-"""The spectra of one time history, as the ``srs`` and ``psd`` commands print and save them.
+"""The spectra of one time history, as the ``srs``, ``fds`` and ``psd`` commands print and save them.
 
 A time history is a shipped input (by name), a record file, or a ``timeseries.parquet`` of
-``batsusp simulate`` (then the response too). :func:`srs_spectrum` and :func:`psd_spectrum`
+``batsusp simulate`` (then the response too). :func:`srs_spectrum`, :func:`fds_spectrum` and :func:`psd_spectrum`
 return a :class:`Spectrum`: the table to print (:class:`batsusp.core.tables.Table`, headed columns
 with units), the whole spectrum as a frame (written as CSV beside the PNG), the figure, and
 the isolation at 35 Hz for a PSD with a response. :func:`write_spectrum` writes
@@ -50,6 +50,33 @@ def _columns(freq_key: str, freq_head: str, unit: str, has_out: bool, kind: str,
     return cols
 
 
+def _response_spectrum(file, kind: str, compute, f_min_hz: float, f_max_hz: float, per_octave: int,
+                       unit: str, key: str, fmt: str, title: str, plot) -> Spectrum:
+    """A spectrum over natural frequencies (the SRS's and the FDS's machinery): ``compute(g, sr,
+    freqs)`` of the input and, for a ``timeseries.parquet``, the response; columns
+    ``f_n_hz``, ``input_{x,y,z}_<key>`` and ``response_{x,y,z}_<key>``; ``plot(f, in, out, title)``."""
+    import pandas as pd
+
+    from ..core.errors import BatsuspError
+    from ..inputs.records import read_history
+    from . import signals as analysis
+
+    if per_octave < 1:
+        raise BatsuspError(f"--per-octave: {per_octave}; allowed: an integer ≥ 1")
+    sr, gin, gout, name = read_history(file)
+    f = analysis.srs_freqs(f_min_hz, f_max_hz, per_octave)
+    s_in = compute(gin, sr, f)
+    s_out = None if gout is None else compute(gout, sr, f)
+    cols = {"f_n_hz": f, **{f"input_{a}_{key}": s_in[:, i] for i, a in enumerate(_AXES)}}
+    if s_out is not None:
+        cols.update({f"response_{a}_{key}": s_out[:, i] for i, a in enumerate(_AXES)})
+    frame = pd.DataFrame(cols)
+    table = Table(kind, frame.to_dict("records"), _columns("f_n_hz", "f_n", unit, s_out is not None, key, fmt),
+                  title=f"{title}, {per_octave} per octave) of {name}")
+    fig = plot(f, s_in, s_out if s_out is not None else {}, f"{kind.upper()} — {name}")
+    return Spectrum(name, table, frame, fig)
+
+
 def srs_spectrum(file, q: float = 10.0, f_min_hz: float = 1.0, f_max_hz: float = 200.0, per_octave: int = 12) -> Spectrum:
     """The shock response spectrum (maximax absolute acceleration) of a time history.
 
@@ -57,27 +84,27 @@ def srs_spectrum(file, q: float = 10.0, f_min_hz: float = 1.0, f_max_hz: float =
     ``f_max_hz`` (:func:`batsusp.analysis.signals.srs_freqs`); columns ``input_{x,y,z}_g`` and, for a
     ``timeseries.parquet``, ``response_{x,y,z}_g``.
     """
-    import pandas as pd
-
-    from ..core.errors import BatsuspError
-    from ..inputs.records import read_history
     from . import signals as analysis
     from .plots import plot_srs
 
-    if per_octave < 1:
-        raise BatsuspError(f"--per-octave: {per_octave}; allowed: an integer ≥ 1")
-    sr, gin, gout, name = read_history(file)
-    f = analysis.srs_freqs(f_min_hz, f_max_hz, per_octave)
-    s_in = analysis.srs(gin, sr, f, q)
-    s_out = None if gout is None else analysis.srs(gout, sr, f, q)
-    cols = {"f_n_hz": f, **{f"input_{a}_g": s_in[:, i] for i, a in enumerate(_AXES)}}
-    if s_out is not None:
-        cols.update({f"response_{a}_g": s_out[:, i] for i, a in enumerate(_AXES)})
-    frame = pd.DataFrame(cols)
-    table = Table("srs", frame.to_dict("records"), _columns("f_n_hz", "f_n", "g", s_out is not None, "g", ".3f"),
-                  title=f"SRS (maximax absolute acceleration, Q = {q:g}, {per_octave} per octave) of {name}")
-    fig = plot_srs(f, s_in, s_out if s_out is not None else {}, f"SRS — {name}")
-    return Spectrum(name, table, frame, fig)
+    return _response_spectrum(file, "srs", lambda g, sr, f: analysis.srs(g, sr, f, q), f_min_hz, f_max_hz, per_octave,
+                              "g", "g", ".3f", f"SRS (maximax absolute acceleration, Q = {q:g}", plot_srs)
+
+
+def fds_spectrum(file, q: float = 10.0, b: float = 6.0, f_min_hz: float = 1.0, f_max_hz: float = 200.0,
+                 per_octave: int = 6) -> Spectrum:
+    """The fatigue damage spectrum (rainflow, :func:`batsusp.analysis.fds.fds`) of a time history.
+
+    Every natural frequency, ``per_octave`` per octave from ``f_min_hz`` up to ``f_max_hz``;
+    columns ``input_{x,y,z}_damage`` and, for a ``timeseries.parquet``, ``response_{x,y,z}_damage``
+    (relative damage Σ nᵢ·Aᵢᵇ, gᵇ).
+    """
+    from .fds import fds
+    from .plots import plot_fds
+
+    return _response_spectrum(file, "fds", lambda g, sr, f: fds(g, sr, f, q, b), f_min_hz, f_max_hz, per_octave,
+                              f"g^{b:g}", "damage", ".3e", f"FDS (rainflow, absolute acceleration, Q = {q:g}, b = {b:g}",
+                              lambda f, d_in, d_out, title: plot_fds(f, d_in, d_out, title, b))
 
 
 def psd_spectrum(file, resolution_hz: float = 0.5, at_hz: float = 35.0) -> Spectrum:
