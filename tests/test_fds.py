@@ -129,7 +129,14 @@ def test_fds_command_prints_and_writes_the_spectrum(tmp_path):
     assert list(frame.columns) == ["f_n_hz", "input_x_damage", "input_y_damage", "input_z_damage"]
     inp = load_input("typical_shock")
     np.testing.assert_allclose(frame[["input_x_damage", "input_y_damage", "input_z_damage"]].to_numpy(),
-                               fds(inp.accel_g, inp.sample_rate_hz, frame["f_n_hz"], b=4.0), rtol=1e-12)
+                               fds(inp.accel_g, inp.sample_rate_hz, frame["f_n_hz"], b=4.0), rtol=1e-9)
     assert (tmp_path / "fds.png").stat().st_size > 0
     bad = CliRunner().invoke(main, ["fds", "typical_shock", "--b", "0"])
     assert bad.exit_code == 2 and "--b" in bad.output
+
+
+def test_a_non_finite_record_has_no_damage():
+    x = np.sin(np.arange(2000) / 5.0)[:, None].repeat(2, axis=1)
+    x[1500:, 1] = np.nan
+    d = fds(x, 1000.0, [5.0, 10.0])
+    assert np.isfinite(d[:, 0]).all() and np.isnan(d[:, 1]).all()

@@ -208,6 +208,13 @@ def simulate(config, input_names, out_dir, plots, decimate):
     out = Path(out_dir or Path("out") / cfg.name)
     base = resolve_config(config).resolve().parent
     loaded = [load_input(spec, base_dir=base, key=key, mass_kg=cfg.battery.mass_kg) for key, spec in specs]  # every input checked before any run
+    mission = None
+    if cfg.mission is not None:  # the duty cycle's life damage (docs/durability.md), checked before any run too
+        from .analysis.durability import MissionRun
+
+        every = loaded if not input_names else [load_input(s, base_dir=base, key=f"inputs[{i}]", mass_kg=cfg.battery.mass_kg)
+                                                for i, s in enumerate(cfg.inputs)]
+        mission = MissionRun(design, cfg, every)
     warm_up(echo=lambda text: click.echo(text, err=True))  # compile (or load) before any timing
     for inp in loaded:
         bar = _Progress(f"{design.name} / {inp.name}", "samples", delay_s=1.0)
@@ -217,6 +224,8 @@ def simulate(config, input_names, out_dir, plots, decimate):
             bar.close()
         target = out if len(specs) == 1 else out / inp.name
         summary = write_outputs(res, target, decimate=decimate, step_check=cfg.step_check)
+        if mission is not None:
+            mission.add(res, summary, target / "summary.json")
         click.echo(collision_report(summary, design.assembly))
         every = "" if decimate == 1 else f", every {decimate}th stored"
         click.echo(f"  wrote {target / 'timeseries.parquet'} and {target / 'summary.json'} "
@@ -227,6 +236,11 @@ def simulate(config, input_names, out_dir, plots, decimate):
             files = write_simulation_figures(res, target)
             click.echo(f"  wrote {len(files)} figures to {target}")
         click.echo("")
+    if mission is not None:
+        lines, files = mission.finish(out)
+        click.echo("\n".join(lines))
+        if files:
+            click.echo(f"  wrote {' and '.join(map(str, files))}")
     if cfg.uncertainty is not None:  # feasibility under tolerances (issue 13)
         import json
 

@@ -161,10 +161,12 @@ def fds(accel, sample_rate_hz: float, freqs_hz, q: float = DEFAULT_Q, b: float =
         Base acceleration, g (the damage is then in gᵇ).
     sample_rate_hz : float
     freqs_hz : array_like
-        Natural frequencies (Hz), > 0. Below :data:`_SAMPLES_PER_CYCLE` samples per cycle of
-        the highest, the record is first resampled by the smallest integer factor that reaches
-        it (:func:`scipy.signal.resample_poly`, as :func:`batsusp.analysis.signals.srs` does at
-        10); with ``upsample=False`` that is an error.
+        Natural frequencies (Hz), > 0. For a resonator with fewer than
+        :data:`_SAMPLES_PER_CYCLE` samples per cycle, the record is first resampled by the
+        smallest integer factor that reaches it (:func:`scipy.signal.resample_poly`, as
+        :func:`batsusp.analysis.signals.srs` does at 10), per frequency, so that a resonator's
+        damage does not depend on the other frequencies asked; with ``upsample=False`` that is
+        an error.
     q : float
         Dynamic amplification Q = 1/(2ζ) > 0.5 (:data:`DEFAULT_Q`).
     b : float
@@ -178,7 +180,8 @@ def fds(accel, sample_rate_hz: float, freqs_hz, q: float = DEFAULT_Q, b: float =
     Returns
     -------
     (len(freqs_hz),) or (len(freqs_hz), k) array
-        Relative damage, gᵇ (K = C = 1).
+        Relative damage, gᵇ (K = C = 1); NaN for a column that is not finite throughout (a
+        diverged run), never a number made of it.
 
     References
     ----------
@@ -201,11 +204,18 @@ def fds(accel, sample_rate_hz: float, freqs_hz, q: float = DEFAULT_Q, b: float =
     one_d = x.ndim == 1
     x = x.reshape(x.shape[0], -1)
     freqs = _check(freqs_hz, q, b)
-    x, sr = resampled_for(x, float(sample_rate_hz), float(freqs.max()), _SAMPLES_PER_CYCLE, upsample, "fds")
-    out = np.empty((freqs.size, x.shape[1]))
+    finite = np.isfinite(x).all(axis=0)
+    x = np.where(finite, x, 0.0)
+    out = np.full((freqs.size, x.shape[1]), np.nan)
+    records: dict = {}  # resampling factor -> (record, its rate): each frequency sees the same record whatever the others
     for j, f in enumerate(freqs):
-        for c in range(x.shape[1]):
-            out[j, c] = rainflow_damage(resonator_response(x[:, c], sr, f, q, residual), b, refine=True)
+        factor = max(1, math.ceil(_SAMPLES_PER_CYCLE * f / sample_rate_hz * (1 - 1e-12)))
+        if factor not in records:
+            records[factor] = resampled_for(x, float(sample_rate_hz), factor * sample_rate_hz / _SAMPLES_PER_CYCLE,
+                                            _SAMPLES_PER_CYCLE, upsample, "fds")
+        xr, sr = records[factor]
+        for c in np.flatnonzero(finite):
+            out[j, c] = rainflow_damage(resonator_response(xr[:, c], sr, f, q, residual), b, refine=True)
     return out[:, 0] if one_d else out
 
 

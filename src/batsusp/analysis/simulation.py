@@ -477,8 +477,15 @@ def write_outputs(res: SimResult, out_dir: Path, suffix: str = "", decimate: int
     df.to_parquet(tmp, index=False)
     tmp.replace(out_dir / f"timeseries{suffix}.parquet")
     summary = {**summarize(res, step_check), "stored_every": int(decimate)}
-    (out_dir / f"summary{suffix}.json").write_text(json.dumps(_nan_to_null(summary), indent=2, default=_json_default))
+    write_summary(summary, out_dir / f"summary{suffix}.json")
     return summary
+
+
+def write_summary(summary: dict, path) -> Path:
+    """``summary`` as JSON at ``path`` (NaN as null, numpy scalars as numbers)."""
+    path = Path(path)
+    path.write_text(json.dumps(_nan_to_null(summary), indent=2, default=_json_default))
+    return path
 
 
 def _nan_to_null(x):

@@ -155,6 +155,40 @@ class IsolationRequirementConfig(_Strict):
         return self
 
 
+class DamageReferenceConfig(_Strict):
+    """The test whose FDS bounds the life damage: a named vibration standard (sine sweep,
+    dwell or random) along one of its axes; ``mass_kg`` picks a mass class (default: the
+    battery's), ``options`` the profile's options (batsusp.inputs.standards)."""
+
+    standard: str
+    axis: Literal["x", "y", "z"] = "z"
+    mass_kg: float | None = Field(default=None, gt=0)
+    options: dict[str, Any] = {}
+
+
+class DamageRatioConfig(_Strict):
+    """Most life damage over the reference test's FDS per axis at ``at_hz`` (docs/durability.md)."""
+
+    reference: DamageReferenceConfig
+    at_hz: list[float] = Field(default=[35.0], min_length=1)
+    x: float | None = Field(default=None, gt=0)
+    y: float | None = Field(default=None, gt=0)
+    z: float | None = Field(default=None, gt=0)
+
+    @field_validator("at_hz")
+    @classmethod
+    def _positive_hz(cls, v):
+        if any(f <= 0 for f in v):
+            raise ValueError("every frequency must be > 0 Hz")
+        return v
+
+    @model_validator(mode="after")
+    def _one_axis(self):
+        if self.x is None and self.y is None and self.z is None:
+            raise ValueError("needs a largest ratio for at least one axis (x, y, z)")
+        return self
+
+
 class RequirementsConfig(_Strict):
     """The battery's limits (:mod:`batsusp.model.requirements`): each is checked where it applies."""
 
@@ -163,6 +197,39 @@ class RequirementsConfig(_Strict):
     min_isolation_db: IsolationRequirementConfig | None = None
     max_response_grms: AxisLimitsConfig | None = None
     max_silicone_area_in2: float | None = Field(default=None, gt=0)
+    max_damage_ratio: DamageRatioConfig | None = None  # life damage over a test's FDS (needs mission:)
+
+
+class MissionEntryConfig(_Strict):
+    """One duty-cycle entry: ``count`` passes of an input's record, or ``hours`` of it."""
+
+    input: str
+    count: float | None = Field(default=None, ge=0)
+    hours: float | None = Field(default=None, ge=0)
+
+    @model_validator(mode="after")
+    def _count_or_hours(self):
+        if (self.count is None) == (self.hours is None):
+            raise ValueError("needs count: N (passes of the record) or hours: H, one of them")
+        return self
+
+
+class MissionConfig(_Strict):
+    """The duty cycle over the life (batsusp.model.mission, docs/durability.md): entries per year
+    with ``years``, else totals; the FDS's ``q`` and Basquin ``b``; ``at_hz`` the sweep's columns."""
+
+    duty: list[MissionEntryConfig] = Field(min_length=1)
+    years: float | None = Field(default=None, gt=0)
+    q: float = Field(default=10.0, gt=0.5)
+    b: float = Field(default=6.0, gt=0)
+    at_hz: list[float] = Field(default=[35.0], min_length=1)
+
+    @field_validator("at_hz")
+    @classmethod
+    def _positive_hz(cls, v):
+        if any(f <= 0 for f in v):
+            raise ValueError("every frequency must be > 0 Hz")
+        return v
 
 
 class DesignConfig(_Strict):
@@ -184,6 +251,7 @@ class DesignConfig(_Strict):
 
 
     requirements: RequirementsConfig | None = None  # the battery's limits (batsusp.model.requirements)
+    mission: MissionConfig | None = None  # the duty cycle whose life damage is reported (batsusp.model.mission)
     sweep: dict[str, Any] | None = None
 
     @field_validator("initial_state")
@@ -283,9 +351,12 @@ def parse_config(data: dict, source: str = "config") -> DesignConfig:
             raise ConfigError(f"inputs[{i}]: an input is a shipped name (vibration, typical_shock, severe_shock), "
                               f"a file path or a mapping (got {spec!r})")
     try:
-        return DesignConfig.model_validate(data)
+        cfg = DesignConfig.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(format_validation_error(exc)) from None
+    if cfg.requirements is not None and cfg.requirements.max_damage_ratio is not None and cfg.mission is None:
+        raise ConfigError("requirements.max_damage_ratio: needs a mission: block (the duty cycle whose life damage it judges)")
+    return cfg
 
 
 def load_yaml(path) -> dict:

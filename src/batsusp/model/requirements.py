@@ -17,7 +17,14 @@ requirement                quantity                                    inputs
                            the input)
 ``max_response_grms``      response RMS (g)                            random vibration
 ``max_silicone_area_in2``  total silicone area of the stops (in²)      every input
+``max_damage_ratio``       life damage over a test's FDS at ``at_hz``  the mission (all its
+                                                                       inputs, per design)
 =========================  ==========================================  ======================
+
+``max_damage_ratio`` is judged once per design over its mission (:func:`evaluate_damage`,
+called by :func:`batsusp.analysis.durability.mission_damage`), not per run: :func:`evaluate` leaves
+its margin NaN, and the sweep and ``simulate`` fill it in and fail every run of a design that
+breaks it (docs/durability.md).
 
 Margins are positive when the requirement holds, in the limit's units: limit − value for a
 maximum, value − limit for a minimum (attenuation), and for the SRS the least limit − SRS over
@@ -59,6 +66,9 @@ class Requirements:
     min_isolation_db: dict = field(default_factory=dict)
     max_response_grms_g: dict = field(default_factory=dict)
     max_silicone_area_in2: float | None = None
+    damage_at_hz: tuple = ()
+    max_damage_ratio: dict = field(default_factory=dict)
+    damage_reference: str = ""
 
     @classmethod
     def from_config(cls, cfg) -> Requirements | None:
@@ -71,20 +81,24 @@ class Requirements:
 
         srs = cfg.srs_limit_g
         iso = cfg.min_isolation_db
+        dmg = cfg.max_damage_ratio
         return cls(max_accel_g=axes(cfg.max_accel_g),
                    srs_freqs_hz=() if srs is None else tuple(float(f) for f in srs.freqs_hz),
                    srs_limit_g={} if srs is None else {a: tuple(float(g) for g in getattr(srs, a))
                                                        for a in _AXES if getattr(srs, a) is not None},
                    isolation_hz=35.0 if iso is None else float(iso.at_hz),
                    min_isolation_db=axes(iso), max_response_grms_g=axes(cfg.max_response_grms),
-                   max_silicone_area_in2=cfg.max_silicone_area_in2)
+                   max_silicone_area_in2=cfg.max_silicone_area_in2,
+                   damage_at_hz=() if dmg is None else tuple(float(f) for f in dmg.at_hz), max_damage_ratio=axes(dmg),
+                   damage_reference="" if dmg is None else f"{dmg.reference.standard} {dmg.reference.axis}")
 
     def columns(self) -> list[str]:
         """The margin columns of a sweep row, in a fixed order (one per requirement and axis)."""
         return ([f"margin_max_accel_{a}_g" for a in self.max_accel_g] + [f"margin_srs_{a}_g" for a in self.srs_limit_g]
                 + [f"margin_min_isolation_{a}_db" for a in self.min_isolation_db]
                 + [f"margin_max_response_grms_{a}_g" for a in self.max_response_grms_g]
-                + (["margin_max_silicone_area_in2"] if self.max_silicone_area_in2 is not None else []))
+                + (["margin_max_silicone_area_in2"] if self.max_silicone_area_in2 is not None else [])
+                + [f"margin_max_damage_ratio_{a}" for a in self.max_damage_ratio])
 
     @property
     def needs_srs(self) -> bool:
@@ -147,6 +161,15 @@ def srs_margin(freqs_hz, srs_g, limit_freqs_hz, limit_g) -> tuple[float, float]:
     return float(m[k]), float(f[inside][k])
 
 
+def _judge(margins: dict, reasons: list, col: str, name: str, margin: float, text: str) -> None:
+    """Record a margin; a negative one is a failure, a non-finite one a failure "not computed"."""
+    margins[col] = margin
+    if not np.isfinite(margin):
+        reasons.append(f"requirement {name}: {text} (not computed)")
+    elif margin < 0:
+        reasons.append(f"requirement {name}: {text} (margin {margin:.3g})")
+
+
 def evaluate(req: Requirements | None, response: Response, silicone_area_in2: float) -> tuple[dict, list[str]]:
     """Margins (column → value, :meth:`Requirements.columns`) and the reasons of the failures.
 
@@ -159,11 +182,7 @@ def evaluate(req: Requirements | None, response: Response, silicone_area_in2: fl
     reasons: list[str] = []
 
     def judge(col, name, margin, text):
-        margins[col] = margin
-        if not np.isfinite(margin):
-            reasons.append(f"requirement {name}: {text} (not computed)")
-        elif margin < 0:
-            reasons.append(f"requirement {name}: {text} (margin {margin:.3g})")
+        _judge(margins, reasons, col, name, margin, text)
 
     shock = response.kind == "shock"
     for a, limit in req.max_accel_g.items():
@@ -202,4 +221,47 @@ def evaluate(req: Requirements | None, response: Response, silicone_area_in2: fl
         lim = req.max_silicone_area_in2
         judge("margin_max_silicone_area_in2", "max_silicone_area_in2", lim - silicone_area_in2,
               f"silicone area {silicone_area_in2:.4g} in² > {lim:g} in²")
+    for a in req.max_damage_ratio:  # judged over the mission, per design (evaluate_damage)
+        margins[f"margin_max_damage_ratio_{a}"] = float("nan")
+    return margins, reasons
+
+
+def evaluate_damage(req: Requirements, freqs_hz, life_damage, reference) -> tuple[dict, list[str]]:
+    """The ``max_damage_ratio`` margins of one design's life damage, and its failures.
+
+    Parameters
+    ----------
+    req : Requirements
+    freqs_hz : (nf,) array_like
+        The FDS frequencies; every one of ``req.damage_at_hz`` must be among them.
+    life_damage : (nf, 3) array_like
+        The design's life damage per body axis (:func:`batsusp.analysis.durability.mission_damage`).
+    reference : (nf,) array_like
+        The reference test's FDS at the same frequencies.
+
+    Returns
+    -------
+    (margins, reasons)
+        ``margin_max_damage_ratio_<axis>`` = limit − the largest ratio life / reference over
+        ``at_hz`` (dimensionless; ≥ 0 holds); a non-finite ratio fails as "not computed".
+
+    Examples
+    --------
+    >>> req = Requirements(damage_at_hz=(35.0,), max_damage_ratio={"z": 1.0}, damage_reference="un38.3-t3 z")
+    >>> m, why = evaluate_damage(req, [20.0, 35.0], [[0, 0, 9.0], [0, 0, 3.0]], [1.0, 2.0])
+    >>> m, why
+    ({'margin_max_damage_ratio_z': -0.5}, ['requirement max_damage_ratio.z: life damage 1.5 × the un38.3-t3 z FDS at 35 Hz > 1 (margin -0.5)'])
+    """
+    f = [float(x) for x in np.asarray(freqs_hz, dtype=float)]
+    life = np.asarray(life_damage, dtype=float)
+    ref = np.asarray(reference, dtype=float)
+    idx = [f.index(float(hz)) for hz in req.damage_at_hz]
+    margins: dict = {}
+    reasons: list[str] = []
+    for a, limit in req.max_damage_ratio.items():
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = life[idx, _AXES.index(a)] / ref[idx]
+        k = int(np.argmax(np.where(np.isfinite(ratio), ratio, np.inf)))
+        _judge(margins, reasons, f"margin_max_damage_ratio_{a}", f"max_damage_ratio.{a}", limit - float(ratio[k]),
+               f"life damage {ratio[k]:.3g} × the {req.damage_reference} FDS at {f[idx[k]]:g} Hz > {limit:g}")
     return margins, reasons

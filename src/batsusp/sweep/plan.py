@@ -93,6 +93,10 @@ def plan_from_config(raw: dict, base_dir: Path, chunk_size: int = DEFAULT_CHUNK,
     names = [i.name for i in inputs]
     if len(set(names)) != len(names):
         raise ConfigError(f"inputs: names repeat ({names}); give each input a distinct name")
+    if cfg.mission is not None:  # a bad input name or reference test fails here, before any chunk
+        from .damage import check_mission
+
+        check_mission(cfg, inputs)
     freqs = [float(f) for f in analysis.srs_freqs(SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE)]
     ident = json.dumps({"config": cfg.model_dump(mode="json"), "chunk_size": chunk_size}, sort_keys=True)
     return SweepPlan(cfg, raw, space, inputs, chunk_size, hashlib.sha256(ident.encode()).hexdigest(), freqs,
@@ -105,6 +109,10 @@ def compute_chunk(plan: SweepPlan, index: int) -> list[dict]:
     start, stop = plan.chunk_range(index)
     designs = plan.space.designs(start, stop)
     rows = evaluate_designs(designs, plan.inputs, step_check=plan.cfg.step_check)
+    if plan.cfg.mission is not None:  # the duty cycle's life damage (issue 21, docs/durability.md)
+        from .damage import add_damage_columns
+
+        add_damage_columns(rows, designs, plan.inputs, plan.cfg)
     if plan.cfg.uncertainty is not None:  # feasibility under tolerances: the robust columns (issue 13)
         from .robust import add_robust_columns
 
