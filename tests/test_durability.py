@@ -148,3 +148,28 @@ def test_bad_missions_are_one_line_errors(tmp_path, mission, requirements, messa
         from batsusp.sweep import plan_from_config
 
         plan_from_config({**raw, "sweep": {"bump_stops.top.sheets": [3]}}, tmp_path)
+
+
+def test_report_shows_severe_peak_beside_life_damage(tmp_path):
+    """A sweep with a mission: its rows carry the damage columns, and ``batsusp report`` puts
+    the severe peak beside the 35 Hz life damage with its Pareto front."""
+    import pandas as pd
+
+    from batsusp.sweep import run_sweep
+    from batsusp.tools.report import damage_trade
+
+    raw = _raw()
+    raw["sweep"] = {"bump_stops.top.engage_frac": [0.4, 0.5], "bump_stops.bottom.engage_frac": [0.5]}
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    out = tmp_path / "res"
+    run_sweep(path, out)
+    df = pd.read_parquet(out)
+    assert {"life_damage_35hz_z", "damage_35hz_z", "mission_records"} <= set(df.columns)
+    t = damage_trade(df, "severe_shock")
+    assert len(t) == 2 and np.allclose(t[["severe_shock_share", "typical_shock_share"]].sum(axis=1), 1.0)
+    res = CliRunner().invoke(main, ["report", str(out)])
+    assert res.exit_code == 0, res.output
+    text = (out / "_report" / "report.md").read_text()
+    assert "## Durability: severe peak against 35 Hz life damage" in text
+    assert (out / "_report" / "damage.png").stat().st_size > 5000

@@ -620,3 +620,26 @@ def plot_pareto(table, pick_id: str | None = None, title: str = "Bump stop trade
             _degenerate(ax, which, float(v[0]), unit)
     ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.16), fontsize=8, ncol=1, frameon=False)
     return fig
+
+
+def plot_damage_trade(table, keys: dict, title: str):
+    """Severe shock peak against life damage (log) per design: feasible designs filled, the
+    others hollow, the Pareto front joined (:func:`batsusp.tools.report.damage_trade`'s table:
+    ``severe_peak_g``, ``life_damage``, ``feasible_all``, ``pareto``; ``keys`` design → label)."""
+    fig, axes = _figure(1, title, figsize=(8, 5.5))
+    ax = axes[0, 0]
+    x, y = table["severe_peak_g"].to_numpy(float), table["life_damage"].to_numpy(float)
+    ok, front = table["feasible_all"].to_numpy(bool), table["pareto"].to_numpy(bool)
+    ax.scatter(x[~ok], y[~ok], facecolors="none", edgecolors="0.5", label="not feasible under every input")
+    ax.scatter(x[ok], y[ok], color="C0", label="feasible under every input")
+    if front.any():
+        order = np.argsort(x[front])
+        ax.plot(x[front][order], y[front][order], "C3-o", label="Pareto front")
+    for did, xi, yi in zip(table.index, x, y):
+        ax.annotate(keys.get(did, str(did)), (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("severe shock peak acceleration [g] (largest axis)")
+    ax.set_ylabel("life damage at 35 Hz [g^b] (largest axis)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
