@@ -65,20 +65,24 @@ class MissionDamage:
     margins: dict = field(default_factory=dict)
     reasons: list = field(default_factory=list)
 
-    def columns(self) -> dict:
-        """The sweep's scalar columns of the design: ``life_damage_<f>hz_<axis>`` at every
-        frequency, and the requirement's margins."""
+    def _at(self, at_hz):
+        keep = None if at_hz is None else {float(f) for f in at_hz}
+        return [(j, f) for j, f in enumerate(self.freqs_hz) if keep is None or float(f) in keep]
+
+    def columns(self, at_hz=None) -> dict:
+        """The sweep's scalar columns of the design: ``life_damage_<f>hz_<axis>`` at each of
+        ``at_hz`` (default: every frequency), and the requirement's margins."""
         out = {f"life_damage_{damage_key(f)}_{a}": float(self.life[j, c])
-               for j, f in enumerate(self.freqs_hz) for c, a in enumerate(_AXES)}
+               for j, f in self._at(at_hz) for c, a in enumerate(_AXES)}
         return {**out, **self.margins}
 
-    def input_columns(self, name: str) -> dict:
+    def input_columns(self, name: str, at_hz=None) -> dict:
         """One input's share as the columns ``damage_<f>hz_<axis>`` (0 for an input outside
         the duty cycle) and ``mission_records``, the passes of its record over the life."""
         share = self.by_input.get(name)
         return {"mission_records": float(self.records.get(name, 0.0)),
                 **{f"damage_{damage_key(f)}_{a}": 0.0 if share is None else float(share[j, c])
-                   for j, f in enumerate(self.freqs_hz) for c, a in enumerate(_AXES)}}
+                   for j, f in self._at(at_hz) for c, a in enumerate(_AXES)}}
 
     def frame(self):
         """Every frequency as a DataFrame: ``f_n_hz``, ``life_damage_{x,y,z}``, each input's
@@ -111,7 +115,7 @@ def mission_damage(design, mission: Mission, fds_by_input: dict, freqs_hz, refer
     Returns
     -------
     MissionDamage
-        D_life = Σ_inputs records · D_record (Eq 18-7).
+        D_life = Σ_inputs records · D_record (docs/durability.md (7)).
     """
     f = np.asarray(freqs_hz, dtype=float)
     by_input = {name: mission.records[name] * np.asarray(fds_by_input[name], dtype=float) for name in mission.records}
@@ -127,7 +131,8 @@ class MissionRun:
     """The mission of ``simulate``: collects the FDS of each run of the duty cycle's inputs
     (:meth:`add`, so that no history is kept), then sums and judges them (:meth:`finish`),
     writing ``damage.csv`` and ``damage.png`` (every frequency) and amending each run's
-    ``summary.json``: its ``mission`` columns (those of a sweep row) and, when the design
+    ``summary.json``: its ``mission`` columns (those of a sweep row, at the mission's
+    ``at_hz``) and, when the design
     breaks ``max_damage_ratio``, its ``feasible`` and ``reasons``, as the sweep does.
 
     Parameters
@@ -180,7 +185,7 @@ class MissionRun:
             files = write_spectrum(spec, Path(out_dir), "damage")
         for name, (summary, path) in self.summaries.items():
             if md is not None:
-                summary["mission"] = {**md.input_columns(name), **md.columns()}
+                summary["mission"] = {**md.input_columns(name, self.mission.at_hz), **md.columns(self.mission.at_hz)}
                 summary.setdefault("requirement_margins", {}).update(md.margins)
             if reasons:
                 summary["reasons"] = [*summary["reasons"], *reasons]

@@ -5,7 +5,7 @@ Each resonator (natural frequency f_n, amplification Q, ζ = 1/(2Q)) is driven b
 acceleration; its damage is Miner's sum over a Basquin S-N curve N·Aᵇ = C with C = 1, a
 *relative* damage that compares environments of the same Q and b (docs/durability.md):
 
-    D(f_n) = Σᵢ nᵢ · Aᵢᵇ                                                    (Eq 18-1)
+    D(f_n) = Σᵢ nᵢ · Aᵢᵇ                                                    (docs/durability.md (1))
 
 Aᵢ the amplitudes (half the ranges, g) of the resonator's absolute-acceleration cycles, nᵢ
 their counts (1 a full cycle, ½ a half cycle). :func:`fds` counts the cycles of a time history
@@ -58,7 +58,7 @@ def _check(freqs_hz, q: float, b: float) -> np.ndarray:
 def transmissibility_abs(freq_hz, f_n_hz, q: float = DEFAULT_Q):
     """|H|, the absolute-acceleration transmissibility of a base-driven SDOF resonator.
 
-    H(h) = (1 + 2iζh) / (1 − h² + 2iζh), h = f / f_n, ζ = 1/(2Q) (Eq 18-2); at h = 1,
+    H(h) = (1 + 2iζh) / (1 − h² + 2iζh), h = f / f_n, ζ = 1/(2Q) (docs/durability.md (2)); at h = 1,
     |H| = √(1 + Q²). ``freq_hz`` and ``f_n_hz`` broadcast.
 
     Examples
@@ -89,7 +89,7 @@ def _turning_points(y: np.ndarray, refine: bool) -> np.ndarray:
 
 
 def rainflow_damage(y, b: float = DEFAULT_B, refine: bool = False) -> float:
-    """Σ nᵢ·Aᵢᵇ of one signal (Eq 18-1) by rainflow counting.
+    """Σ nᵢ·Aᵢᵇ of one signal (docs/durability.md (1)) by rainflow counting.
 
     The cycles are those of ASTM E1049-85 §5.4.4 (:func:`rainflow.extract_cycles` of the
     ``rainflow`` package, fed the signal's turning points): Aᵢ half of each range, nᵢ = 1 for a
@@ -152,7 +152,7 @@ def fds(accel, sample_rate_hz: float, freqs_hz, q: float = DEFAULT_Q, b: float =
 
     Each column of ``accel`` drives a bank of SDOF resonators (natural frequencies
     ``freqs_hz``, amplification ``q``) from rest (:func:`resonator_response`); the absolute
-    acceleration of each is rainflow-counted and summed as D = Σ nᵢ·Aᵢᵇ (Eq 18-1,
+    acceleration of each is rainflow-counted and summed as D = Σ nᵢ·Aᵢᵇ (docs/durability.md (1),
     :func:`rainflow_damage`, its extrema refined between samples).
 
     Parameters
@@ -223,7 +223,7 @@ def fds_sine(amplitude_g: float, freq_hz: float, duration_s: float, freqs_hz, q:
              b: float = DEFAULT_B) -> np.ndarray:
     """FDS of a steady sine (a dwell), the closed form: n = f·T cycles of A·|H(f/f_n)| each.
 
-    D(f_n) = f·T·(A·|H(f/f_n)|)ᵇ (Eq 18-3, :func:`transmissibility_abs`). At f_n = f the
+    D(f_n) = f·T·(A·|H(f/f_n)|)ᵇ (docs/durability.md (3), :func:`transmissibility_abs`). At f_n = f the
     amplitude is A·√(1 + Q²); Lalanne's "Q·A" is the relative-displacement (pseudo-acceleration)
     form, (1 + 1/Q²)^(b/2) lower (3 % at Q = 10, b = 6). Start-up and ring-down are left out.
 
@@ -247,7 +247,7 @@ def fds_sine_sweep(freq_hz, peak_g, duration_s: float, freqs_hz, q: float = DEFA
     in all (every pass up or down), slow enough for the resonators to follow (quasi-static).
 
     A log sweep spends dt = τ·df/f at each frequency, τ = T / ln(f₂/f₁) for a total sweeping
-    time T, and makes f·dt cycles there, so D(f_n) = τ ∫ (A(f)·|H(f/f_n)|)ᵇ df (Eq 18-4), A the
+    time T, and makes f·dt cycles there, so D(f_n) = τ ∫ (A(f)·|H(f/f_n)|)ᵇ df (docs/durability.md (4)), A the
     amplitude schedule (``peak_g`` at ``freq_hz``, log-log between them), integrated on
     :data:`_LINES_PER_OCTAVE` lines per octave.
 
@@ -298,12 +298,12 @@ def fds_psd(freq_hz, psd_g2_hz, duration_s: float, freqs_hz, q: float = DEFAULT_
     :data:`_LINES_PER_OCTAVE` lines per octave). Then, over ``duration_s``:
 
     - ``narrowband`` (Rayleigh amplitudes, a cycle per zero up-crossing, Bendat):
-      D = ν₀·T·(√(2 m₀))ᵇ·Γ(1 + b/2), ν₀ = √(m₂/m₀) (Eq 18-5);
+      D = ν₀·T·(√(2 m₀))ᵇ·Γ(1 + b/2), ν₀ = √(m₂/m₀) (docs/durability.md (5));
     - ``dirlik`` (Dirlik's rainflow-range density, a cycle per peak):
       D = ν_p·T·m₀^(b/2)·[D₁ Q_Dᵇ Γ(1 + b) + 2^(b/2) Γ(1 + b/2) (D₂ |R|ᵇ + D₃)],
       ν_p = √(m₄/m₂), with x_m = (m₁/m₀)√(m₂/m₄), γ = m₂/√(m₀m₄), D₁ = 2(x_m − γ²)/(1 + γ²),
       R = (γ − x_m − D₁²)/(1 − γ − D₁ + D₁²), D₂ = (1 − γ − D₁ + D₁²)/(1 − R), D₃ = 1 − D₁ − D₂,
-      Q_D = 1.25(γ − D₃ − D₂R)/D₁ (Eq 18-6; the range density of FLife's ``Dirlik`` halved
+      Q_D = 1.25(γ − D₃ − D₂R)/D₁ (docs/durability.md (6); the range density of FLife's ``Dirlik`` halved
       into amplitudes).
 
     The narrow-band form bounds the rainflow damage of a Gaussian response from above; Dirlik's
