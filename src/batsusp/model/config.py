@@ -155,6 +155,10 @@ class IsolationRequirementConfig(_Strict):
         return self
 
 
+#: frequencies (Hz), at least one, each > 0
+_FrequenciesHz = Annotated[list[Annotated[float, Field(gt=0)]], Field(min_length=1)]
+
+
 class DamageReferenceConfig(_Strict):
     """The test whose FDS bounds the life damage: a named vibration standard (sine sweep,
     dwell or random) along one of its axes; ``mass_kg`` picks a mass class (default: the
@@ -166,27 +170,12 @@ class DamageReferenceConfig(_Strict):
     options: dict[str, Any] = {}
 
 
-class DamageRatioConfig(_Strict):
-    """Most life damage over the reference test's FDS per axis at ``at_hz`` (docs/durability.md)."""
+class DamageRatioConfig(AxisLimitsConfig):
+    """Most life damage over the reference test's FDS per axis (at least one) at ``at_hz``
+    (docs/durability.md)."""
 
     reference: DamageReferenceConfig
-    at_hz: list[float] = Field(default=[35.0], min_length=1)
-    x: float | None = Field(default=None, gt=0)
-    y: float | None = Field(default=None, gt=0)
-    z: float | None = Field(default=None, gt=0)
-
-    @field_validator("at_hz")
-    @classmethod
-    def _positive_hz(cls, v):
-        if any(f <= 0 for f in v):
-            raise ValueError("every frequency must be > 0 Hz")
-        return v
-
-    @model_validator(mode="after")
-    def _one_axis(self):
-        if self.x is None and self.y is None and self.z is None:
-            raise ValueError("needs a largest ratio for at least one axis (x, y, z)")
-        return self
+    at_hz: _FrequenciesHz = [35.0]
 
 
 class RequirementsConfig(_Strict):
@@ -222,14 +211,7 @@ class MissionConfig(_Strict):
     years: float | None = Field(default=None, gt=0)
     q: float = Field(default=10.0, gt=0.5)
     b: float = Field(default=6.0, gt=0)
-    at_hz: list[float] = Field(default=[35.0], min_length=1)
-
-    @field_validator("at_hz")
-    @classmethod
-    def _positive_hz(cls, v):
-        if any(f <= 0 for f in v):
-            raise ValueError("every frequency must be > 0 Hz")
-        return v
+    at_hz: _FrequenciesHz = [35.0]
 
 
 class DesignConfig(_Strict):
