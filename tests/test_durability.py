@@ -173,3 +173,18 @@ def test_report_shows_severe_peak_beside_life_damage(tmp_path):
     text = (out / "_report" / "report.md").read_text()
     assert "## Durability: severe peak against 35 Hz life damage" in text
     assert (out / "_report" / "damage.png").stat().st_size > 5000
+
+
+def test_simulate_of_part_of_the_duty_cycle_cannot_pass_the_damage_requirement(tmp_path):
+    """``simulate --input`` naming only some of the duty cycle's inputs computes no mission; a
+    max_damage_ratio then fails as not computed, never passes unjudged."""
+    req = {"max_damage_ratio": {"reference": {"standard": "un38.3-t3", "axis": "z"}, "z": 1.0}}
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(_with_stops(_raw(requirements=req), 3, 0.5)))
+    out = tmp_path / "out"
+    res = CliRunner().invoke(main, ["simulate", str(path), "--input", "typical_shock", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    assert "Mission damage not computed: the duty cycle's severe_shock not run" in res.output
+    s = json.loads((out / "summary.json").read_text())
+    assert s["feasible"] is False and "requirement max_damage_ratio: not computed" in "; ".join(s["reasons"])
+    assert not (out / "damage.csv").exists()
