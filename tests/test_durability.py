@@ -156,7 +156,7 @@ def test_report_shows_severe_peak_beside_life_damage(tmp_path):
     import pandas as pd
 
     from batsusp.sweep import run_sweep
-    from batsusp.tools.report import damage_trade
+    from batsusp.sweep.summary import damage_trade
 
     raw = _raw()
     raw["sweep"] = {"bump_stops.top.engage_frac": [0.4, 0.5], "bump_stops.bottom.engage_frac": [0.5]}
@@ -170,6 +170,7 @@ def test_report_shows_severe_peak_beside_life_damage(tmp_path):
     assert len(t) == 2 and np.allclose(t[["severe_shock_share", "typical_shock_share"]].sum(axis=1), 1.0)
     res = CliRunner().invoke(main, ["report", str(out)])
     assert res.exit_code == 0, res.output
+    assert "severe peak against the mission's life damage at 35 Hz" in res.output  # the summary's damage table
     text = (out / "_report" / "report.md").read_text()
     assert "## Durability: severe peak against 35 Hz life damage" in text
     assert (out / "_report" / "damage.png").stat().st_size > 5000

@@ -624,7 +624,7 @@ def plot_pareto(table, pick_id: str | None = None, title: str = "Bump stop trade
 
 def plot_damage_trade(table, keys: dict, title: str):
     """Severe shock peak against life damage (log) per design: feasible designs filled, the
-    others hollow, the Pareto front joined (:func:`batsusp.tools.report.damage_trade`'s table:
+    others hollow, the Pareto front joined (:func:`batsusp.sweep.summary.damage_trade`'s table:
     ``severe_peak_g``, ``life_damage``, ``feasible_all``, ``pareto``; ``keys`` design → label)."""
     fig, axes = _figure(1, title, figsize=(8, 5.5))
     ax = axes[0, 0]

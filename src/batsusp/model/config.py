@@ -205,7 +205,8 @@ class MissionEntryConfig(_Strict):
 
 class MissionConfig(_Strict):
     """The duty cycle over the life (batsusp.model.mission, docs/durability.md): entries per year
-    with ``years``, else totals; the FDS's ``q`` and Basquin ``b``; ``at_hz`` the sweep's columns."""
+    with ``years``, else totals; the FDS's ``q`` and Basquin ``b``; ``at_hz`` the sweep's columns
+    (35 Hz always among them)."""
 
     duty: list[MissionEntryConfig] = Field(min_length=1)
     years: float | None = Field(default=None, gt=0)

@@ -13,12 +13,16 @@ from dataclasses import dataclass
 
 from ..core.errors import ConfigError
 
+#: the cells' resonance (section 1.2): every mission reports its damage there, whatever ``at_hz`` adds
+CELL_HZ = 35.0
+
 
 @dataclass(frozen=True)
 class Mission:
     """A resolved duty cycle: ``records`` input name → passes of its record over the life
     (inputs of the config not in the duty cycle are absent); ``q``, ``b`` the FDS's
-    amplification and Basquin exponent; ``at_hz`` the frequencies the sweep reports."""
+    amplification and Basquin exponent; ``at_hz`` the frequencies the sweep reports: 35 Hz
+    (:data:`CELL_HZ`), the mission's own and the ``max_damage_ratio`` requirement's."""
 
     records: dict
     q: float
@@ -68,7 +72,7 @@ def resolve_mission(cfg, inputs) -> Mission | None:
                               f"allowed: {', '.join(by_name)}")
         n = float(e.count) if e.count is not None else float(e.hours) * 3600.0 / inp.duration_s
         records[e.input] = records.get(e.input, 0.0) + n * per
-    at = [float(f) for f in mc.at_hz]
+    at = [CELL_HZ, *(float(f) for f in mc.at_hz)]
     req = getattr(getattr(cfg, "requirements", None), "max_damage_ratio", None)
     if req is not None:
         at += [float(f) for f in req.at_hz]

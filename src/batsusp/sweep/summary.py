@@ -91,6 +91,7 @@ def summary_tables(df) -> list:
     return [Table("inputs", counts, [Column("input", align="<"), Column("designs"), Column("feasible"),
                                      *([Column("robust")] if robust else [])]),
             *([robust_ranking(df)] if robust else []),
+            *([_damage_table(df, vary)] if "life_damage_35hz_z" in df.columns and (df["input_kind"] == "shock").any() else []),
             Table("best", best, [Column("input", align="<"), Column("metric", align="<"), Column("value", fmt=".3f"),
                                  Column("design_id", align="<"), Column("label", align="<")],
                   title="best design per metric, among the designs feasible under all inputs:",
@@ -181,3 +182,63 @@ def trade_table(df, severe: str, typical: str):
         mask = pareto_mask(feas[list(OBJECTIVES)].to_numpy())
         out.loc[feas.index[mask], "pareto"] = True
     return out
+
+
+def damage_trade(df, severe: str, at_hz: float = 35.0):
+    """Per design (index ``design_id``): the severe shock's peak against the life damage at
+    ``at_hz`` (a sweep with ``mission:``, docs/durability.md).
+
+    Columns ``severe_peak_g`` (largest axis), ``life_damage_{x,y,z}`` and ``life_damage``
+    (the largest axis), ``<input>_share`` (each input's part of the largest axis' damage), the
+    ``margin_max_damage_ratio_*`` margins when the sweep has them, ``feasible_all`` (under every
+    input) and ``pareto``: feasible under every input and on the front of severe peak and
+    life damage (both minimised).
+    """
+    from ..model.mission import damage_key
+
+    k = damage_key(at_hz)
+    sev = df[df["input"] == severe].set_index("design_id")
+    out = sev[[c for c in sev.columns if c.startswith("margin_max_damage_ratio_")]].copy()
+    out["severe_peak_g"] = peak_accel_g(sev)
+    life = sev[[f"life_damage_{k}_{a}" for a in "xyz"]].to_numpy(float)
+    for c, a in enumerate("xyz"):
+        out[f"life_damage_{a}"] = life[:, c]
+    out["life_damage"] = life.max(axis=1)
+    worst = np.argmax(life, axis=1)
+    for name, rows in df.groupby("input", sort=False):
+        share = rows.set_index("design_id").reindex(sev.index)[[f"damage_{k}_{a}" for a in "xyz"]].to_numpy(float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out[f"{name}_share"] = share[np.arange(len(share)), worst] / out["life_damage"].to_numpy()
+    out["feasible_all"] = feasible_all_inputs(df).reindex(sev.index).fillna(False).astype(bool)
+    out["pareto"] = False
+    feas = out[out["feasible_all"]]
+    if len(feas):
+        out.loc[feas.index[pareto_mask(feas[["severe_peak_g", "life_damage"]].to_numpy())], "pareto"] = True
+    return out
+
+
+#: a sweep's end table of severe peak against life damage lists every design up to this many, else the front
+_DAMAGE_ROWS = 16
+
+
+def _damage_table(df, vary):
+    """The ``damage`` table of :func:`summary_tables`: per design the severe (first shock)
+    input's peak beside the 35 Hz life damage (:func:`damage_trade`), every design of a sweep of
+    up to :data:`_DAMAGE_ROWS`, else the Pareto front's."""
+    from ..core.tables import Column, Table
+
+    severe = df.loc[df["input_kind"] == "shock", "input"].iloc[0]
+    t = damage_trade(df, severe).sort_values("severe_peak_g")
+    shown = t if len(t) <= _DAMAGE_ROWS else t[t["pareto"]]
+    first = df.drop_duplicates("design_id").set_index("design_id")
+    margins = [c for c in t.columns if c.startswith("margin_max_damage_ratio_")]
+    rows = [{"design_id": did, "severe_peak_g": float(r["severe_peak_g"]), "life_damage_35hz": float(r["life_damage"]),
+             **{m: float(r[m]) for m in margins}, "feasible_all": bool(r["feasible_all"]), "pareto": bool(r["pareto"]),
+             "label": design_label(first.loc[did], vary)} for did, r in shown.iterrows()]
+    return Table("damage", rows, [Column("severe_peak_g", f"{severe} peak", "g", ".1f"),
+                                  Column("life_damage_35hz", "life damage 35 Hz", "g^b", ".3e"),
+                                  *[Column(m, f"ratio margin {m[-1]}", "", "+.3g") for m in margins],
+                                  Column("feasible_all", "feasible"), Column("pareto", "front"),
+                                  Column("design_id", align="<"), Column("label", align="<")],
+                 title="severe peak against the mission's life damage at 35 Hz (largest axis; docs/durability.md)"
+                       + ("" if len(t) <= _DAMAGE_ROWS else f", the {len(shown)} designs of the Pareto front") + ":")

@@ -177,43 +177,10 @@ def write_report(out_dir, top: int = _TOP) -> Path:
     return path
 
 
-def damage_trade(df, severe: str, at_hz: float = 35.0):
-    """Per design (index ``design_id``): the severe shock's peak against the life damage at
-    ``at_hz`` (a sweep with ``mission:``, docs/durability.md).
-
-    Columns ``severe_peak_g`` (largest axis), ``life_damage_{x,y,z}`` and ``life_damage``
-    (the largest axis), ``<input>_share`` (each input's part of the largest axis' damage), the
-    ``margin_max_damage_ratio_*`` margins when the sweep has them, ``feasible_all`` (under every
-    input) and ``pareto``: feasible under every input and on the front of severe peak and
-    life damage (both minimised).
-    """
-    from ..model.mission import damage_key
-    from ..sweep.summary import feasible_all_inputs, pareto_mask, peak_accel_g
-
-    k = damage_key(at_hz)
-    sev = df[df["input"] == severe].set_index("design_id")
-    out = sev[[c for c in sev.columns if c.startswith("margin_max_damage_ratio_")]].copy()
-    out["severe_peak_g"] = peak_accel_g(sev)
-    life = sev[[f"life_damage_{k}_{a}" for a in "xyz"]].to_numpy(float)
-    for c, a in enumerate("xyz"):
-        out[f"life_damage_{a}"] = life[:, c]
-    out["life_damage"] = life.max(axis=1)
-    worst = np.argmax(life, axis=1)
-    for name, rows in df.groupby("input", sort=False):
-        share = rows.set_index("design_id").reindex(sev.index)[[f"damage_{k}_{a}" for a in "xyz"]].to_numpy(float)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            out[f"{name}_share"] = share[np.arange(len(share)), worst] / out["life_damage"].to_numpy()
-    out["feasible_all"] = feasible_all_inputs(df).reindex(sev.index).fillna(False).astype(bool)
-    out["pareto"] = False
-    feas = out[out["feasible_all"]]
-    if len(feas):
-        out.loc[feas.index[pareto_mask(feas[["severe_peak_g", "life_damage"]].to_numpy())], "pareto"] = True
-    return out
-
-
 def _durability_section(df, severe, name, rep, figures, keys) -> list[str]:
     """The report's severe peak against 35 Hz life damage: a table of every design and its figure."""
     from ..analysis import plots
+    from ..sweep.summary import damage_trade
 
     t = damage_trade(df, severe)
     keys = {d: keys.get(d, d[:8]) for d in t.index}
