@@ -211,8 +211,9 @@ def fds(accel, sample_rate_hz: float, freqs_hz, q: float = DEFAULT_Q, b: float =
     for j, f in enumerate(freqs):
         factor = max(1, math.ceil(_SAMPLES_PER_CYCLE * f / sample_rate_hz * (1 - 1e-12)))
         if factor not in records:
-            records[factor] = resampled_for(x, float(sample_rate_hz), factor * sample_rate_hz / _SAMPLES_PER_CYCLE,
-                                            _SAMPLES_PER_CYCLE, upsample, "fds")
+            top = factor * sample_rate_hz / _SAMPLES_PER_CYCLE * (1 - 1e-9)  # the highest f_n this factor serves
+            records[factor] = resampled_for(x, float(sample_rate_hz), top if factor > 1 and upsample else f, _SAMPLES_PER_CYCLE,
+                                            upsample, "fds")
         xr, sr = records[factor]
         for c in np.flatnonzero(finite):
             out[j, c] = rainflow_damage(resonator_response(xr[:, c], sr, f, q, residual), b, refine=True)
