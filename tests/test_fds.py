@@ -110,6 +110,8 @@ def test_bad_arguments_are_one_line_errors():
         fds(np.zeros(10), 100.0, [1.0], b=0)
     with pytest.raises(BatsuspError, match="> 0 Hz"):
         fds(np.zeros(10), 100.0, [0.0])
+    with pytest.raises(BatsuspError, match="100 Hz is above sample_rate/64 = 31.25 Hz"):
+        fds(np.zeros(100), 2000.0, [10.0, 100.0], upsample=False)
 
 
 def test_fds_command_prints_and_writes_the_spectrum(tmp_path):
