@@ -34,8 +34,8 @@ DEFAULT_Q = 10.0
 #: free decay after a record, in decades of the envelope e^(−π n/Q): the response is followed
 #: until it has fallen by 10⁻³ (22 cycles at Q = 10), so that a shock's ring-down counts
 _RING_DOWN_DECADES = 3.0
-#: samples per cycle of the highest natural frequency below which a record is first resampled
-#: (band-limited, as the SRS does at 10): the ramp-invariant filter reads a component at f low
+#: samples per cycle of a resonator's natural frequency below which the record is first
+#: resampled for it (band-limited, as the SRS does at 10): the ramp-invariant filter reads a component at f low
 #: by 1 − sinc²(f/sr) ≈ (πf/sr)²/3, 0.08 % at 64 samples per cycle, which b = 6 makes 0.5 % of
 #: damage (at the SRS's 10 it would be 20 %)
 _SAMPLES_PER_CYCLE = 64
