@@ -189,3 +189,15 @@ def test_simulate_of_part_of_the_duty_cycle_cannot_pass_the_damage_requirement(t
     s = json.loads((out / "summary.json").read_text())
     assert s["feasible"] is False and "requirement max_damage_ratio: not computed" in "; ".join(s["reasons"])
     assert not (out / "damage.csv").exists()
+
+
+@pytest.mark.parametrize("command", [["optimize-bumpstop"], ["tune-linear"]])
+def test_one_input_searches_refuse_the_damage_requirement(tmp_path, command):
+    """tune-linear and optimize-bumpstop judge one input at a time: a max_damage_ratio they
+    cannot judge is one line, exit 2, not a pick that never met it."""
+    req = {"max_damage_ratio": {"reference": {"standard": "un38.3-t3", "axis": "z"}, "z": 1.0}}
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(_raw(requirements=req)))
+    res = CliRunner().invoke(main, [*command, str(path), "--out", str(tmp_path / "o")])
+    assert res.exit_code == 2, res.output
+    assert "requirements.max_damage_ratio:" in res.output and len(res.output.strip().splitlines()) == 1

@@ -70,6 +70,16 @@ def _limit_use(row: dict, design: Design, direction: str) -> tuple[float, str]:
     return travel, f"{mode} isolator travel"
 
 
+def _judges_no_mission(design: Design, who: str) -> None:
+    """These searches judge one input at a time, so a life damage over a mission cannot be
+    judged here: a design's ``max_damage_ratio`` is refused, never passed unjudged."""
+    req = design.requirements
+    if req is not None and req.max_damage_ratio:
+        raise BatsuspError(f"requirements.max_damage_ratio: {who} judges one input at a time and cannot judge the "
+                           "mission's life damage; sweep the candidates with `batsusp sweep` (docs/durability.md) "
+                           "or leave the requirement out")
+
+
 def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = None, tol: float = 0.01,
                 k_min: float = 1e3, k_max: float = 1e10, candidates: int = 8, passes: int = 6) -> TuneResult:
     """Linear stop stiffness per direction so that each direction uses its first limit — the
@@ -132,6 +142,7 @@ def tune_linear(design: Design, severe: TrayInput, engage_frac: dict | None = No
     >>> t.feasible, all(0.99 <= t.use_frac[g] <= 1.0 for g in ("top", "bottom"))
     (True, True)
     """
+    _judges_no_mission(design, "tune-linear")
     engage = {g: (engage_frac or {}).get(g, design.bumps[g].engage_frac if g in design.bumps else 0.5)
               for g in DIRECTIONS}
     for g in DIRECTIONS:
@@ -414,6 +425,8 @@ def flow_chart(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
     >>> {g: (b.material.name, b.sheets, len(b.points)) for g, b in pick.design.bumps.items()}
     {'top': ('HT-1260', 3, 4), 'bottom': ('HT-1260', 3, 4)}
     """
+    _judges_no_mission(design, "optimize-bumpstop")
+
     def robust_ok(d, rows, inps):
         if robust is None or not inps:
             return True
@@ -500,6 +513,7 @@ def exhaustive(design: Design, inputs: list[TrayInput], engage_frac: dict, mater
 
     Returns a DataFrame, one row per design, with the objectives and ``pareto``: feasible under
     both shocks and on the front of severe peak, typical peak and silicone area."""
+    _judges_no_mission(design, "optimize-bumpstop --exhaustive")
     import pandas as pd
 
     opts = {g: ([None] if g in skip else _direction_options(design, g, engage_frac[g], materials, areas_in2,
