@@ -132,9 +132,15 @@ def test_damage_ratio_requirement_fails_every_row_and_simulate(tmp_path):
     (None, {"max_damage_ratio": {"reference": {"standard": "un38.3-t3"}, "z": 1}}, "requirements.max_damage_ratio: needs a mission"),
     ({"duty": [{"input": "typical_shock", "count": 1}]},
      {"max_damage_ratio": {"reference": {"standard": "un38.3-t4"}, "z": 1}}, "requirements.max_damage_ratio.reference.standard"),
+    ({"duty": [{"input": "typical_shock", "count": 1}], "uncertainty": {"samples": 4}},
+     {"max_damage_ratio": {"reference": {"standard": "un38.3-t3"}, "z": 1}}, "requirements.max_damage_ratio: not judged under uncertainty"),
 ])
 def test_bad_missions_are_one_line_errors(tmp_path, mission, requirements, message):
+    mission = None if mission is None else dict(mission)
+    unc = None if mission is None else mission.pop("uncertainty", None)  # a top-level key, carried in the case's mission
     raw = _raw(mission=mission, requirements=requirements)
+    if unc is not None:
+        raw["uncertainty"] = unc
     if mission is None:
         raw.pop("mission")
     if requirements is None:

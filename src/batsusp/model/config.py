@@ -337,8 +337,12 @@ def parse_config(data: dict, source: str = "config") -> DesignConfig:
         cfg = DesignConfig.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(format_validation_error(exc)) from None
-    if cfg.requirements is not None and cfg.requirements.max_damage_ratio is not None and cfg.mission is None:
-        raise ConfigError("requirements.max_damage_ratio: needs a mission: block (the duty cycle whose life damage it judges)")
+    if cfg.requirements is not None and cfg.requirements.max_damage_ratio is not None:
+        if cfg.mission is None:
+            raise ConfigError("requirements.max_damage_ratio: needs a mission: block (the duty cycle whose life damage it judges)")
+        if cfg.uncertainty is not None:  # the tolerance samples run no mission: feasible_robust would not judge it
+            raise ConfigError("requirements.max_damage_ratio: not judged under uncertainty: (its tolerance samples run no "
+                              "mission); leave one of the two out")
     return cfg
 
 
