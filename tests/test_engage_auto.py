@@ -29,6 +29,7 @@ from batsusp.tools.optimize import (
     tune_linear,
     with_bumps,
 )
+
 from conftest import CONFIGS
 
 
