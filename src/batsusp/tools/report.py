@@ -131,6 +131,8 @@ def write_report(out_dir, top: int = _TOP) -> Path:
                      f"input; {int(feasible_all_inputs(df, 'feasible_robust').sum())} designs are "
                      "feasible_robust under every input."] if "p_feasible_all_inputs" in t.columns else []),
                   "", f"![trade-off]({path.name})", ""]
+    if any(c.startswith("life_damage_") for c in df.columns) and shock_inputs:
+        lines += _durability_section(df, shock_inputs[0], name, rep, figures, {d: key[d] for d in picks})
     if study:
         verdicts = _design_verdicts(df)
         best = top_designs(df, top)
@@ -174,6 +176,32 @@ def write_report(out_dir, top: int = _TOP) -> Path:
     path = rep / "report.md"
     path.write_text("\n".join(lines))
     return path
+
+
+def _durability_section(df, severe, name, rep, figures, keys) -> list[str]:
+    """The report's severe peak against 35 Hz life damage: a table of every design and its figure."""
+    from ..analysis import plots
+    from ..sweep.summary import damage_trade
+
+    t = damage_trade(df, severe)
+    keys = {d: keys.get(d, d[:8]) for d in t.index}
+    path = plots.save(plots.plot_damage_trade(t, keys, f"{name}: {severe} peak vs 35 Hz life damage"), rep / "damage.png")
+    figures.append(path)
+    inputs = [c[: -len("_share")] for c in t.columns if c.endswith("_share")]
+    margins = [c for c in t.columns if c.startswith("margin_max_damage_ratio_")]
+    lines = ["## Durability: severe peak against 35 Hz life damage", "",
+             f"The life damage is the fatigue damage spectrum of the battery's response at 35 Hz summed over the "
+             f"mission (docs/durability.md). {int(t['feasible_all'].sum())} designs are feasible under every input, "
+             f"{int(t['pareto'].sum())} of them on the Pareto front of {severe} peak and 35 Hz life damage (largest axis).", "",
+             "| design | feasible | front | " + f"{severe} peak [g] | life damage 35 Hz x / y / z | "
+             + " / ".join(inputs) + " share | " + " | ".join(margins) + (" |" if margins else ""),
+             "|---|---|---|---|---|---|" + "---|" * len(margins)]
+    for did, r in t.sort_values("severe_peak_g").iterrows():
+        lines.append(f"| {keys[did]} `{did}` | {'yes' if r['feasible_all'] else 'no'} | {'yes' if r['pareto'] else ''} | "
+                     f"{r['severe_peak_g']:.1f} | " + " / ".join(f"{r[f'life_damage_{a}']:.3g}" for a in "xyz") + " | "
+                     + " / ".join(f"{r[f'{i}_share']:.3g}" for i in inputs) + " | "
+                     + " | ".join(f"{r[m]:+.3g}" for m in margins) + (" |" if margins else ""))
+    return lines + ["", f"![severe peak against life damage]({path.name})", ""]
 
 
 def _plan(manifest):
