@@ -16,7 +16,8 @@ The entry points, by what an engineer does with them (each documented where it l
   ``distributed.Client``), :func:`read_results`, :func:`evaluate_designs`,
   :func:`feasible_all_inputs`, :func:`summary_table`, and back from a row to its config:
   :func:`design_config`;
-- bump stop design: :func:`tune_linear`, :func:`flow_chart`; a sweep's report: :func:`write_report`.
+- bump stop design: :func:`tune_linear`, :func:`flow_chart`; a sweep's report: :func:`write_report`,
+  and its interactive page: :func:`write_explore_page` (the extra ``batsusp[explore]``).
 
 Names resolve on first use, so ``import batsusp`` stays light (no numba until a kernel runs).
 
@@ -45,7 +46,7 @@ _API = {
     "run_sweep": "sweep", "run_sweep_dask": "sweep", "read_results": "sweep", "plan_sweep": "sweep",
     "evaluate_designs": "sweep", "feasible_all_inputs": "sweep", "summary_table": "sweep",
     "tune_linear": "tools.optimize", "flow_chart": "tools.optimize",
-    "write_report": "tools.report", "design_config": "tools.export",
+    "write_report": "tools.report", "write_explore_page": "tools.explore", "design_config": "tools.export",
 }
 __all__ = ["__version__", *_API]
 

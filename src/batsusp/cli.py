@@ -454,6 +454,19 @@ def report(out_dir, top, fmt):
     _say(f"wrote {path}", fmt)
 
 
+@main.command()
+@click.argument("out_dir", metavar="OUT", type=click.Path(file_okay=False))
+@click.option("--out", "out_file", type=click.Path(dir_okay=False), default=None,
+              help="The HTML file [default: OUT/_explore/index.html].")
+def explore(out_dir, out_file):
+    """One self-contained HTML page over a sweep's designs: linked trade-off scatter, parallel
+    coordinates, filters, selection table and a design card per point (needs batsusp[explore])."""
+    from .tools.explore import write_explore_page
+
+    page = write_explore_page(out_dir, out_file)
+    click.echo(f"wrote {page.path} ({page.n_designs} designs, {page.size_bytes / 1e6:.1f} MB)")
+
+
 # --------------------------------------------------------------------------- analyses
 
 _SPECTRUM_OUT_HELP = ("Folder for {0}.png and {0}.csv [default: beside FILE; for a shipped input's name, "

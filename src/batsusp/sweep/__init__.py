@@ -27,7 +27,7 @@ from .plan import (
 )
 from .rows import check_steps, evaluate_designs, metric_row
 from .runner import run_planned, run_sweep, run_sweep_dask
-from .store import MANIFEST, chunk_metadata, manifest, prepare_out, read_results, rows_to_table, write_chunk
+from .store import MANIFEST, chunk_metadata, manifest, prepare_out, read_manifest, read_results, rows_to_table, write_chunk
 from .summary import BEST_METRICS, OBJECTIVES, feasible_all_inputs, pareto_mask, summary_table, summary_tables, trade_table
 from .vibration import ISOLATION_HZ, VIB_BATCH, vibration_results
 
@@ -36,7 +36,7 @@ __all__ = [
     "SRS_Q", "ChunkTask", "DaskExecutor", "LocalExecutor", "make_executor", "DEFAULT_CHUNK", "KERNEL_SHARE",
     "SweepPlan", "compute_chunk", "empty_space_message", "estimate_seconds", "plan_from_config", "plan_sweep",
     "check_steps", "evaluate_designs", "metric_row", "run_planned", "run_sweep", "run_sweep_dask", "MANIFEST",
-    "chunk_metadata", "manifest", "prepare_out", "read_results", "rows_to_table", "write_chunk", "BEST_METRICS",
+    "chunk_metadata", "manifest", "prepare_out", "read_manifest", "read_results", "rows_to_table", "write_chunk", "BEST_METRICS",
     "OBJECTIVES", "feasible_all_inputs", "pareto_mask", "summary_table", "summary_tables", "trade_table", "ISOLATION_HZ", "VIB_BATCH",
     "vibration_results",
 ]

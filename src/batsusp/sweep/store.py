@@ -130,6 +130,39 @@ def prepare_out(plan, out_dir: Path, overwrite: bool) -> dict:
     return done
 
 
+def read_manifest(out_dir, purpose: str | None = None) -> dict:
+    """The manifest (:data:`MANIFEST`) of a sweep's dataset folder.
+
+    Parameters
+    ----------
+    out_dir : str or path
+        A :func:`batsusp.sweep.run_sweep` output folder.
+    purpose : str, optional
+        What the caller makes of the sweep ("report", "explore"): given, a sweep with no
+        designs left after static pruning is an error too ("…; nothing to <purpose>").
+
+    Returns
+    -------
+    dict
+        The manifest: config, inputs, design counts, chunks (:func:`manifest`).
+
+    Raises
+    ------
+    batsusp.core.errors.BatsuspError
+        ``out_dir`` holds no manifest (one line naming the command that writes one), or, with
+        ``purpose``, a sweep with no designs.
+    """
+    out = Path(out_dir)
+    path = out / MANIFEST
+    if not path.exists():
+        raise BatsuspError(f"{out} holds no sweep (no {MANIFEST}); run `batsusp sweep CONFIG --out {out}` first")
+    man = json.loads(path.read_text())
+    if purpose is not None and not man["n_designs"]:
+        raise BatsuspError(f"{out}: the sweep has no designs left after static pruning "
+                           f"({', '.join(f'{v} by {k}' for k, v in man['pruned'].items())}); nothing to {purpose}")
+    return man
+
+
 #: the key under ``DataFrame.attrs`` where :func:`read_results` leaves the dataset's folder
 #: (for :func:`batsusp.tools.export.design_config`; pandas carries attrs into filtered copies)
 ATTRS_KEY = "batsusp_out_dir"

@@ -17,27 +17,19 @@ from __future__ import annotations
 
 import copy
 import itertools
-import json
 import math
 from pathlib import Path
 
 from ..core.errors import BatsuspError
 from ..core.tables import plain
 from ..model import geometry
-from ..sweep.store import ATTRS_KEY
+from ..sweep.store import ATTRS_KEY, read_manifest
 
 __all__ = ["ATTRS_KEY", "design_config", "plain", "row_config", "write_design_config"]
 
 
 def _missing(v) -> bool:
     return v is None or (isinstance(v, float) and math.isnan(v))
-
-
-def _manifest(out_dir) -> dict:
-    path = Path(out_dir) / "_manifest.json"
-    if not path.exists():
-        raise BatsuspError(f"{out_dir}: no _manifest.json; give the folder a sweep wrote (batsusp sweep … --out)")
-    return json.loads(path.read_text())
 
 
 def _row(df, design_id: str) -> dict:
@@ -60,8 +52,8 @@ def _source(source):
         if out is None:
             raise BatsuspError("design_config: this DataFrame does not say which sweep it came from; read it with "
                                "batsusp.read_results(OUT), or pass the OUT folder itself")
-        return source, _manifest(out)
-    man = _manifest(source)
+        return source, read_manifest(out)
+    man = read_manifest(source)
     return pd.read_parquet(source, columns=None), man
 
 

@@ -8,13 +8,12 @@ designs under the vibration input (the sweep keeps no time history).
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
-from ..core.errors import BatsuspError
 from ..model.labels import design_label, varying_columns
+from .explore import EXPLORE_DIR
 
 _TOP = 5
 
@@ -90,17 +89,11 @@ def write_report(out_dir, top: int = _TOP) -> Path:
     import pandas as pd
 
     from ..analysis import plots, signals as analysis
-    from ..sweep import MANIFEST, summary_table, trade_table
+    from ..sweep import read_manifest, summary_table, trade_table
     from ..sweep.summary import feasible_all_inputs
 
     out = Path(out_dir)
-    man_path = out / MANIFEST
-    if not man_path.exists():
-        raise BatsuspError(f"{out} holds no sweep (no {MANIFEST}); run `batsusp sweep CONFIG --out {out}` first")
-    manifest = json.loads(man_path.read_text())
-    if not manifest["n_designs"]:
-        raise BatsuspError(f"{out}: the sweep has no designs left after static pruning "
-                           f"({', '.join(f'{v} by {k}' for k, v in manifest['pruned'].items())}); nothing to report")
+    manifest = read_manifest(out, "report")
     df = pd.read_parquet(out)
     rep = out / _REPORT_DIR
     rep.mkdir(exist_ok=True)
@@ -116,6 +109,10 @@ def write_report(out_dir, top: int = _TOP) -> Path:
              f"{manifest['n_designs_total']} designs in the space, {manifest['n_designs']} after static pruning "
              f"({', '.join(f'{v} by {k}' for k, v in manifest['pruned'].items()) or 'none pruned'}), "
              f"inputs {', '.join(manifest['inputs'])}.", "", "```", summary_table(df), "```", ""]
+    page = out / EXPLORE_DIR / "index.html"
+    if page.exists():  # batsusp explore OUT wrote it
+        lines += [f"Explore every design interactively: [{EXPLORE_DIR}/index.html](../{EXPLORE_DIR}/index.html) "
+                  "(`batsusp explore` wrote it; it opens from disk).", ""]
     figures = []
     inputs = list(dict.fromkeys(df["input"]))
     shock_inputs = [i for i in inputs if (df["input"] == i).any() and df.loc[df["input"] == i, "input_kind"].iloc[0] == "shock"]
