@@ -28,14 +28,15 @@ function bx_init(m, meta, arrays) {
   function compute_pass() {
     const act = m.checks.active;
     const flags = act.map((k) => D["_f" + k]);
-    const idx = [];
+    const idx = [], rest = [];
     for (let i = 0; i < n; i++) {
       let ok = 1;
       for (const f of flags) if (!f[i]) { ok = 0; break; }
       S.pass[i] = ok;
-      if (ok) idx.push(i);
+      (ok ? idx : rest).push(i);
     }
     m.fview.indices = idx;
+    m.rest.indices = rest;
     return idx.length;
   }
 
@@ -55,14 +56,6 @@ function bx_init(m, meta, arrays) {
     return {v: out, lo, hi, vocab: null};
   });
   {
-    const rows = m.pc_src.data.row, xs = [], ys = [];
-    const xk = axes.map((_, k) => k);
-    for (let j = 0; j < rows.length; j++) {
-      const y = new Float32Array(axes.length);
-      for (let k = 0; k < axes.length; k++) y[k] = norm[k].v[rows[j]];
-      xs.push(xk); ys.push(y);
-    }
-    m.pc_src.data = {row: rows, xs, ys};
     const tx = [], ty = [], tt = [];
     norm.forEach((a, k) => {
       if (a.vocab) a.vocab.forEach((s, c) => { tx.push(k); ty.push(a.vocab.length > 1 ? c / (a.vocab.length - 1) : 0.5); tt.push(s); });
@@ -84,16 +77,25 @@ function bx_init(m, meta, arrays) {
     for (const [k, [lo, hi]] of S.brushes) { l.push(k - 0.12); r.push(k + 0.12); b.push(lo); t.push(hi); }
     m.brush.data = {left: l, right: r, bottom: b, top: t};
   }
-  function lines() {
-    const rows = m.pc_src.data.row, sel = selected_mask();
-    const bg = [], fg = [];
-    for (let j = 0; j < rows.length; j++) {
-      if (!S.pass[rows[j]]) continue;
-      bg.push(j);
-      if (sel && sel[rows[j]]) fg.push(j);
+  function polyline(rows) {  // the designs' lines as one line, NaN between designs
+    const K = axes.length, x = new Float64Array(rows.length * (K + 1)), y = new Float64Array(rows.length * (K + 1));
+    let p = 0;
+    for (const i of rows) {
+      for (let k = 0; k < K; k++) { x[p] = k; y[p++] = norm[k].v[i]; }
+      x[p] = NaN; y[p++] = NaN;
     }
-    m.pc_bg.indices = bg;
-    m.pc_fg.indices = fg;
+    return {x, y};
+  }
+  function lines() {
+    const rows = arrays[meta.lines], sel = selected_mask();
+    const bg = [], fg = [];
+    for (const i of rows) {
+      if (!S.pass[i]) continue;
+      bg.push(i);
+      if (sel && sel[i]) fg.push(i);
+    }
+    m.pc_bg.data = polyline(bg);
+    m.pc_fg.data = polyline(fg);
   }
 
   // ---------------------------------------------------------------- selection

@@ -345,7 +345,9 @@ def _page(data: dict, name: str, out: Path, seed: int) -> tuple[str, int]:
 
     scatter = figure(width=640, height=470, tools="pan,wheel_zoom,box_zoom,reset",
                      name="scatter", x_axis_label=x0, y_axis_label=y0, toolbar_location="above")
-    scatter.scatter("_x", "_y", source=src, color="#dddddd", size=4, alpha=0.6, level="underlay")
+    # the designs the filters leave out, faint, for context (the complement of the points' view)
+    rest = CDSView(filter=IndexFilter([]))
+    scatter.scatter("_x", "_y", source=src, view=rest, fill_color="#d4d4d4", line_color=None, size=4, level="underlay")
     fview = CDSView(filter=IndexFilter(list(range(n))))
     main = scatter.scatter("_x", "_y", source=src, view=fview, size=6, fill_color="_color", line_color=None,
                            fill_alpha=0.85, nonselection_fill_alpha=0.12, selection_line_color="black",
@@ -362,19 +364,20 @@ def _page(data: dict, name: str, out: Path, seed: int) -> tuple[str, int]:
     scatter.add_tools(BoxSelectTool(renderers=[main]), LassoSelectTool(renderers=[main]), tap)
 
     axes = _pc_axes(data)
-    pc_src = ColumnDataSource({"row": sample.astype(np.int32), "xs": [[]] * len(sample), "ys": [[]] * len(sample)},
-                              name="pc_lines")
+    # each layer of lines is one NaN-separated line (one canvas path: a renderer of one polyline
+    # per design repaints 10-50 times slower)
     pc = figure(width=1120, height=330, tools="reset", x_range=(-0.6, len(axes) - 0.4), y_range=(-0.08, 1.3),
                 name="parallel", toolbar_location="above")
     pc.xaxis.visible = pc.yaxis.visible = False
     pc.grid.visible = False
-    pc_bg = CDSView(filter=IndexFilter(list(range(len(sample)))))
-    pc_fg = CDSView(filter=IndexFilter([]))
-    pc.multi_line("xs", "ys", source=pc_src, view=pc_bg, color="#c8c8c8", alpha=0.35, line_width=1)
-    pc.multi_line("xs", "ys", source=pc_src, view=pc_fg, color="#1f77b4", alpha=0.6, line_width=1.2)
-    ax_src = ColumnDataSource({"x": list(range(len(axes))), "name": [a.removeprefix("bump_") for a in axes]})
+    pc_bg = ColumnDataSource({"x": [], "y": []}, name="pc_background")
+    pc_fg = ColumnDataSource({"x": [], "y": []}, name="pc_foreground")
+    pc.line("x", "y", source=pc_bg, color="#cccccc", line_width=1)
+    pc.line("x", "y", source=pc_fg, color="#1f77b4", line_width=1.2)
+    ax_src = ColumnDataSource({"x": list(range(len(axes))), "name": axes, "title": [a.removeprefix("bump_") for a in axes]},
+                              name="pc_axes")
     pc.segment(x0="x", y0=0, x1="x", y1=1, source=ax_src, color="black", line_width=1)
-    pc.text(x="x", y=1.03, text="name", source=ax_src, angle=0.35, text_font_size="9px", text_baseline="bottom")
+    pc.text(x="x", y=1.03, text="title", source=ax_src, angle=0.35, text_font_size="9px", text_baseline="bottom")
     ticks = ColumnDataSource({"x": [], "y": [], "text": []}, name="pc_ticks")
     pc.text(x="x", y="y", text="text", source=ticks, text_font_size="8px", x_offset=3, text_baseline="middle",
             text_color="#444444")
@@ -386,7 +389,7 @@ def _page(data: dict, name: str, out: Path, seed: int) -> tuple[str, int]:
 
     tsrc = ColumnDataSource({"row": [], "design_id": [], "verdict": [], "x": [], "y": [], "label": []}, name="table")
     fmt = NumberFormatter(format="0.[000]")
-    table = DataTable(source=tsrc, width=1120, height=260, sortable=True, reorderable=False, index_position=None, name="selection",
+    table = DataTable(source=tsrc, width=1120, height=260, sortable=True, autosize_mode="none", reorderable=False, index_position=None, name="selection",
                       columns=[TableColumn(field="design_id", title="design_id", width=150),
                                TableColumn(field="verdict", title="verdict (inputs feasible)", width=170),
                                TableColumn(field="x", title=x0, formatter=fmt),
@@ -397,11 +400,12 @@ def _page(data: dict, name: str, out: Path, seed: int) -> tuple[str, int]:
     xsel = Select(title="x axis", value=x0, options=numeric, width=300, name="x_axis")
     ysel = Select(title="y axis", value=y0, options=numeric, width=300, name="y_axis")
     csel = Select(title="colour by", value="verdict", options=colour_opts, width=300, name="colour")
-    counts = Div(text="", width=300, name="counts")
-    legend = Div(text="", width=300, name="legend")
+    # fixed sizes: a Div that changes its text then repaints alone, not the whole page's layout
+    counts = Div(text="", width=300, height=80, name="counts")
+    legend = Div(text="", width=300, height=90, name="legend")
     clear = Button(label="Clear selection and brushes", width=300, name="clear")
-    card = Div(text="<i>Click a point (or a table row) for its design card.</i>", width=440, name="card",
-               stylesheets=[_CARD_CSS])
+    card = Div(text="<i>Click a point (or a table row) for its design card.</i>", width=440, height=560, name="card",
+               stylesheets=[_CARD_CSS], styles={"overflow-y": "auto"})
     copy = Button(label="Copy the two commands", width=200, button_type="primary", name="copy", disabled=True)
     notes = []
     if len(sample) < n:
@@ -430,10 +434,12 @@ def _page(data: dict, name: str, out: Path, seed: int) -> tuple[str, int]:
         arrays.extend([seg["codes"], seg["offsets"]])
         return {"vocab": seg["vocab"], "codes": len(arrays) - 2, "offsets": len(arrays) - 1}
 
+    arrays.append(sample.astype(np.int32))  # the designs whose lines are drawn
+    meta["lines"] = len(arrays) - 1
     meta["labels"] = packed(meta["labels"])
     meta["reasons"] = {i: packed(s) for i, s in meta["reasons"].items()}
-    models = dict(src=src, fview=fview.filter, pareto=pareto, pick=pick, pc_src=pc_src, pc_bg=pc_bg.filter,
-                  pc_fg=pc_fg.filter, ticks=ticks, brush=brush, tsrc=tsrc, table=table, checks=checks,
+    models = dict(src=src, fview=fview.filter, rest=rest.filter, pareto=pareto, pick=pick, pc_bg=pc_bg,
+                  pc_fg=pc_fg, ticks=ticks, brush=brush, tsrc=tsrc, table=table, checks=checks,
                   xsel=xsel, ysel=ysel, csel=csel, counts=counts, legend=legend, card=card, copy=copy,
                   xaxis=scatter.xaxis[0], yaxis=scatter.yaxis[0], step=step.glyph)
     from bokeh import events
