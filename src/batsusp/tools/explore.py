@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import BatsuspError
+from ..core.tables import plain
 
 #: the page's folder inside a sweep's dataset (the underscore keeps ``pandas.read_parquet(OUT)`` out of it)
 EXPLORE_DIR = "_explore"
@@ -41,15 +42,11 @@ _BOOKKEEPING = {"substeps", "omega_h", "robust_samples", "step_check_diff", "d_s
 _ROBUST = "feasible_robust"
 
 
-class _MissingBokeh(BatsuspError):
-    pass
-
-
 def _bokeh():
     try:
         import bokeh  # noqa: F401
     except ImportError:
-        raise _MissingBokeh("explore: needs Bokeh; install the extra: pip install 'batsusp[explore]'") from None
+        raise BatsuspError("explore: needs Bokeh; install the extra: pip install 'batsusp[explore]'") from None
 
 
 @dataclass(frozen=True)
@@ -445,7 +442,7 @@ def _page(data: dict, name: str, out: Path, seed: int) -> tuple[str, int]:
     from bokeh import events
 
     js = resources.files(__package__).joinpath("explore.js").read_text(encoding="utf-8")
-    init = CustomJS(args={**models, "meta": json.dumps(_plain(meta)), "arrays": arrays},
+    init = CustomJS(args={**models, "meta": json.dumps(plain(meta)), "arrays": arrays},
                     code=js + "\nbx_init({" + ", ".join(models) + "}, JSON.parse(meta), arrays);")
     # every other callback reaches the state bx_init left on window
     handler = lambda what: CustomJS(code=f"window.__bx.on({json.dumps(what)}, cb_obj, cb_data);")  # noqa: E731
@@ -483,16 +480,3 @@ def _esc(text: str) -> str:
     import html
 
     return html.escape(text)
-
-
-def _plain(obj):
-    """JSON-ready: numpy arrays to lists."""
-    if isinstance(obj, dict):
-        return {k: _plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
