@@ -269,9 +269,16 @@ def write_explore_page(out_dir, path=None, seed: int = 0) -> ExplorePage:
 
     Raises
     ------
-    batsusp.errors.BatsuspError
+    batsusp.core.errors.BatsuspError
         ``out_dir`` holds no sweep or one with no designs, or Bokeh is not installed (the
         extra ``batsusp[explore]``).
+
+    Notes
+    -----
+    The page's data is :func:`explore_data`; its views, filters, the Pareto front's definition
+    (the two plotted columns, among the designs feasible under all inputs that pass the filters;
+    lower is better except for margins and p_feasible) and the scale limits are in
+    docs/explore.md.
 
     Examples
     --------
