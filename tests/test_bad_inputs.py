@@ -167,3 +167,22 @@ def test_library_run_sweep_refuses_an_empty_space_before_writing(tmp_path):
     with pytest.raises(EmptyResultError, match="empty after static pruning"):
         run_sweep(DATA / "pruned_sweep.yaml", tmp_path / "out")
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("args, key", [
+    (["srs", "missing.parquet"], "FILE"),  # a .parquet that is not there: was pyarrow's traceback
+    (["fds", "missing.parquet"], "FILE"),
+    (["psd", "missing.parquet"], "FILE"),
+    (["psd", "severe_shock", "--resolution", "0"], "--resolution"),  # was a ZeroDivisionError traceback
+    (["psd", "severe_shock", "--resolution", "-1"], "--resolution"),  # was a spectrum of nonsense, exit 0
+    (["fds", "severe_shock", "--f-max", "1e6"], "--f-max"),  # was resampled to 10 × f_max until out of memory
+    (["srs", "severe_shock", "--f-max", "1001"], "--f-max"),  # above the shipped record's 1000 Hz Nyquist
+])
+def test_spectrum_commands_refuse_a_missing_file_and_bad_options_in_one_line(tmp_path, args, key):
+    out = tmp_path / "out"
+    res = _run([*args, "--out", out])
+    assert "Traceback" not in res.output, res.output
+    assert res.exit_code == 2, (res.exit_code, res.output, res.exception)
+    lines = [line for line in res.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith(f"Error: {key}: "), res.output
+    assert not out.exists()

@@ -64,6 +64,8 @@ def _response_spectrum(file, kind: str, compute, f_min_hz: float, f_max_hz: floa
     if per_octave < 1:
         raise BatsuspError(f"--per-octave: {per_octave}; allowed: an integer ≥ 1")
     sr, gin, gout, name = read_history(file)
+    if f_max_hz > sr / 2:  # above Nyquist the record says nothing (and the FDS would resample to 10 × f_max)
+        raise BatsuspError(f"--f-max: {f_max_hz:g} Hz is above the record's Nyquist frequency; allowed: ≤ {sr / 2:g} Hz")
     f = analysis.srs_freqs(f_min_hz, f_max_hz, per_octave)
     s_in = compute(gin, sr, f)
     s_out = None if gout is None else compute(gout, sr, f)
@@ -121,6 +123,10 @@ def psd_spectrum(file, resolution_hz: float = 0.5, at_hz: float = 35.0) -> Spect
     from . import signals as analysis
     from .plots import plot_psd
 
+    from ..core.errors import BatsuspError
+
+    if not resolution_hz > 0:
+        raise BatsuspError(f"--resolution: {resolution_hz:g} Hz; allowed: a resolution > 0 Hz")
     sr, gin, gout, name = read_history(file)
     f, p_in = analysis.psd(gin, sr, resolution_hz)
     p_out = None if gout is None else analysis.psd(gout, sr, resolution_hz)[1]

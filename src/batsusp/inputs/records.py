@@ -692,7 +692,7 @@ def read_history(path):
     Parquet, .mat) gives its input and ``None`` for the response.
     """
     path = Path(path)
-    if path.suffix.lower() == ".parquet":
+    if path.suffix.lower() == ".parquet" and path.is_file():  # else _read_record says what is wrong
         import pandas as pd
 
         df = pd.read_parquet(path)
