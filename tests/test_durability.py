@@ -117,6 +117,9 @@ def test_damage_ratio_requirement_fails_every_row_and_simulate(tmp_path):
     res = CliRunner().invoke(main, ["simulate", str(path), "--out", str(out)])
     assert res.exit_code == 0, res.output
     assert "max_damage_ratio" in res.output
+    # the printout's last verdict is the summaries' (each input printed "Feasible" before the mission was judged)
+    verdicts = [line for line in res.output.splitlines() if line.startswith(("Feasible", "NOT feasible"))]
+    assert verdicts[-1].startswith("NOT feasible under any input") and "max_damage_ratio.z" in verdicts[-1], res.output
     for name in ("typical_shock", "severe_shock"):
         s = json.loads((out / name / "summary.json").read_text())
         assert s["feasible"] is False and any("max_damage_ratio.z" in r for r in s["reasons"])
@@ -192,6 +195,8 @@ def test_simulate_of_part_of_the_duty_cycle_cannot_pass_the_damage_requirement(t
     res = CliRunner().invoke(main, ["simulate", str(path), "--input", "typical_shock", "--out", str(out)])
     assert res.exit_code == 0, res.output
     assert "Mission damage not computed: the duty cycle's severe_shock not run" in res.output
+    verdicts = [line for line in res.output.splitlines() if line.startswith(("Feasible", "NOT feasible"))]
+    assert verdicts[-1].startswith("NOT feasible under any input") and "not computed" in verdicts[-1], res.output
     s = json.loads((out / "summary.json").read_text())
     assert s["feasible"] is False and "requirement max_damage_ratio: not computed" in "; ".join(s["reasons"])
     assert not (out / "damage.csv").exists()

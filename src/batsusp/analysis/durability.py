@@ -183,6 +183,8 @@ class MissionRun:
             lines = [render(table)]
             spec = Spectrum(self.design.name, table, md.frame(), _figure(md, self.mission, self.design.name))
             files = write_spectrum(spec, Path(out_dir), "damage")
+        if reasons and self.summaries:  # the per-input verdicts above came before the mission's: say it overrides them
+            lines.append(f"NOT feasible under any input (the mission's verdict, in every summary.json): {'; '.join(reasons)}")
         for name, (summary, path) in self.summaries.items():
             if md is not None:
                 summary["mission"] = {**md.input_columns(name, self.mission.at_hz), **md.columns(self.mission.at_hz)}
