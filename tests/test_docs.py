@@ -147,3 +147,14 @@ def test_markdown_links_to_the_model_land_on_headings():
             elif anchor and anchor not in have:
                 bad.append(f"{path.relative_to(ROOT)}: #{anchor}")
     assert not bad, f"links to docs/model.md that miss: {bad}"
+
+
+def test_the_python_blocks_of_the_docs_pages_run(tmp_path, monkeypatch):
+    """Every ```python block of docs/*.md runs as written (docs/standards.md's said
+    ``from batsusp import standards``, which the move into folders had turned into an ImportError)."""
+    monkeypatch.chdir(tmp_path)
+    blocks = [(page.name, m.group(1)) for page in sorted((ROOT / "docs").glob("*.md"))
+              for m in re.finditer(r"```python\n(.*?)```", page.read_text(), re.S)]
+    assert blocks
+    for name, code in blocks:
+        exec(compile(code, f"{name} (python block)", "exec"), {})
