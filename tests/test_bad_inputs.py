@@ -186,3 +186,18 @@ def test_spectrum_commands_refuse_a_missing_file_and_bad_options_in_one_line(tmp
     lines = [line for line in res.output.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith(f"Error: {key}: "), res.output
     assert not out.exists()
+
+
+@pytest.mark.parametrize("args, key", [
+    (["nonexistent"], "NAME"),  # these said inputs[].standard, inputs[].bogus, battery.mass_kg: a config's keys
+    (["sae-j2380"], "NAME"),
+    (["r100-8c-shock", "--option", "bogus=1"], "--option bogus"),
+    (["r100-8c-shock", "--option", "category=zz"], "--option category"),
+    (["un38.3-t3", "--mass-kg", "-5"], "--mass-kg"),
+])
+def test_standards_show_names_its_own_arguments_in_its_errors(tmp_path, args, key):
+    res = _run(["standards", "show", *args, "--out", tmp_path / "o"])
+    assert res.exit_code == 2 and "Traceback" not in res.output, res.output
+    lines = [line for line in res.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith(f"Error: {key}: "), res.output
+    assert not (tmp_path / "o").exists()

@@ -653,7 +653,13 @@ def standards_show(name, mass_kg, options, out_dir):
             opts[key] = float(value) if key.endswith(("_minutes", "_s", "_hz")) else value
         except ValueError:
             raise ConfigError(f"--option {key}: {value!r} is not a number") from None
-    prof = profile(name, mass_kg=mass_kg, **opts)
+    try:
+        prof = profile(name, mass_kg=mass_kg, **opts)
+    except ConfigError as exc:  # the library names a config's keys (inputs[].standard, …): say this command's
+        key, sep, rest = str(exc).partition(": ")
+        option = key.removeprefix("inputs[].")
+        cli_key = {"inputs[].standard": "NAME", "battery.mass_kg": "--mass-kg"}.get(key, f"--option {option}")
+        raise ConfigError(f"{cli_key}: {rest}" if sep else str(exc)) from None
     for line in describe(prof):
         click.echo(line)
     path = save(plot_profile(prof), Path(out_dir) / f"{name}.png")
