@@ -217,3 +217,19 @@ def test_a_parameter_left_at_its_prior_has_no_interval(tmp_path):
     lo, hi = doc["interval95"]["comp"]  # what the record does excite keeps its interval, around the truth
     assert doc["identifiable"]["comp"] and lo < 1.0 < hi
     assert all(doc["interval95"][m] is None for m, ok in doc["identifiable"].items() if not ok)
+
+
+def test_a_record_that_engages_silicone_stops_fits_their_scale(tmp_path):
+    """Design F with its Table 7-4 stops under the severe shock (the top and bottom stops
+    compress 31 % and 24 %) fits a ``silicone`` pressure scale; it was a TypeError traceback
+    (the silicone tolerance became a mapping per material)."""
+    from batsusp.inputs.records import load_input
+
+    cfg = CONFIGS / "single_F.yaml"
+    design = design_from_config(load_config(cfg))
+    rec = _simulated_record(tmp_path / "drop.parquet", design, load_input("severe_shock"))
+    res = CliRunner().invoke(main, ["calibrate", str(cfg), str(rec), "--out", str(tmp_path / "out")])
+    assert res.exit_code == 0 and "Traceback" not in res.output, (res.output, res.exception)
+    doc = json.loads((tmp_path / "out" / "calibration.json").read_text())
+    assert doc["identifiable"]["silicone"], doc
+    assert doc["silicone_pressure_scale"] == pytest.approx(1.0, abs=0.05)

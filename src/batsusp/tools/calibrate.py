@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.uncertainty import MODES, default_tolerances, perturbed_design
+from ..analysis.uncertainty import MODES, default_tolerances, largest, perturbed_design
 from ..core.errors import BatsuspError
 from ..core.units import G_M_S2
 from ..inputs.records import TrayInput, read_record
@@ -224,7 +224,7 @@ def calibrate(design: Design, record: Record, fit_silicone: bool | None = None, 
     if fit_silicone and silicone:
         names.append("silicone")
         prior["silicone"] = 1.0
-        tol["silicone"] = tol_all["silicone_pressure"]
+        tol["silicone"] = largest(tol_all["silicone_pressure"])  # one scale for every material: the widest
     model.names = names
     lo = np.array([_ZETA_BOUNDS[0] if n.startswith("zeta") else _SCALE_BOUNDS[0] for n in names])
     hi = np.array([_ZETA_BOUNDS[1] if n.startswith("zeta") else _SCALE_BOUNDS[1] for n in names])
