@@ -201,3 +201,22 @@ def test_standards_show_names_its_own_arguments_in_its_errors(tmp_path, args, ke
     lines = [line for line in res.output.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith(f"Error: {key}: "), res.output
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("command", [["report"], ["explore"], ["export-design"]])
+def test_a_folder_with_no_sweep_is_named_as_out(tmp_path, command):
+    """report, explore and export-design said '<folder> holds no sweep …' with no key."""
+    args = [*command, tmp_path / "nothing"] + (["0123456789abcdef"] if command == ["export-design"] else [])
+    res = _run(args)
+    assert res.exit_code == 2 and "Traceback" not in res.output, res.output
+    lines = [line for line in res.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("Error: OUT: ") and "holds no sweep" in lines[0], res.output
+
+
+def test_calibrate_names_a_missing_record_as_record(tmp_path):
+    """It said 'Error: inputs[]: input file … does not exist', a config's key."""
+    res = _run(["calibrate", DATA / "sweep_small.yaml", tmp_path / "nosuch.csv", "--out", tmp_path / "o"])
+    assert res.exit_code == 2 and "Traceback" not in res.output, res.output
+    lines = [line for line in res.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("Error: RECORD: ") and "does not exist" in lines[0], res.output
+    assert not (tmp_path / "o").exists()

@@ -155,7 +155,7 @@ def read_manifest(out_dir, purpose: str | None = None) -> dict:
     out = Path(out_dir)
     path = out / MANIFEST
     if not path.exists():
-        raise BatsuspError(f"{out} holds no sweep (no {MANIFEST}); run `batsusp sweep CONFIG --out {out}` first")
+        raise BatsuspError(f"OUT: {out} holds no sweep (no {MANIFEST}); run `batsusp sweep CONFIG --out {out}` first")
     man = json.loads(path.read_text())
     if purpose is not None and not man["n_designs"]:
         raise BatsuspError(f"{out}: the sweep has no designs left after static pruning "

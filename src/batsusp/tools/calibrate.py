@@ -59,6 +59,8 @@ def read_calibration_record(path, kind: str = "shock") -> Record:
     path = Path(path)
     if path.suffix.lower() not in (".csv", ".parquet"):
         raise BatsuspError(f"RECORD: {path.name}: suffix {path.suffix!r} not allowed; allowed: .csv, .parquet")
+    if not path.is_file():
+        raise BatsuspError(f"RECORD: {str(path)!r} does not exist; allowed: a .csv or .parquet record file")
     inp = read_record(path, columns=["x_g", "y_g", "z_g"], kind=kind, name=path.stem)
     resp = read_record(path, columns=list(_RESP_COLUMNS), kind=kind)
     import pandas as pd
