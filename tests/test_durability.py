@@ -180,6 +180,10 @@ def test_report_shows_severe_peak_beside_life_damage(tmp_path):
     res = CliRunner().invoke(main, ["report", str(out)])
     assert res.exit_code == 0, res.output
     assert "severe peak against the mission's life damage at 35 Hz" in res.output  # the summary's damage table
+    assert max(map(len, res.output.splitlines())) <= 100, res.output  # short labels, as the summary's other tables
+    csv = CliRunner().invoke(main, ["report", str(out), "--format", "csv"]).stdout
+    header = csv.split("# damage\n")[1].splitlines()[0]
+    assert header.endswith(",design_id,label"), header  # csv keeps the full label
     text = (out / "_report" / "report.md").read_text()
     assert "## Durability: severe peak against 35 Hz life damage" in text
     assert (out / "_report" / "damage.png").stat().st_size > 5000

@@ -256,6 +256,7 @@ def _damage_table(df, vary):
                                   Column("life_damage_35hz", "life damage 35 Hz", "g^b", ".3e"),
                                   *[Column(m, f"ratio margin {m[-1]}", "", "+.3g") for m in margins],
                                   Column("feasible_all", "feasible"), Column("pareto", "front"),
-                                  Column("design_id", align="<"), Column("label", align="<")],
+                                  Column("design_id", align="<")],
+                 notes=_legend([first.loc[did].to_dict() | {"design_id": did} for did in shown.index], vary),
                  title="severe peak against the mission's life damage at 35 Hz (largest axis; docs/durability.md)"
                        + ("" if len(t) <= _DAMAGE_ROWS else f", the {len(shown)} designs of the Pareto front") + ":")
