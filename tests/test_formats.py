@@ -151,7 +151,10 @@ def _short_config(tmp_path, **change):
 def test_optimize_bumpstop_json_uses_the_configs_engage_and_inputs(tmp_path):
     path = _short_config(tmp_path)
     data = _json(["optimize-bumpstop", path, "--out", tmp_path / "o", "--materials", "HT-1250", "--areas-in2", "12"])
-    assert set(data) == {"design"}
+    assert set(data) == {"design", "verdicts"}  # the verdicts were only in the table's notes, missing from json/csv
+    assert [v["input"] for v in data["verdicts"]] == ["severe", "typical"]
+    assert all(isinstance(v["feasible"], bool) and v["peak_accel_g"] > 0 and (v["reasons"] == "") == v["feasible"]
+               for v in data["verdicts"]), data["verdicts"]
     rows = {r["direction"]: r for r in data["design"]}
     assert {"direction", "engage", "material", "thickness_in", "sheets", "points"} <= set(rows["x"])
     assert rows["x"]["engage"] == "40%"  # the config's x engage, not 0.5

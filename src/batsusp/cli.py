@@ -426,6 +426,7 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
         materials_soft_to_hard,
         resolve_engage,
         shocks_first,
+        verdict_table,
         with_bumps,
     )
 
@@ -445,7 +446,7 @@ def optimize_bumpstop_cmd(config, out_dir, engage, exhaustive, materials, areas_
     out = Path(out_dir)
     if res.design is None:
         raise EmptyResultError(f"no feasible bump stop design after {res.evaluations} simulations: {res.reason}")
-    tables = [flow_table(res, cfg.name, source)]
+    tables = [flow_table(res, cfg.name, source), *([verdict_table(res)] if fmt != "table" else [])]  # table: in the notes
     _write_config(out / "optimized.yaml", design_to_config(res.design, {**load_yaml(config), "name": f"{cfg.name}-optimized"}))
     wrote = [out / "optimized.yaml"]
     if exhaustive:

@@ -783,6 +783,19 @@ def shocks_first(inputs: list[TrayInput]) -> list[TrayInput]:
 
 # --------------------------------------------------------------------------- the tables the CLI prints
 
+def verdict_table(res: FlowResult):
+    """The flow chart's verdict per input (``input``, ``feasible``, ``peak_accel_g``, ``reasons``,
+    and ``p_feasible`` when robust) as a :class:`batsusp.core.tables.Table`: what
+    :func:`flow_table`'s notes print, for ``--format csv|json``."""
+    from ..core.tables import Column, Table
+
+    rows = [{"input": inp, "feasible": bool(row["feasible"]), "peak_accel_g": max(float(row[f"peak_accel_{a}_g"]) for a in "xyz"),
+             **({"p_feasible": float(row["p_feasible"])} if "p_feasible" in row else {}), "reasons": row["reasons"] or ""}
+            for inp, row in res.rows.items()]
+    return Table("verdicts", rows, [Column("input", align="<"), Column("feasible"), Column("peak_accel_g", fmt=".2f"),
+                                    Column("reasons", align="<")])
+
+
 def flow_table(res: FlowResult, name: str, source: dict | None = None):
     """The flow chart's design as Tables 7-2/7-4, why each engage (``source``: where each fixed
     one came from, :func:`resolve_engage`; the searched ones say so), and its verdict per input
