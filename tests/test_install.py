@@ -141,7 +141,7 @@ def test_configs_copy_writes_the_file_and_refuses_to_overwrite(tmp_path):
     out = runner.invoke(main, ["configs", "copy", "single_F", str(tmp_path / "new" / "mine.yaml")])
     assert out.exit_code == 0 and load_config(tmp_path / "new" / "mine.yaml").name == "single-F"
     out = runner.invoke(main, ["configs", "copy", "nope", str(tmp_path)])
-    assert out.exit_code == 2 and "stacked_E" in out.output
+    assert out.exit_code == 2 and "stacked_E" in out.output and out.output.startswith("Error: NAME: ")  # it named no key
 
 
 def test_a_copied_config_with_a_file_input_simulates_from_its_new_place(tmp_path, monkeypatch):

@@ -92,7 +92,7 @@ def _shipped_config(name: str) -> ShippedConfig:
     for c in shipped_configs():
         if c.key == key:
             return c
-    raise BatsuspError(f"{name!r} is no shipped config; allowed: "
+    raise BatsuspError(f"NAME: {name!r} is no shipped config; allowed: "
                        + ", ".join(c.key for c in shipped_configs()) + " (see `batsusp configs list`)")
 
 
