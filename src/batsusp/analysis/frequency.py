@@ -139,7 +139,7 @@ def record_statistics(accel_g, sample_rate_hz: float, duration_s: float) -> dict
     dict
         ``response_grms_g`` (3,) the record's RMS about its mean; ``nu0_hz`` (3,) from the RMS
         of the first difference (ν₀ = σ_ẋ/(2πσ), Rice); ``expected_peak_accel_g`` (3,)
-        σ·:func:`peak_factor`(ν₀, ``duration_s``).
+        σ · :func:`peak_factor` (ν₀, ``duration_s``).
     """
     x = np.asarray(accel_g, dtype=float)
     x = x - x.mean(axis=0)

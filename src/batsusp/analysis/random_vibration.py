@@ -212,7 +212,7 @@ def random_response(designs_or_matrices, freq_hz, input_psd_g2_hz, duration_s: f
     -----
     Response PSD of output o: S_o(f) = Σ_a |H_oa(f)|²·S_a(f) (uncorrelated inputs). Spectral
     moments m_k = ∫ f^k S_o(f) df (trapezoid on the lines), RMS σ = √m₀, zero up-crossing
-    rate ν₀ = √(m₂/m₀) (Rice [1]_), expected largest |x| over T: σ·:func:`peak_factor`(ν₀, T)
+    rate ν₀ = √(m₂/m₀) (Rice [1]_), expected largest |x| over T: σ · :func:`peak_factor` (ν₀, T)
     (Davenport [2]_). For points (isolators, corners, stops) the moments come from the 6×6
     spectral moment matrices of q, Q_k = ∫ f^k Re(H_q S H_qᴴ) df: σ² = cᵀQ₀c for the row
     c = T(r)_axis, so any number of points costs two quadratic forms.
