@@ -93,10 +93,11 @@ def reaches(code: str, path: Path) -> list[str]:
 
 def _sources():
     """(path, Python text) of every checked file, notebooks' code cells and Markdown blocks too."""
+    built = ROOT / "docs" / "_build"  # the site's build output (a copy of the notebook among it)
     for top in CHECKED:
-        for path in sorted((ROOT / top).rglob("*.py")):
+        for path in sorted(p for p in (ROOT / top).rglob("*.py") if not p.is_relative_to(built)):
             yield path, path.read_text()
-        for path in sorted((ROOT / top).rglob("*.ipynb")):
+        for path in sorted(p for p in (ROOT / top).rglob("*.ipynb") if not p.is_relative_to(built)):
             for cell in json.loads(path.read_text())["cells"]:
                 if cell["cell_type"] == "code":
                     yield path, "".join(line for line in cell["source"] if not line.lstrip().startswith(("%", "!")))
