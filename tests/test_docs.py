@@ -6,7 +6,10 @@ the code names must be there.
 - every ``docs/model.md §n`` (``§n.m``, ``§n–m``, ``§10 item k``) in ``src/`` and ``tests/``
   names a section (and item) model.md has;
 - every Markdown link to model.md from a README, and every ``#anchor`` link inside model.md,
-  lands on a heading that exists (GitHub's heading anchors).
+  lands on a heading that exists (GitHub's heading anchors);
+- the README is a short page and the site's pages (``docs/``, built by Sphinx in ``.ci/run``) are
+  the reference: every relative link in them lands on a file and a heading, and the API page
+  names every public name.
 """
 
 import re
@@ -83,7 +86,7 @@ def source_files(*globs):
 def test_every_cited_equation_is_in_the_index():
     index = index_equations(model_text())
     missing = {}
-    for path in source_files("src/**/*.py", "tests/*.py", "README.md", "src/batsusp/data/catalogs/**/README.md", "src/batsusp/data/inputs/README.md"):
+    for path in source_files("src/**/*.py", "tests/*.py", "README.md", "docs/*.md", "catalogs/**/README.md", "inputs/README.md"):
         if path.name == "test_docs.py":
             continue
         for eq in cited_equations(path.read_text(encoding="utf-8")):
@@ -124,8 +127,8 @@ def test_section_references_name_existing_sections():
 
 
 def test_no_reference_to_the_unshipped_model_notes():
-    hits = [str(p.relative_to(ROOT)) for p in source_files("src/**/*.py", "tests/*.py", "README.md",
-                                                            "src/batsusp/data/catalogs/**/README.md", "src/batsusp/data/inputs/*")
+    hits = [str(p.relative_to(ROOT)) for p in source_files("src/**/*.py", "tests/*.py", "README.md", "docs/**/*.md",
+                                                            "catalogs/**/README.md", "inputs/*")
             if p.name != "test_docs.py" and p.suffix in (".py", ".md") and "MODEL_NOTES" in p.read_text(encoding="utf-8")]
     assert not hits, f"MODEL_NOTES is not in the repository; cite docs/model.md instead: {hits}"
 
@@ -133,7 +136,7 @@ def test_no_reference_to_the_unshipped_model_notes():
 def test_markdown_links_to_the_model_land_on_headings():
     have = anchors(model_text())
     bad = []
-    for path in source_files("README.md", "src/batsusp/data/catalogs/**/README.md", "src/batsusp/data/inputs/README.md", "docs/*.md"):
+    for path in source_files("README.md", "catalogs/**/README.md", "inputs/README.md", "docs/**/*.md"):
         text = path.read_text(encoding="utf-8")
         for target, anchor in re.findall(r"\]\(([^)#\s]*)(?:#([^)\s]+))?\)", text):
             if path == MODEL and not target:
@@ -147,3 +150,60 @@ def test_markdown_links_to_the_model_land_on_headings():
             elif anchor and anchor not in have:
                 bad.append(f"{path.relative_to(ROOT)}: #{anchor}")
     assert not bad, f"links to docs/model.md that miss: {bad}"
+
+
+# --- the README and the site's pages --------------------------------------------------------------
+
+README = ROOT / "README.md"
+#: the site's Markdown pages (docs/_build and the generated API stubs are build output)
+PAGES = sorted(p for p in (ROOT / "docs").rglob("*.md") if not {"_build", "generated"} & set(p.relative_to(ROOT / "docs").parts))
+LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)\)")
+FENCE = re.compile(r"^(```|~~~).*?^\1", re.M | re.S)
+
+
+def relative_links(text: str) -> list[str]:
+    """The Markdown links of ``text`` that point into the repository (no URL scheme), outside code."""
+    text = re.sub(r"`[^`\n]*`", "", FENCE.sub("", text))
+    return [t for t in LINK.findall(text) if not re.match(r"[a-z][a-z0-9+.-]*:", t)]
+
+
+def test_the_readme_is_a_five_minute_read():
+    """Issue 19: the README is a short page (what, for whom, two commands, a tour, where the rest
+    lives); the reference is the site under docs/."""
+    size = len(README.read_bytes())
+    assert size <= 12 * 1024, f"README.md is {size} bytes; move reference text into a page under docs/"
+
+
+def test_every_relative_link_in_the_readme_and_the_pages_lands():
+    """A link to a file names one that exists, and a #anchor into a Markdown page names one of its
+    headings (GitHub's anchors, which the site's MyST anchors equal)."""
+    bad = []
+    n = 0
+    for path in [README, *PAGES]:
+        for link in relative_links(path.read_text(encoding="utf-8")):
+            n += 1
+            target, _, anchor = link.partition("#")
+            dest = (path.parent / target).resolve() if target else path
+            if not dest.exists():
+                bad.append(f"{path.relative_to(ROOT)}: {link} (no such file)")
+            elif anchor and dest.suffix == ".md" and anchor not in anchors(dest.read_text(encoding="utf-8")):
+                bad.append(f"{path.relative_to(ROOT)}: {link} (no such heading)")
+    assert n > 50, "the link walker found almost no links"
+    assert not bad, "links that miss:\n" + "\n".join(bad)
+
+
+def test_the_link_walker_sees_links_and_skips_code_and_urls():
+    text = "[a](x.md) ![f](fig.png) [u](https://e.org/x) `[c](code.md)`\n```\n[d](block.md)\n```\n[e](y.md#h)"
+    assert relative_links(text) == ["x.md", "fig.png", "y.md#h"]
+
+
+def test_the_api_page_lists_every_public_name():
+    """docs/api/index.md's tables of the public API (``import batsusp``) name every export by the
+    module that defines it (autosummary items, relative to ``batsusp``), so the site documents each."""
+    import batsusp
+
+    text = (ROOT / "docs" / "api" / "index.md").read_text(encoding="utf-8")
+    items = {"batsusp." + item for item in re.findall(r"^   ~?([\w.]+)$", text, re.M)}
+    missing = [name for name in batsusp.__all__ if name != "__version__"
+               and f"{getattr(batsusp, name).__module__}.{name}" not in items]
+    assert not missing, f"exports missing from docs/api/index.md: {missing}"
