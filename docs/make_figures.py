@@ -1,9 +1,9 @@
-"""Rebuild the README figures: ``python docs/make_figures.py`` (about a minute on 2 cores).
+"""Rebuild the figures of the README and docs/trust.md and docs/analyses.md: ``python docs/make_figures.py`` (about a minute on 2 cores).
 
 Stacked Design E under the synthetic severe shock and vibration inputs, the natural frequencies
 of single Designs A–F, and the bump stop trade-off of ``optimize-bumpstop --exhaustive`` on
 stacked Design E (HT-1250/HT-1260, 12/18 in² per point, as in tests/test_optimize.py). The
-``after_*.png`` figures of the README's "Figures" section are written from the same runs; the
+``after_*.png`` figures of the "Figures" section of docs/analyses.md are written from the same runs; the
 ``before_*.png`` ones were made once from the plotting code before issue 11 and are kept as is.
 """
 
@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "figures"
 KEEP = {"severe_shock": ("03_battery_accel", "06_corners_z", "07_isolator", "11_srs"),
         "vibration": ("07_isolator", "11_psd")}
-#: the before/after pairs of the README's "Figures" section: after_<name>.png ← (input, figure key)
+#: the before/after pairs of the "Figures" section of docs/analyses.md: after_<name>.png ← (input, figure key)
 AFTER = {("severe_shock", "07_isolator"): "isolator", ("vibration", "11_psd"): "psd"}
 DPI = 80
 

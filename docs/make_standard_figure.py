@@ -1,4 +1,4 @@
-"""The README's "Designing to a standard" figure: ``python docs/make_standard_figure.py`` (seconds).
+"""The figure of docs/designing.md (Designing to a standard): ``python docs/make_standard_figure.py`` (seconds).
 
 Every statically feasible isolator design of ``configs/stacked.yaml`` (Table 7-1, Designs A–F)
 under GB 38031-2025 random vibration (Table 2, vertical, 12 h) in the frequency domain

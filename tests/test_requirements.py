@@ -161,7 +161,7 @@ def test_a_fast_t3_sweep_reaches_the_steady_state_the_frequency_method_gives():
 
 
 def test_the_design_to_a_standard_table_and_figure():
-    """The README's figure: Table 7-1's six designs under GB 38031 random z; each one's heave mode
+    """The figure of docs/designing.md: Table 7-1's six designs under GB 38031 random z; each one's heave mode
     (the z-dominated mode of batsusp.analysis.signals.modes) lies in the 10–15 Hz plateau."""
     from batsusp.analysis.standards_plots import plot_standard_response, standard_response_table
 

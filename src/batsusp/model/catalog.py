@@ -499,7 +499,7 @@ def _describe_silicone(mat: Silicone) -> list[tuple[str, str, str]]:
 # --------------------------------------------------------------------------- tolerances and overlays
 
 #: default ± fraction of a catalogue value by the first word of its source tag (issue 13,
-#: README "Uncertainty"): a value read from the thesis ±10 %, a vendor catalogue ±15 % (part
+#: docs/model.md §16.1, docs/trust.md): a value read from the thesis ±10 %, a vendor catalogue ±15 % (part
 #: to part and with amplitude), an estimate rule ±30 %, a user value ±15 %, a fitted value ±10 %
 #: unless its overlay states the fit's own interval. Any value may override it (``tolerance:``).
 SOURCE_TOLERANCE = {"thesis": 0.10, "vendor": 0.15, "estimate": 0.30, "user": 0.15, "fitted": 0.10}
