@@ -207,3 +207,16 @@ def test_the_api_page_lists_every_public_name():
     missing = [name for name in batsusp.__all__ if name != "__version__"
                and f"{getattr(batsusp, name).__module__}.{name}" not in items]
     assert not missing, f"exports missing from docs/api/index.md: {missing}"
+
+
+def test_every_command_has_a_row_in_the_commands_page():
+    """docs/commands.md is the command reference: each ``batsusp`` command (and each subcommand
+    of a group) appears in its table as ``batsusp NAME``."""
+    from batsusp.cli import main
+
+    rows = "\n".join(line for line in (ROOT / "docs" / "commands.md").read_text(encoding="utf-8").splitlines()
+                     if line.startswith("| `batsusp "))
+    names = [f"{name} {sub}" if sub else name for name, cmd in main.commands.items()
+             for sub in (sorted(getattr(cmd, "commands", {})) or [None])]
+    missing = [name for name in names if not re.search(rf"`batsusp {re.escape(name)}[ `]", rows)]
+    assert len(names) >= 14 and not missing, f"commands without a row in docs/commands.md: {missing}"
