@@ -8,16 +8,16 @@ input) against them and returns a margin per requirement and a reason per failur
 
 Each requirement applies where its quantity is defined:
 
-=========================  ============================================  =======================
-requirement                quantity                                      inputs
-=========================  ============================================  =======================
-``max_accel_g``            peak battery acceleration, body axes (g)      shock
-``srs_limit_g``            maximax SRS of the battery response, Q = 10   shock
-``min_isolation_db``       attenuation at ``at_hz`` (dB, > 0 below       vibration, excited axes
+=========================  ==========================================  ======================
+requirement                quantity                                    inputs
+=========================  ==========================================  ======================
+``max_accel_g``            peak battery acceleration, body axes (g)    shock
+``srs_limit_g``            maximax SRS of the battery response (Q=10)  shock
+``min_isolation_db``       attenuation at ``at_hz`` (dB, > 0 below      vibration, excited axes
                            the input)
-``max_response_grms``      response RMS (g)                              random vibration
-``max_silicone_area_in2``  total silicone area of the stops (in²)        every input
-=========================  ============================================  =======================
+``max_response_grms``      response RMS (g)                            random vibration
+``max_silicone_area_in2``  total silicone area of the stops (in²)      every input
+=========================  ==========================================  ======================
 
 Margins are positive when the requirement holds, in the limit's units: limit − value for a
 maximum, value − limit for a minimum (attenuation), and for the SRS the least limit − SRS over
