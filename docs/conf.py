@@ -4,6 +4,7 @@ Build: ``sphinx-build -W --keep-going -b html docs docs/_build/html`` (``pip ins
 """
 
 import importlib
+import importlib.util
 import re
 import sys
 from pathlib import Path
@@ -68,8 +69,19 @@ def _absolute_values(app, what, name, obj, options, lines):
 # constant without a doc comment) or belongs to a library outside batsusp is shown as code, unlinked.
 # Anything else (a renamed or deleted name, a typo) stays a warning, which -W turns into a failure.
 nitpicky = True
-_OUTSIDE = {"numpy", "np", "scipy", "pandas", "pd", "matplotlib", "plt", "pyarrow", "numba", "dask",
-            "distributed", "importlib", "pathlib", "json", "yaml", "click", "pydantic", "typing"}
+#: the usual aliases of libraries outside batsusp (any other importable top-level name counts too)
+_ALIASES = {"np", "pd", "plt", "mpl"}
+
+
+def _outside(target: str) -> bool:
+    """Whether ``target`` names something of a library other than batsusp (shown as code)."""
+    root = target.split(".")[0]
+    if root in _ALIASES:
+        return True
+    try:
+        return root != "batsusp" and importlib.util.find_spec(root) is not None
+    except (ImportError, ValueError):
+        return False
 
 
 def _exists(dotted: str) -> bool:
@@ -102,7 +114,7 @@ def _missing_reference(app, env, node, contnode):
     if len(tail) == 1:
         return make_refnode(app.builder, node["refdoc"], py.objects[tail[0]].docname, py.objects[tail[0]].node_id,
                             contnode, tail[0])
-    if target.split(".")[0] in _OUTSIDE:
+    if _outside(target):
         return contnode
     module, cls = node.get("py:module") or "batsusp", node.get("py:class")
     candidates = [target, f"{module}.{target}", *([f"{module}.{cls}.{target}"] if cls else [])]
