@@ -18,7 +18,7 @@ SUMMARY_WIDTH = 100
 
 def _legend(rows, vary, width: int = SUMMARY_WIDTH) -> list[str]:
     """Notes naming the designs of ``rows`` by their short labels within ``width``
-    (:func:`batsusp.labels.legend`); the full labels are in the rows (csv, json), the report
+    (:func:`batsusp.model.labels.legend`); the full labels are in the rows (csv, json), the report
     and ``export-design``."""
     lines = legend(rows, vary, width)
     return lines + ["  (full labels: batsusp report, or batsusp export-design OUT DESIGN_ID)"] if lines else []
@@ -79,7 +79,7 @@ def summary_tables(df) -> list:
         ``inputs`` (columns ``input``, ``designs``, ``feasible``) and ``best`` (``input``,
         ``metric``, ``value``, ``design_id``, ``label``), as ``batsusp report --format`` prints them.
         The text view keeps to :data:`SUMMARY_WIDTH` columns: the best designs are named below
-        the table by their short labels (:func:`batsusp.labels.short_label`); csv and json
+        the table by their short labels (:func:`batsusp.model.labels.short_label`); csv and json
         carry the full ``label``.
     """
     from ..core.tables import Column, Table
