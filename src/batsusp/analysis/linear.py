@@ -35,6 +35,7 @@ Whether the linear answer holds is :func:`linear_valid`'s question; it says so p
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,7 +44,7 @@ from numba import njit, prange
 from ..core.errors import BatsuspError
 from ..core.units import IN_M
 from ..model import geometry, kernel
-from ..model.design import Design, compile_design
+from ..model.design import Design, compile_designs
 from ..model.geometry import GROUPS
 from . import signals as analysis
 
@@ -117,6 +118,37 @@ def _padded(rows, width, fill, tail=()):
     return out
 
 
+def _sharing_parts(designs: list) -> list:
+    """Shallow copies of ``designs`` in which parts equal by value are one object (the isolator,
+    the clearances, the damping, the travel factors, each stop group), so that
+    :func:`batsusp.model.design.compile_designs`, which shares its work by identity, compiles
+    each once: designs built one by one (``Space.design``) share no objects but most values."""
+    reps: dict = {}  # value key -> the part that stands for it
+    seen: dict = {}  # id(part) -> its representative (every design lives through this call)
+
+    def rep(part, key):
+        got = seen.get(id(part))
+        if got is None:
+            got = seen[id(part)] = reps.setdefault(key(part), part)
+        return got
+
+    out = []
+    for d in designs:
+        c = copy.copy(d)
+        c.isolator = rep(d.isolator, lambda i: ("isolator", i.part, i.analogue, tuple(sorted(i.values.items())),
+                                                tuple(sorted(i.sources.items()))))
+        c.clearance_m = rep(d.clearance_m, lambda m: ("clearance", tuple(sorted(m.items()))))
+        c.damping = rep(d.damping, lambda m: ("damping", m.zeta_low, m.zeta_high, m.breakpoint_frac, m.extra_zeta,
+                                              m.constant_zeta))
+        if d.travel_scale is not None:
+            c.travel_scale = rep(d.travel_scale, lambda t: ("travel", tuple(sorted(t.items()))))
+        c.bumps = {g: rep(b, lambda b, g=g: ("group", g, id(b.material), tuple(b.points), b.engage_frac, b.sheets,
+                                             b.sheet_thickness_m, b.area_m2, b.stiffness_n_m, b.zeta))
+                   for g, b in d.bumps.items()}
+        out.append(c)
+    return out
+
+
 def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     """Stack designs' linearised matrices, isolator, corner and stop points, and limits.
 
@@ -153,7 +185,7 @@ def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     designs = [designs] if isinstance(designs, Design) else list(designs)
     if not designs:
         raise BatsuspError("linear_system: no designs")
-    arrays = [compile_design(d, stiffness_set) for d in designs]
+    arrays = compile_designs(_sharing_parts(designs), stiffness_set)  # once per part equal by value
     group_index = {g: i for i, g in enumerate(GROUPS)}
     face_group = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
     p = max(a.iso_pos_m.shape[0] for a in arrays)
@@ -165,8 +197,13 @@ def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     per_mode = {q: np.column_stack([iso[f"{q}_{m}_{unit}"] for m in kernel.ISO_MODES])
                 for q, unit in (("k", "n_m"), ("c_low", "n_s_m"), ("travel", "m"))}  # (n, 4) per quantity
     inertia = np.column_stack([body["jx_kg_m2"], body["jy_kg_m2"], body["jz_kg_m2"]])
-    mass, stiff, damp = analysis.linear_matrices_batch([d.mass_kg for d in designs], inertia, iso_pos,
-                                                       per_mode["k"][:, :3], per_mode["c_low"][:, :3], mask)
+    # M, K, C depend on the body and isolator records and points alone: assembled once per
+    # distinct triple (designs that share those parts share the objects, compile_designs)
+    first: dict = {}
+    which = np.array([first.setdefault((id(a.body), id(a.isolators), id(a.iso_pos_m)), i) for i, a in enumerate(arrays)])
+    u = np.unique(which)
+    mass, stiff, damp = (m[np.searchsorted(u, which)] for m in analysis.linear_matrices_batch(
+        [designs[i].mass_kg for i in u], inertia[u], iso_pos[u], per_mode["k"][u, :3], per_mode["c_low"][u, :3], mask[u]))
     return LinearSystem(
         mass, stiff, damp, iso_pos, mask,
         np.stack([geometry.corners(d.size_m) for d in designs]),

@@ -382,6 +382,13 @@ def plot_srs(freqs_hz, srs_input, srs_response, title: str, labels=("input", "re
                     "natural frequency [Hz]", "peak absolute acceleration [g] (Q = 10)", key_table)
 
 
+def plot_fds(freqs_hz, fds_input, fds_response, title: str, b: float = 6.0, labels=("input", "response"), key_table=None):
+    """Fatigue damage spectra of input and response per axis, log-log (relative damage gᵇ;
+    :func:`batsusp.analysis.fds.fds`). Arguments as :func:`plot_srs`; ``b`` the Basquin exponent."""
+    return _spectra(freqs_hz, fds_input, _as_responses(fds_response, labels[1]), title, labels[0],
+                    "natural frequency [Hz]", f"relative damage Σ n·A^b [g^{b:g}]", key_table, decades=12.0)
+
+
 def plot_psd(freq_hz, psd_input, psd_response, title: str, labels=("input", "response"), key_table=None,
              decades: float = 8.0):
     """PSD of input and response per axis (as Fig 7-10; overlays as Figs 7-15..7-17).
@@ -612,4 +619,27 @@ def plot_pareto(table, pick_id: str | None = None, title: str = "Bump stop trade
         if np.ptp(v) <= 1e-9 * max(1.0, np.abs(v).max()):
             _degenerate(ax, which, float(v[0]), unit)
     ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.16), fontsize=8, ncol=1, frameon=False)
+    return fig
+
+
+def plot_damage_trade(table, keys: dict, title: str):
+    """Severe shock peak against life damage (log) per design: feasible designs filled, the
+    others hollow, the Pareto front joined (:func:`batsusp.sweep.summary.damage_trade`'s table:
+    ``severe_peak_g``, ``life_damage``, ``feasible_all``, ``pareto``; ``keys`` design → label)."""
+    fig, axes = _figure(1, title, figsize=(8, 5.5))
+    ax = axes[0, 0]
+    x, y = table["severe_peak_g"].to_numpy(float), table["life_damage"].to_numpy(float)
+    ok, front = table["feasible_all"].to_numpy(bool), table["pareto"].to_numpy(bool)
+    ax.scatter(x[~ok], y[~ok], facecolors="none", edgecolors="0.5", label="not feasible under every input")
+    ax.scatter(x[ok], y[ok], color="C0", label="feasible under every input")
+    if front.any():
+        order = np.argsort(x[front])
+        ax.plot(x[front][order], y[front][order], "C3-o", label="Pareto front")
+    for did, xi, yi in zip(table.index, x, y):
+        ax.annotate(keys.get(did, str(did)), (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("severe shock peak acceleration [g] (largest axis)")
+    ax.set_ylabel("life damage at 35 Hz [g^b] (largest axis)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
     return fig
