@@ -220,3 +220,17 @@ def test_every_command_has_a_row_in_the_commands_page():
              for sub in (sorted(getattr(cmd, "commands", {})) or [None])]
     missing = [name for name in names if not re.search(rf"`batsusp {re.escape(name)}[ `]", rows)]
     assert len(names) >= 14 and not missing, f"commands without a row in docs/commands.md: {missing}"
+
+
+def test_the_config_reference_is_a_valid_config():
+    """docs/config.md's YAML block names every key with an example value: it must parse as a
+    config (its ``catalogs:`` overlay file aside), so the reference cannot drift from the schema."""
+    import yaml
+
+    from batsusp.model.config import parse_config
+
+    text = (ROOT / "docs" / "config.md").read_text(encoding="utf-8")
+    raw = yaml.safe_load(re.search(r"```yaml\n(.*?)```", text, re.S).group(1))
+    assert raw.pop("catalogs") == ["my_catalog.yaml"]
+    cfg = parse_config(raw)
+    assert cfg.name == raw["name"] and set(raw) >= {"isolator", "bump_stops", "inputs", "requirements", "sweep"}
