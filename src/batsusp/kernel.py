@@ -89,6 +89,12 @@ METRICS = _record(["peak_x_g", "peak_y_g", "peak_z_g", "iso_x_m", "iso_y_m", "is
                    "corner_z_max_m", "corner_z_min_m", ("contact_samples", "i8"), ("diverged_at", "i8"),
                    ("stop_touched", "b1")])
 
+#: what a run carries from one block of its input to the next (:func:`sweep_batch` with
+#: ``first``/``last``): the SRS queue's length, the samples done, the open window's samples,
+#: the windows closed, and whether the run has ended (diverged)
+CARRY = _record([("srs_queued", "i8"), ("samples_done", "i8"), ("window_filled", "i8"), ("windows_closed", "i8"),
+                 ("ended", "b1")])
+
 #: what :func:`design_aux` derives once per design from the isolator points: their count, sums
 #: and second moments, the box around them, and the body's inverse mass and inertias (a divide
 #: costs ~10 multiplies)
@@ -129,12 +135,24 @@ class Outputs(NamedTuple):
     pen_max_m: np.ndarray  # (n, max_bump) largest penetration per bump element
     probe_max_m: np.ndarray  # (n, max_probe) largest sigma·δ_axis per probe
     hist_g: np.ndarray  # (n, len(u), 3) body accelerations when kept, else (n, 0, 3)
+    win_met: np.ndarray  # (n, n_win) METRICS per window of the record when kept, else (n, 0)
+    win_pen_m: np.ndarray  # (n, n_win, max_bump) largest penetration per window and bump element
+    # what a run carries from one input block to the next (sweep_batch's first/last):
+    state: np.ndarray  # (n, 12) the state at the next sample
+    srs_w: np.ndarray  # (n, SRS_STATE + 9, n_freq) the SRS filters' coefficients and states (srs_work)
+    srs_q: np.ndarray  # (n, 2 + SRS_BLOCK, 3) the SRS input queue (srs_push)
+    carry: np.ndarray  # (n,) CARRY
+    open_win: np.ndarray  # (n,) METRICS of the window not yet closed
+    open_pen_m: np.ndarray  # (n, max_bump) its penetrations
 
     @classmethod
-    def empty(cls, n: int, n_freq: int, max_bump: int, max_probe: int, n_hist: int) -> "Outputs":
-        """Outputs for ``n`` designs (:func:`_run_design` initialises every field)."""
+    def empty(cls, n: int, n_freq: int, max_bump: int, max_probe: int, n_hist: int, n_win: int = 0) -> "Outputs":
+        """Outputs for ``n`` designs (:func:`_run_design` initialises every field); ``n_win``
+        windows kept per design (:func:`sweep_batch`'s ``window``)."""
         return cls(np.zeros(n, METRICS), np.zeros((n, 3, n_freq)), np.zeros((n, max_bump)),
-                   np.zeros((n, max_probe)), np.zeros((n, n_hist, 3)))
+                   np.zeros((n, max_probe)), np.zeros((n, n_hist, 3)), np.zeros((n, n_win), METRICS),
+                   np.zeros((n, n_win, max_bump)), np.zeros((n, 12)), np.zeros((n, SRS_STATE + 9, n_freq)),
+                   np.zeros((n, 2 + SRS_BLOCK, 3)), np.zeros(n, CARRY), np.zeros(n, METRICS), np.zeros((n, max_bump)))
 
 
 #: the runaway bound on the Euler angles (rad): the small-angle model means nothing near it,
@@ -777,26 +795,10 @@ def _sample_metrics(x, force, travel, touching, body, sums, met, g):
         met.contact_samples += 1
 
 
-@njit(cache=True, fastmath=FAST)
-def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
-               met, srs_peak, pen_max, probe_max, hist):
-    """Integrate one design over the whole input, folding every metric in as it goes.
-
-    The design is as in :func:`integrate`; ``srs_coef`` (5, nf) the SRS filter bank
-    (:func:`batsusp.analysis.srs_filter_bank`) and ``n_pad`` the samples of free decay the SRS
-    runs on after the record; ``probes`` (:data:`PROBE`) the points watched. Fills ``met`` (a
-    :data:`METRICS` record), ``srs_peak`` (3, nf, g), ``pen_max`` (n_bump, m), ``probe_max``
-    (n_probe, m) and, when ``hist`` has a row per sample, the body accelerations (g).
-    A state that diverges (:func:`_state_ok`) ends the run there, its sample in
-    ``met.diverged_at``; the metrics then cover the samples before it.
-    """
-    n = u.shape[0]
-    x = x0.copy()
-    k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
-    g = np.empty(3)
-    w = srs_work(srs_coef, 3)
-    xb = np.zeros((2 + SRS_BLOCK, 3))
-    nb = 0
+@njit(cache=True, inline="always")
+def _reset_metrics(met):
+    """``met`` (a :data:`METRICS` record) as before any sample: every running extreme at its
+    identity (0 for magnitudes, ∓inf for signed extremes), no contact, no divergence."""
     met.peak_x_g = met.peak_y_g = met.peak_z_g = 0.0
     met.iso_x_m = met.iso_y_m = 0.0
     met.iso_comp_m = met.iso_tension_m = -np.inf
@@ -805,40 +807,144 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
     met.contact_samples = 0
     met.diverged_at = -1
     met.stop_touched = False
-    pen_max[:] = 0.0
-    probe_max[:] = -np.inf
+
+
+@njit(cache=True, inline="always")
+def _fold_window(met, wm, pen_max, wpen):
+    """Fold one window's metrics ``wm`` and penetrations ``wpen`` into the run's ``met`` and
+    ``pen_max``, by the same comparisons the samples use (so the run's metrics are those of one
+    window over the whole record, exactly)."""
+    if wm.peak_x_g > met.peak_x_g:
+        met.peak_x_g = wm.peak_x_g
+    if wm.peak_y_g > met.peak_y_g:
+        met.peak_y_g = wm.peak_y_g
+    if wm.peak_z_g > met.peak_z_g:
+        met.peak_z_g = wm.peak_z_g
+    met.iso_x_m = max(met.iso_x_m, wm.iso_x_m)
+    met.iso_y_m = max(met.iso_y_m, wm.iso_y_m)
+    met.iso_comp_m = max(met.iso_comp_m, wm.iso_comp_m)
+    met.iso_tension_m = max(met.iso_tension_m, wm.iso_tension_m)
+    met.corner_x_max_m = max(met.corner_x_max_m, wm.corner_x_max_m)
+    met.corner_x_min_m = min(met.corner_x_min_m, wm.corner_x_min_m)
+    met.corner_y_max_m = max(met.corner_y_max_m, wm.corner_y_max_m)
+    met.corner_y_min_m = min(met.corner_y_min_m, wm.corner_y_min_m)
+    met.corner_z_max_m = max(met.corner_z_max_m, wm.corner_z_max_m)
+    met.corner_z_min_m = min(met.corner_z_min_m, wm.corner_z_min_m)
+    met.contact_samples += wm.contact_samples
+    met.stop_touched |= wm.stop_touched
+    for j in range(pen_max.shape[0]):
+        if wpen[j] > pen_max[j]:
+            pen_max[j] = wpen[j]
+
+
+@njit(cache=True, fastmath=FAST)
+def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
+               met, srs_peak, pen_max, probe_max, hist, window, win_met, win_pen,
+               x, w, xb, carry, wm, wpen, first, last):
+    """Integrate one design over its input (or one block of it), folding every metric in as it goes.
+
+    The design is as in :func:`integrate`; ``srs_coef`` (5, nf) the SRS filter bank
+    (:func:`batsusp.analysis.srs_filter_bank`) and ``n_pad`` the samples of free decay the SRS
+    runs on after the record; ``probes`` (:data:`PROBE`) the points watched. Fills ``met`` (a
+    :data:`METRICS` record), ``srs_peak`` (3, nf, g), ``pen_max`` (n_bump, m), ``probe_max``
+    (n_probe, m) and, when ``hist`` has a row per sample of ``u``, the body accelerations (g).
+    A state that diverges (:func:`_state_ok`) ends the run there, its sample in
+    ``met.diverged_at``; the metrics then cover the samples before it.
+
+    The metrics are folded per window of ``window`` samples (≤ 0: one window, the record) and
+    each window into the run's (:func:`_fold_window`); when ``win_met`` (a :data:`METRICS`
+    array) has a row per window closed in this call, window w's metrics are kept there and its
+    stops' penetrations in ``win_pen[w]`` (the per-window maxima the exposure's extrapolation
+    reads, :mod:`batsusp.analysis.extremes`); a window cut short by a divergence is kept too.
+
+    A long input runs block by block: ``first`` starts the run from ``x0``, ``last`` ends it
+    (the SRS's free decay, the last state's probes, the open window). Every state a block leaves
+    — ``x`` (12,), the SRS work ``w`` and queue ``xb``, the :data:`CARRY` record ``carry``, the
+    open window's ``wm`` and ``wpen`` and the metrics — is where the next block starts, so the
+    same samples in one block or in many give bit-identical results. A block that is not the
+    last holds one more row than it has samples: the next block's first, which the RK4 step
+    after its last sample interpolates to.
+    """
+    n = u.shape[0] if last else u.shape[0] - 1
+    k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
+    g = np.empty(3)
+    if first:
+        x[:] = x0
+        w[:] = srs_work(srs_coef, 3)
+        xb[:] = 0.0
+        carry.srs_queued = carry.samples_done = carry.window_filled = carry.windows_closed = 0
+        carry.ended = False
+        _reset_metrics(met)
+        _reset_metrics(wm)
+        wpen[:] = 0.0
+        pen_max[:] = 0.0
+        probe_max[:] = -np.inf
+    if carry.ended:
+        return
+    nb = carry.srs_queued
     keep = hist.shape[0] == n
+    span = window if window > 0 else np.iinfo(np.int64).max
+    n_win = 0
+    filled = carry.window_filled
     sums_arr, faces = design_aux(body, iso_pos, bumps)
     sums = sums_arr[0]
     bound = body.diverge_m
     for k in range(n):
         if not _state_ok(x, bound):
-            met.diverged_at = k
+            met.diverged_at = carry.samples_done + k
+            carry.ended = True
             break
         for i in range(3):
             um[i] = u[k, i]
         ix, iy, icomp, itens, touching = _rhs_core(
             x, um, body, iso, iso_pos, bumps, sums, faces,
-            (met.iso_x_m, met.iso_y_m, met.iso_comp_m, met.iso_tension_m), pen_max, k1, f)
-        _sample_metrics(x, f, (ix, iy, icomp, itens), touching, body, sums, met, g)
+            (wm.iso_x_m, wm.iso_y_m, wm.iso_comp_m, wm.iso_tension_m), wpen, k1, f)
+        _sample_metrics(x, f, (ix, iy, icomp, itens), touching, body, sums, wm, g)
         nb = srs_push(w, xb, nb, g)
         if keep:
             hist[k, 0] = g[0]
             hist[k, 1] = g[1]
             hist[k, 2] = g[2]
         if touching:
-            met.stop_touched = True
-        if k < n - 1:
+            wm.stop_touched = True
+        if k < u.shape[0] - 1:
             if _rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
                         k1, k2, k3, k4, tmp, um, fs, no_pen, probes, probe_max):
-                met.stop_touched = True
-    _update_probes(x, probes, probe_max)
-    srs_residual(w, xb, nb, n_pad)
+                wm.stop_touched = True
+        filled += 1
+        if filled == span:
+            n_win = _close_window(met, wm, pen_max, wpen, win_met, win_pen, n_win)
+            filled = 0
+    carry.samples_done += n if not carry.ended else 0
+    carry.windows_closed += n_win
+    carry.window_filled = filled
+    carry.srs_queued = nb
+    if last or carry.ended:
+        if filled:
+            _close_window(met, wm, pen_max, wpen, win_met, win_pen, n_win)
+            carry.windows_closed += 1
+            carry.window_filled = 0
+        _update_probes(x, probes, probe_max)
+        carry.srs_queued = srs_residual(w, xb, nb, n_pad)
+        carry.ended = True
     for c in range(3):
         srs_peak[c, :] = w[SRS_STATE + 3 * c + 2]
 
 
-def sweep_batch(u, dt, srs_coef, n_pad, designs, out):
+@njit(cache=True, inline="always")
+def _close_window(met, wm, pen_max, wpen, win_met, win_pen, n_win):
+    """Fold window ``n_win`` into the run (:func:`_fold_window`), keep it when ``win_met`` has
+    its row, and start the next; returns the next window's index."""
+    _fold_window(met, wm, pen_max, wpen)
+    if n_win < win_met.shape[0]:
+        win_met[n_win] = wm
+        win_pen[n_win, :] = wpen
+    _reset_metrics(wm)
+    wpen[:] = 0.0
+    return n_win + 1
+
+
+def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bool = True, last: bool = True):
     """Integrate every design of a padded batch under one input, every sweep metric fused in.
 
     Parameters
@@ -855,6 +961,13 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out):
         The batch (first axis the design).
     out : Outputs
         Filled in place, entry d per design (:meth:`Outputs.empty` allocates it).
+    window : int
+        Samples per window of the per-window metrics (≤ 0: the record is one window); the
+        windows are kept when ``out.win_met`` has a column per window, ceil(n_samples / window).
+    first, last : bool
+        Whether ``u`` starts and ends the input: a long input runs block by block, each block
+        continuing from the state the one before left in ``out`` (:func:`_run_design`); a block
+        that is not the last ends with the next block's first sample.
 
     Notes
     -----
@@ -864,21 +977,23 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out):
     spread over numba's threads; the kernel releases the GIL, so another Python thread can
     prepare the next batch meanwhile.
     """
-    _sweep_batch(u, dt, srs_coef, n_pad, *designs, *out)
+    _sweep_batch(u, dt, srs_coef, n_pad, *designs, *out, window, first, last)
 
 
 @njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
 def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_m, n_iso, bumps, n_bump, probes,
-                 n_probe, metrics, srs_peak_g, pen_max_m, probe_max_m, hist_g):
+                 n_probe, metrics, srs_peak_g, pen_max_m, probe_max_m, hist_g, win_met, win_pen_m, state, srs_w, srs_q,
+                 carry, open_win, open_pen_m, window, first, last):
     """:func:`_run_design` for every design d, in parallel: the fields of :class:`Designs`
     (``substeps`` … ``n_probe``) and of :class:`Outputs` (``metrics`` … ``hist_g``), in their
-    order, as :func:`sweep_batch` documents them. Each design's slices are cut once, outside
-    its integration loop."""
+    order, then ``window``, ``first`` and ``last``, as :func:`sweep_batch` documents them. Each design's slices are cut
+    once, outside its integration loop."""
     for d in prange(x0.shape[0]):
         nb, npr = n_bump[d], n_probe[d]
         _run_design(u, dt, substeps[d], x0[d], body[d], isolators[d], iso_pos_m[d, :n_iso[d]], bumps[d, :nb],
                     srs_coef, n_pad, probes[d, :npr], metrics[d], srs_peak_g[d], pen_max_m[d, :nb],
-                    probe_max_m[d, :npr], hist_g[d])
+                    probe_max_m[d, :npr], hist_g[d], window, win_met[d], win_pen_m[d, :, :nb], state[d], srs_w[d],
+                    srs_q[d], carry[d], open_win[d], open_pen_m[d, :nb], first, last)
 
 
 sweep_batch.kernel = _sweep_batch  # the compiled function behind the wrapper (cache_is_warm reads it)
