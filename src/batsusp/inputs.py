@@ -247,7 +247,8 @@ def generate(spec: dict, key: str = _NO_KEY) -> TrayInput:
     allowed = list(sig)
     for name in spec:
         if name not in allowed:
-            _fail(f"{key}.{name}", f"unknown key for type {kind_of}; allowed: type, {', '.join(allowed)}, scale, method")
+            _fail(f"{key}.{name}", f"unknown key for type {kind_of}; allowed: type, {', '.join(allowed)}, scale, method, "
+                                   "exposure")
     spec.setdefault("name", kind_of)
     missing = [p for p, v in sig.items() if v.default is inspect.Parameter.empty and p not in spec]
     if missing:
@@ -461,6 +462,40 @@ METHODS = ("frequency", "time", "auto")
 DEFAULT_METHOD = "auto"
 
 
+#: how a time-domain run covers a test longer than its record (``exposure:`` of a mapping input,
+#: docs/long_tests.md): the whole test streamed block by block, its maxima extrapolated from the
+#: record, or (auto) the frequency method where ``method`` sends the design there, else extrapolated
+EXPOSURES = ("full", "extrapolate", "auto")
+DEFAULT_EXPOSURE = "auto"
+
+
+def _exposure_of(spec, key: str) -> str:
+    if isinstance(spec, dict) and "exposure" in spec:
+        e = spec["exposure"]
+        if e not in EXPOSURES:
+            _fail(f"{key}.exposure", f"allowed: {', '.join(EXPOSURES)}", e)
+        return e
+    return DEFAULT_EXPOSURE
+
+
+def _apply_exposure(inp: TrayInput, exposure: str, key: str) -> TrayInput:
+    """Record ``exposure`` in ``inp.meta``: ``full`` needs a named random standard (its test is
+    synthesised block by block), ``extrapolate`` a named random or sine-dwell standard; both run
+    the time domain, so they refuse ``method: frequency`` and set ``method: time``."""
+    if exposure == "auto":
+        inp.meta = {**inp.meta, "exposure": exposure}
+        return inp
+    kinds = ("random",) if exposure == "full" else ("random", "sine_dwell")
+    if inp.meta.get("profile_kind") not in kinds:
+        _fail(f"{key}.exposure", f"{exposure} needs a named {' or '.join(k.replace('_', ' ') for k in kinds)} "
+                                 "standard (a test with a duration); allowed here: auto", exposure)
+    if inp.meta.get("method") == "frequency":
+        _fail(f"{key}.exposure", f"{exposure} runs the time domain; it cannot go with method: frequency "
+                                 "(use exposure: auto)", exposure)
+    inp.meta = {**inp.meta, "exposure": exposure, "method": "time"}
+    return inp
+
+
 def _method_of(spec, key: str) -> str:
     if isinstance(spec, dict) and "method" in spec:
         m = spec["method"]
@@ -519,7 +554,9 @@ def load_input(spec, base_dir: Path | None = None, key: str = _NO_KEY, mass_kg: 
     ``{type: half_sine, ...}`` (a generator), ``{input: severe_shock}`` (a shipped name or a
     file); each may add ``scale: S`` (> 0), which multiplies the accelerations, is kept in
     ``meta['scale']`` and appends ``×S`` to the name (``severe_shock×1.3``), and
-    ``method: frequency | time | auto`` (:data:`METHODS`, default auto; ``meta['method']``).
+    ``method: frequency | time | auto`` (:data:`METHODS`, default auto; ``meta['method']``) and
+    ``exposure: full | extrapolate | auto`` (:data:`EXPOSURES`, default auto; ``meta['exposure']``,
+    docs/long_tests.md).
     A mapping with a ``standard`` key (``{standard: un38.3-t4, axis: z}``) is built by
     :func:`batsusp.standards.standard_input`; ``mass_kg`` (the config's ``battery.mass_kg``)
     feeds the standards' mass rules. ``key`` (e.g. ``inputs[2]``) starts every error message.
@@ -561,7 +598,8 @@ def load_input(spec, base_dir: Path | None = None, key: str = _NO_KEY, mass_kg: 
     if isinstance(spec, dict):
         scale = _scale_of(spec, key)
         method = _method_of(spec, key)
-        body = {kk: v for kk, v in spec.items() if kk not in ("scale", "method")}
+        exposure = _exposure_of(spec, key)
+        body = {kk: v for kk, v in spec.items() if kk not in ("scale", "method", "exposure")}
         if "standard" in body:
             from .standards import standard_input
 
@@ -594,7 +632,7 @@ def load_input(spec, base_dir: Path | None = None, key: str = _NO_KEY, mass_kg: 
         else:
             _fail(key, "a mapping input needs type: (a generator), path: (a file) or input: (a shipped input "
                        "or file, e.g. {input: severe_shock, scale: 1.3})", sorted(map(str, spec)))
-        return _apply_method(_apply_scale(inp, scale), method, key)
+        return _apply_exposure(_apply_method(_apply_scale(inp, scale), method, key), exposure, key)
     if not isinstance(spec, str) or not spec:
         _fail(key, f"an input is a shipped name ({', '.join(SHIPPED)}), a file path or a mapping", spec)
     if spec in SHIPPED:

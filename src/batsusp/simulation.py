@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from . import geometry, kernel
+from .extremes import exposure_of, exposure_verdict, window_maxima
 from .design import ISO_FACES, Design, DesignArrays, compile_design, stiffness_set_for
 from .feasibility import verdict, weight_n
 from .frequency import input_spectrum, record_statistics, verdicts
@@ -256,13 +257,40 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
     if res.input.kind == "vibration" and res.n_ok is None and getattr(spectrum, "kind", "random") == "random":
         stats = record_statistics(g_out, res.input.sample_rate_hz,
                                   res.input.duration_s if spectrum is None else spectrum.duration_s)
-    v = verdict(d, (np.abs(iso[:, :, 0]).max(), np.abs(iso[:, :, 1]).max(), iso[:, :, 2].max(), (-iso[:, :, 2]).max()),
-                (c[:, :, 0].max(), c[:, :, 0].min(), c[:, :, 1].max(), c[:, :, 1].min(), c[:, :, 2].max(),
-                 c[:, :, 2].min()), max_strain, diverged_at_s=diverged_at, step=res.step,
-                response=_time_response(res, g_in, g_out, spectrum, stats))
+    response = _time_response(res, g_in, g_out, spectrum, stats)
+
+    def judge(iso_extremes, corner_extremes, strain_by_group, peaks):
+        response.peak_accel_g = np.asarray(peaks, dtype=float)
+        return verdict(d, iso_extremes, corner_extremes, strain_by_group, diverged_at_s=diverged_at, step=res.step,
+                       response=response)
+
+    per_sample = {"iso": np.column_stack([np.abs(iso[:, :, 0]).max(axis=1), np.abs(iso[:, :, 1]).max(axis=1),
+                                          iso[:, :, 2].max(axis=1), (-iso[:, :, 2]).max(axis=1)]),
+                  "corner": np.column_stack([f(c[:, :, a], axis=1) for a in range(3) for f in (np.max, np.min)]),
+                  "peak": np.abs(g_out),
+                  "strain": {g: None if s is None else strain[:, _group_elements(res, g)].max(axis=1, initial=0.0)
+                             for g, s in max_strain.items()}}
+    peaks = np.abs(g_out).max(axis=0)
+    v = v_record = v_upper = judge(per_sample["iso"].max(axis=0), _extremes(per_sample["corner"]), max_strain, peaks)
+    peaks_record = peaks_upper = peaks
+    strain_record = strain_upper = max_strain
+    exposure = exposure_of(res.input)
+    basis = exposure.basis if diverged_at is None else "record"
     method, fv = _method_verdict(res, spectrum)
     if method == "frequency":
-        v = fv["verdict"]
+        v, basis = fv["verdict"], "frequency"
+        v_record = v_upper = peaks_record = peaks_upper = strain_record = strain_upper = None
+        peaks = np.asarray(fv["peak_accel_g"], dtype=float)
+    elif basis == "extrapolated":
+        w = exposure.window
+        windows = {"iso": window_maxima(per_sample["iso"], w), "peak": window_maxima(per_sample["peak"], w),
+                   "corner": _window_extremes(per_sample["corner"], w),
+                   "strain": {g: None if x is None else window_maxima(x[:, None], w)[:, 0]
+                              for g, x in per_sample["strain"].items()}}
+        ext = exposure_verdict(judge, windows, exposure.exposure_s, exposure.window_s, exposure.periodic)
+        v, v_record, v_upper = ext["verdict"], ext["record"], ext["upper95"]
+        peaks, peaks_record, peaks_upper = ext["peaks"]["expected"], ext["peaks"]["record"], ext["peaks"]["upper95"]
+        strain_record, strain_upper = ext["strain"]["record"], ext["strain"]["upper95"]
     isolation = None
     if res.input.kind == "vibration" and res.n_ok is None:
         from .analysis import isolation_at
@@ -277,7 +305,7 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
         "isolator_part": d.isolator.part, "isolator_count": d.n_iso, "isolator_points": list(d.iso_points),
         "d_static_in": d.d_static_m / IN_M,
         "peak_input_g": {ax: float(np.abs(g_in[:, i]).max()) for i, ax in enumerate("xyz")},
-        "peak_accel_g": {ax: float(np.abs(g_out[:, i]).max()) for i, ax in enumerate("xyz")},
+        "peak_accel_g": _axes(peaks),
         "isolation_35hz_db": isolation,
         "method": method,
         "linear_valid": None if fv is None else fv["linear_valid"],
@@ -292,10 +320,35 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
         "elapsed_s": res.elapsed_s,
         "step_check_diff": None,
         "stop_touched": bool(res.stop_touched),
+        "exposure_s": exposure.exposure_s if method == "time" else spectrum.duration_s,
+        "record_s": exposure.record_s if method == "time" else None,
+        "duration_basis": basis,
     }
+    for suffix, vv, pk, st in (("record", v_record, peaks_record, strain_record),
+                               ("upper95", v_upper, peaks_upper, strain_upper)):
+        summary[f"max_iso_frac_{suffix}"] = None if vv is None else vv["max_iso_frac"]
+        summary[f"min_clearance_in_{suffix}"] = None if vv is None else vv["min_clearance_in"]
+        summary[f"max_bump_strain_{suffix}"] = None if st is None else dict(st)
+        summary[f"peak_accel_g_{suffix}"] = _axes(pk)
     if step_check and method == "time" and summary["feasible"] and res.stop_touched:
         _check_step(res, summary)
     return summary
+
+
+def _group_elements(res: SimResult, group: str) -> list[int]:
+    """The bump elements (columns of ``res.bump_pen_m``) of stop group ``group``."""
+    return [i for i, (f, _) in enumerate(res.arrays.bump_labels) if f in geometry.GROUP_FACES[group]]
+
+
+def _extremes(corner_per_sample) -> np.ndarray:
+    """(max, min) per axis of the per-sample corner extremes (n, 6) (max δx, min δx, …)."""
+    return np.where(np.arange(6) % 2 == 0, corner_per_sample.max(axis=0), corner_per_sample.min(axis=0))
+
+
+def _window_extremes(corner_per_sample, window: int) -> np.ndarray:
+    """:func:`_extremes` per window of ``window`` samples (the kernel's per-window corners)."""
+    sign = np.where(np.arange(6) % 2 == 0, 1.0, -1.0)
+    return window_maxima(corner_per_sample * sign, window) * sign
 
 
 def _check_step(res: SimResult, summary: dict) -> None:
@@ -328,6 +381,8 @@ def _step_row(res: SimResult, summary: dict) -> dict:
     from .analysis import srs, srs_freqs
 
     d = res.design
+    summary = {**summary, **{k: summary[f"{k}_record"] for k in ("max_iso_frac", "min_clearance_in", "max_bump_strain",
+                                                                  "peak_accel_g") if summary.get(f"{k}_record")}}
     row = {"diverged": summary["diverged"]}
     if res.n_ok is None:
         spectrum = srs(res.accel_body_m_s2 / G_M_S2, res.input.sample_rate_hz,
@@ -396,8 +451,12 @@ _MODE_AXIS = {"shear": None, "roll": None, "comp": "Z Direction (Compression)", 
 def collision_report(summary: dict, assembly: str) -> str:
     """The text of the thesis' Collision tool (C.6.1), with the numbers behind each verdict."""
     axis_of = {"stacked": {"shear": "X", "roll": "Y"}, "single": {"roll": "X", "shear": "Y"}}[assembly]
-    lines = [f"Design {summary['design']} under {summary['input']} ({summary['stiffness_set']} stiffness, "
-             f"{summary['substeps']} RK4 substeps per sample, ω·h = {summary['omega_h']:.2g})"]
+    how = ("the frequency method over the full test, no time step" if summary["substeps"] is None else
+           f"{summary['substeps']} RK4 substeps per sample, ω·h = {summary['omega_h']:.2g}")
+    lines = [f"Design {summary['design']} under {summary['input']} ({summary['stiffness_set']} stiffness, {how})"]
+    if summary.get("duration_basis") == "extrapolated":
+        lines.append(f"Judged over the full test ({summary['exposure_s'] / 60:g} min): each maximum extrapolated "
+                     f"from the {summary['record_s']:g}-s record (ACER), the verdict on its 95 % bound")
     if summary["static_reasons"]:
         lines.append("Statically infeasible (simulated anyway): " + "; ".join(summary["static_reasons"]))
     if summary["diverged"]:

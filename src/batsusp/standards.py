@@ -769,8 +769,9 @@ def standard_input(spec: Mapping, mass_kg: float | None = None, sample_rate_hz: 
     -------
     batsusp.inputs.TrayInput
         ``kind`` ``vibration`` (random, sine) or ``shock`` (pulses); the other axes are zero.
-        ``meta`` holds ``standard``, ``options``, ``mass_kg``, ``status``, ``source`` and the
-        full test time ``full_duration_per_axis_s``.
+        ``meta`` holds ``standard``, ``options``, ``mass_kg``, ``status``, ``source``, the
+        full test time ``full_duration_per_axis_s`` and the profile's kind ``profile_kind``
+        (random, sine_sweep, sine_dwell, shock).
 
     Raises
     ------
@@ -851,10 +852,36 @@ def standard_input(spec: Mapping, mass_kg: float | None = None, sample_rate_hz: 
     mass_txt = f", battery {mass_kg:g} kg" if mass_kg is not None else ""
     meta = {"standard": name, "options": {k: v for k, v in choice.items() if k not in ("name",)}, "mass_kg": mass_kg,
             "status": label, "source": prof.source, "case": prof.label, "full_duration_per_axis_s": full_s,
+            "profile_kind": prof.kind,
             "profile_options": resolving}  # what profile() needs to rebuild it (batsusp.frequency.input_spectrum)
     return TrayInput(in_name, acc, rate, "shock" if prof.kind == "shock" else "vibration",
                      provenance=f"standard:{name} ({label}: {prof.source})",
                      description=f"{name} ({prof.label}{mass_txt}) on {axis}: {how}", meta=meta)
+
+
+def exposure_blocks(inp, block: int = 2**18):
+    """The full test per axis of a random standard's input ``inp`` (made by
+    :func:`standard_input`), block by block: (n, 3) tray accelerations (m/s²) of at most
+    ``block`` samples each, ``full_duration_per_axis_s`` in all, at the input's rate, level
+    and scale.
+
+    The record is :func:`batsusp.tray.psd_noise_blocks` of the axis' PSD from the input's seed:
+    the same spectrum and statistics as the input's own record (a different realisation of
+    it), stationary and without joints, in the memory of one block.
+    """
+    from .tray import psd_noise_blocks
+
+    meta = inp.meta
+    prof = profile(meta["standard"], mass_kg=meta.get("mass_kg"), **meta.get("profile_options", {}))
+    axis = meta["options"]["axis"]
+    p = prof.psd[axis]
+    gain = G_M_S2 * float(meta.get("scale", 1.0))
+    i = "xyz".index(axis)
+    n = int(round(p.duration_s * inp.sample_rate_hz))
+    for y in psd_noise_blocks(p.freq_hz, p.psd_g2_hz, n, inp.sample_rate_hz, meta["options"]["seed"], block):
+        out = np.zeros((y.size, 3))
+        out[:, i] = y * gain
+        yield out
 
 
 # --------------------------------------------------------------------------- display

@@ -6,6 +6,7 @@ inputs, the ``inputs:`` spec of a config) and :mod:`batsusp.standards` (named te
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -88,3 +89,40 @@ def psd_noise(freq_hz, psd_g2_hz, n, sample_rate_hz, rng) -> np.ndarray:
     if n % 2 == 0:
         spec[-1] = spec[-1].real
     return np.fft.irfft(spec, n)
+
+
+#: the shaping filter of :func:`psd_noise_blocks` resolves the PSD to this fraction of its lowest
+#: breakpoint (taps = sample rate / (lowest breakpoint × this)), at most 2^17 taps
+_FIR_RESOLUTION = 1 / 64
+_FIR_MAX_TAPS = 2**17
+
+
+def psd_noise_blocks(freq_hz, psd_g2_hz, n, sample_rate_hz, seed: int, block: int = 2**18):
+    """One stationary Gaussian random record whose one-sided PSD follows the breakpoints,
+    ``n`` samples long, yielded in consecutive blocks of ``block`` samples (the last shorter):
+    the memory of a block, whatever ``n``.
+
+    White Gaussian noise, drawn block by block from one generator (``numpy.random.default_rng(seed)``:
+    the same stream whatever ``block``), through a linear-phase FIR filter whose gain is
+    √(PSD·fs/2) (Hann-windowed, ``sample_rate_hz / (f_lowest · _FIR_RESOLUTION)`` taps), applied
+    by overlap-save. Every output sample is the same convolution of the one noise stream, so
+    the record is stationary from its first sample (the filter starts full) and has no joints:
+    a block boundary is an ordinary sample. Units: the square root of the PSD's (g for g²/Hz).
+    """
+    f_bp = np.asarray(freq_hz, dtype=float)
+    taps = int(min(_FIR_MAX_TAPS, 2 ** math.ceil(math.log2(sample_rate_hz / (f_bp[0] * _FIR_RESOLUTION)))))
+    f = np.fft.rfftfreq(taps, 1.0 / sample_rate_hz)
+    gain = np.sqrt(psd_at(f, freq_hz, psd_g2_hz) * sample_rate_hz / 2.0)
+    h = np.roll(np.fft.irfft(gain, taps), taps // 2) * np.hanning(taps)
+    size = 2 ** math.ceil(math.log2(block + taps - 1))
+    h_f = np.fft.rfft(h, size)
+    rng = np.random.default_rng(seed)
+    tail = rng.standard_normal(taps - 1)  # the filter's memory before sample 0: it starts full
+    done = 0
+    while done < n:
+        m = min(block, n - done)
+        seg = np.concatenate([tail, rng.standard_normal(m)])
+        y = np.fft.irfft(np.fft.rfft(seg, size) * h_f, size)[taps - 1:taps - 1 + m]
+        tail = seg[m:]
+        done += m
+        yield y

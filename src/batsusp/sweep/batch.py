@@ -73,12 +73,33 @@ def srs_setup(sample_rate_hz: float):
     return freqs, analysis.srs_filter_bank(freqs, sample_rate_hz, SRS_Q), int(np.ceil(sample_rate_hz / freqs.min()))
 
 
-def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False) -> kernel.Outputs:
+def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False, window: int = 0) -> kernel.Outputs:
     """Integrate a batch under one input with every metric fused (:func:`kernel.sweep_batch`);
-    entry d of each output is design d's."""
+    entry d of each output is design d's. ``window`` > 0 keeps the metrics per window of that
+    many samples (``win_met``, ``win_pen_m``: :class:`batsusp.extremes.Exposure`)."""
     freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
     d = batch.designs
+    n_win = -(-inp.n // window) if window > 0 else 0
     out = kernel.Outputs.empty(d.x0.shape[0], freqs.size, d.bumps.shape[1], d.probes.shape[1],
-                               inp.n if keep_history else 0)
-    kernel.sweep_batch(inp.accel_m_s2, inp.dt_s, coef, n_pad, d, out)
+                               inp.n if keep_history else 0, n_win)
+    kernel.sweep_batch(inp.accel_m_s2, inp.dt_s, coef, n_pad, d, out, window)
+    return out
+
+
+def stream_batch(batch: Batch, blocks, sample_rate_hz: float) -> kernel.Outputs:
+    """:func:`run_batch` over an input given as consecutive blocks ((n_i, 3) m/s² arrays, e.g.
+    :func:`batsusp.standards.exposure_blocks`): the state, the metrics and the SRS are carried
+    from block to block (:func:`batsusp.kernel.sweep_batch`'s ``first``/``last``), so memory is
+    that of one block whatever the duration, and the outputs equal, bit for bit, those of
+    :func:`run_batch` on the blocks joined (tests/test_long_tests.py). No history is kept."""
+    freqs, coef, n_pad = srs_setup(sample_rate_hz)
+    d = batch.designs
+    out = kernel.Outputs.empty(d.x0.shape[0], freqs.size, d.bumps.shape[1], d.probes.shape[1], 0)
+    dt = 1.0 / sample_rate_hz
+    it = iter(blocks)
+    prev, first = next(it), True
+    for blk in it:  # each block but the last carries the next one's first sample (the step after its last)
+        kernel.sweep_batch(np.vstack([prev, blk[:1]]), dt, coef, n_pad, d, out, 0, first, False)
+        prev, first = blk, False
+    kernel.sweep_batch(np.ascontiguousarray(prev), dt, coef, n_pad, d, out, 0, first, True)
     return out

@@ -21,6 +21,7 @@ import numpy as np
 
 from .. import analysis, geometry, kernel
 from ..design import Design, compile_design, compile_designs, stiffness_set_for
+from ..extremes import exposure_of, exposure_verdict
 from ..feasibility import verdict
 from ..frequency import input_spectrum, linear_system, verdicts
 from ..inputs import DEFAULT_METHOD, TrayInput, has_spectrum
@@ -28,7 +29,8 @@ from ..requirements import Response
 from ..space import design_id, design_params, designs_params, silicone_area_in2
 from ..steps import STEP_CHECK_FACTOR, plan_steps, step_check_reason, stiffest_mode, stiffest_modes
 from ..units import IN_M
-from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch
+from ..standards import exposure_blocks
+from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch, stream_batch
 from .vibration import vibration_results
 
 _AX_KEYS = {kind: tuple(f"{kind}_{ax}_g" for ax in "xyz") for kind in ("peak_accel", "peak_input", "srs_max", "srs")}
@@ -42,7 +44,7 @@ _CORNER_FIELDS = tuple(f"corner_{ax}_{end}_m" for ax in "xyz" for end in ("max",
 
 
 def metric_row(design: Design, arrays, inp: TrayInput, met, srs_peak, pen_max, isolation_db=None,
-               peak_input_g=None, step=None, stats=None, linear_valid=None) -> dict:
+               peak_input_g=None, step=None, stats=None, linear_valid=None, windows=None) -> dict:
     """The sweep metrics of one design under one input (the same definitions as :func:`batsusp.simulation.summarize`).
 
     ``met``: the design's :data:`batsusp.kernel.METRICS` record; ``srs_peak`` (3, nf) its SRS;
@@ -51,11 +53,12 @@ def metric_row(design: Design, arrays, inp: TrayInput, met, srs_peak, pen_max, i
     explicit substeps too coarse for the design is a reason); ``stats``: a vibration record's
     RMS, expected peak and isolation at the requirements' frequencies
     (:func:`batsusp.sweep.vibration.vibration_results`); ``linear_valid``: the frequency
-    method's answer when method ``auto`` sent this design to the time domain.
-    :func:`_metric_rows` of one run.
+    method's answer when method ``auto`` sent this design to the time domain; ``windows``:
+    the run's per-window metrics ``(win_met, win_pen_m)`` when the input's test is longer than
+    its record (:func:`batsusp.extremes.exposure_of`). :func:`_metric_rows` of one run.
     """
     return _metric_rows([design], [arrays], inp, np.asarray(met)[None], np.asarray(srs_peak)[None], [pen_max],
-                        [isolation_db], peak_input_g, [step], [stats], [linear_valid])[0]
+                        [isolation_db], peak_input_g, [step], [stats], [linear_valid], [windows])[0]
 
 
 def _kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
@@ -85,14 +88,18 @@ def _kernel_columns(metrics: np.ndarray, srs: np.ndarray) -> dict:
 
 
 def _metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: np.ndarray, srs: np.ndarray,
-                 pen_max: list, isolation_db: list, peak_input_g, steps: list, stats: list, linear_valid: list) -> list[dict]:
+                 pen_max: list, isolation_db: list, peak_input_g, steps: list, stats: list, linear_valid: list,
+                 windows: list) -> list[dict]:
     """The rows of many runs under one input (:func:`metric_row` is one of them): the
     kernel's arrays are read as columns once (:func:`_kernel_columns`), the input's peaks once;
     the verdict is still one call per design (:func:`batsusp.feasibility.verdict`).
 
     ``metrics`` (n,) :data:`batsusp.kernel.METRICS` and ``srs`` (n, 3, nf) stack the runs; the lists hold one entry
     per run (``pen_max[i]`` its stop elements' penetrations; ``isolation_db[i]``,
-    ``stats[i]`` None for a shock; ``linear_valid[i]`` None unless method ``auto`` sent it here).
+    ``stats[i]`` None for a shock; ``linear_valid[i]`` None unless method ``auto`` sent it here;
+    ``windows[i]`` the run's per-window metrics, None unless the input's test is longer than its
+    record: then the metric columns are the expected maxima over the test and the verdict is
+    :func:`batsusp.extremes.exposure_verdict`'s).
     """
     if not designs:
         return []
@@ -101,6 +108,8 @@ def _metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: n
     contact, touched, diverged = cols["contact_samples"], cols["stop_touched"].tolist(), cols["diverged_at"]
     peak_in = _peak_input(inp, peak_input_g)
     nan3 = (np.nan,) * 3
+    exposure = exposure_of(inp)
+    n_samples = int(round(exposure.record_s * inp.sample_rate_hz)) if exposure.streamed else inp.n
     rows = []
     for i, (design, arr, step, st) in enumerate(zip(designs, arrays, steps, stats)):
         thick = arr.bumps["thickness_m"]
@@ -108,28 +117,88 @@ def _metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: n
         for g, b in design.bumps.items():
             idx = arr.group_rows[g]
             strain[g] = None if b.is_linear else float((pen_max[i][idx] / thick[idx]).max())
-        v = verdict(design, cols["iso_extremes"][i], cols["corner_extremes"][i], strain,
-                    diverged_at_s=float(diverged[i]) * inp.dt_s if diverged[i] >= 0 else None, step=step,
-                    response=_time_response(design, inp, cols["peak_g"][i], srs[i], st))
+        diverged_at_s = float(diverged[i]) * inp.dt_s if diverged[i] >= 0 else None
+
+        def judge(iso, corners, strain_by_group, peaks, design=design, step=step, st=st, i=i):
+            return verdict(design, iso, corners, strain_by_group, diverged_at_s=diverged_at_s, step=step,
+                           response=_time_response(design, inp, peaks, srs[i], st))
+
+        v = judge(cols["iso_extremes"][i], cols["corner_extremes"][i], strain, cols["peak_g"][i])
+        basis, ext = exposure.basis, None
+        if windows[i] is not None and diverged_at_s is None:
+            win_met, win_pen = windows[i]
+            ext = exposure_verdict(judge, _window_columns(design, arr, win_met, win_pen), exposure.exposure_s,
+                                   exposure.window_s, exposure.periodic)
+        elif basis == "extrapolated":  # a diverged run: nothing to extrapolate, its verdict is the divergence
+            basis = "record"
         row = {"input": inp.name, "input_kind": inp.kind, "stiffness_set": arr.stiffness_set,
                "d_static_in": design.d_static_m / IN_M,
                "substeps": None if step is None else step.substeps, "omega_h": None if step is None else step.omega_h}
-        row.update(zip(_AX_KEYS["peak_accel"], peak[i]))
+        row.update(zip(_AX_KEYS["peak_accel"], peak[i] if ext is None else ext["peaks"]["expected"].tolist()))
         row.update(zip(_AX_KEYS["peak_input"], peak_in))
         row.update(zip(_AX_KEYS["srs_max"], srs_max[i]))
         for c, key in enumerate(_AX_KEYS["srs"]):
             row[key] = srs[i, c]  # a list column (rows_to_table)
         for g, key in _STRAIN_KEYS:
-            s = strain.get(g)
+            s = (strain if ext is None else ext["strain"]["expected"]).get(g)
             row[key] = np.nan if s is None else s
-        row["bump_contact_frac"] = float(contact[i] / inp.n) if design.bumps else 0.0
+        row["bump_contact_frac"] = float(contact[i] / n_samples) if design.bumps else 0.0
         row["stop_touched"] = touched[i]  # at any RK4 stage, between samples too
         iso_db = nan3 if isolation_db[i] is None else np.asarray(isolation_db[i], dtype=float).tolist()
         row.update(zip(_ISOLATION_KEYS, iso_db))
-        rows.append(_verdict_columns(row, design, arr.uses_estimates, v, "time", linear_valid[i],
-                                     nan3 if st is None else st["response_grms_g"],
+        rows.append(_verdict_columns(row, design, arr.uses_estimates, v if ext is None else ext["verdict"], "time",
+                                     linear_valid[i], nan3 if st is None else st["response_grms_g"],
                                      nan3 if st is None else st["expected_peak_accel_g"]))
+        if ext is None:
+            _exposure_columns(row, exposure.exposure_s, exposure.record_s, basis, v, v, cols["peak_g"][i],
+                              cols["peak_g"][i], strain, strain)
+        else:
+            _exposure_columns(row, exposure.exposure_s, exposure.record_s, basis, ext["record"], ext["upper95"],
+                              ext["peaks"]["record"], ext["peaks"]["upper95"], ext["strain"]["record"],
+                              ext["strain"]["upper95"])
     return rows
+
+
+def _window_columns(design: Design, arrays, win_met: np.ndarray, win_pen: np.ndarray) -> dict:
+    """The per-window maxima of one kernel run as :func:`batsusp.extremes.exposure_verdict`
+    reads them: isolator travels, corner extremes, peaks, and each silicone group's strain."""
+    cols = _kernel_columns(win_met, np.zeros((win_met.shape[0], 3, 1)))
+    thick = arrays.bumps["thickness_m"]
+    strain = {g: None if b.is_linear else (win_pen[:, arrays.group_rows[g]] / thick[arrays.group_rows[g]]).max(axis=1)
+              for g, b in design.bumps.items()}
+    return {"iso": cols["iso_extremes"], "corner": cols["corner_extremes"], "peak": cols["peak_g"], "strain": strain}
+
+
+#: the metric columns whose record maximum (``<column>_record``) and 95 % bound
+#: (``<column>_upper95``) stand beside them (docs/long_tests.md)
+EXPOSURE_METRICS = (_ISO_KEYS + tuple(k for _, k in _CLEAR_KEYS) + tuple(k for _, k in _STRAIN_KEYS)
+                    + _AX_KEYS["peak_accel"])
+
+
+def record_view(row: dict) -> dict:
+    """``row`` with each :data:`EXPOSURE_METRICS` column holding the record's own maximum: what
+    the step check compares (the integrator's error shows in the record; the tail fit over it
+    would add its own jumps)."""
+    return {**row, **{k: row[f"{k}_record"] for k in EXPOSURE_METRICS if f"{k}_record" in row}}
+
+
+def _exposure_columns(row, exposure_s, record_s, basis, v_record, v_upper, peaks_record, peaks_upper,
+                      strain_record, strain_upper) -> None:
+    """``exposure_s``, ``record_s``, ``duration_basis`` and, per :data:`EXPOSURE_METRICS`
+    column, its record maximum and its 95 % bound (the same values when nothing is
+    extrapolated; the bound of a minimum clearance is its lower bound)."""
+    row.update(exposure_s=float(exposure_s), record_s=float(record_s), duration_basis=basis)
+    for suffix, v, peaks, strain in (("record", v_record, peaks_record, strain_record),
+                                     ("upper95", v_upper, peaks_upper, strain_upper)):
+        for key, m in zip(_ISO_KEYS, ("shear", "roll", "comp", "tension")):
+            row[f"{key}_{suffix}"] = np.nan if v is None else v["max_iso_frac"][m]
+        for g, key in _CLEAR_KEYS:
+            row[f"{key}_{suffix}"] = np.nan if v is None else v["min_clearance_in"][g]
+        for g, key in _STRAIN_KEYS:
+            s = None if strain is None else strain.get(g)
+            row[f"{key}_{suffix}"] = np.nan if s is None else s
+        for key, p in zip(_AX_KEYS["peak_accel"], (np.nan,) * 3 if peaks is None else peaks):
+            row[f"{key}_{suffix}"] = float(p)
 
 
 def _frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: dict, n_srs: int,
@@ -151,8 +220,11 @@ def _frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: d
     row["bump_contact_frac"] = 0.0
     row["stop_touched"] = False
     row.update(zip(_ISOLATION_KEYS, np.asarray(result["isolation_db"], dtype=float).tolist()))
-    return _verdict_columns(row, design, design.uses_estimates(stiffness_set), v, "frequency", result["linear_valid"],
-                            result["response_grms_g"], result["expected_peak_accel_g"])
+    row = _verdict_columns(row, design, design.uses_estimates(stiffness_set), v, "frequency", result["linear_valid"],
+                           result["response_grms_g"], result["expected_peak_accel_g"])
+    spectrum = input_spectrum(inp)
+    _exposure_columns(row, spectrum.duration_s, np.nan, "frequency", None, None, None, None, None, None)
+    return row
 
 
 def _peak_input(inp, peak_input_g):
@@ -281,13 +353,19 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
         results = dict(zip(timed, _time_results([designs[i] for i in timed], [sets[i] for i in timed], inp,
                                                 [steps[i] for i in timed], reuse_vibration,
                                                 None if keys is None else [keys[i] for i in timed],
-                                                [arrays[i] for i in timed])))
+                                                [arrays[i] for i in timed], exposure_of(inp).window)))
+        if exposure_of(inp).streamed and timed:  # exposure: full: the metrics of the whole test, streamed
+            for i, (met, srs_peak, pen) in zip(timed, _stream_results(
+                    [designs[i] for i in timed], [sets[i] for i in timed], [arrays[i] for i in timed],
+                    [steps[i] for i in timed], inp)):
+                r = results[i]
+                results[i] = (r[0], met, srs_peak, pen, r[4], False, r[6], None)
         if shared and timed:
             res = [results[i] for i in timed]
             timed_rows = dict(zip(timed, _metric_rows(
                 [designs[i] for i in timed], [r[0] for r in res], inp, np.array([r[1] for r in res], dtype=kernel.METRICS),
                 np.array([r[2] for r in res]), [r[3] for r in res], [r[4] for r in res], peak_in,
-                [steps[i] for i in timed], [r[6] for r in res], [linear[i] for i in timed])))
+                [steps[i] for i in timed], [r[6] for r in res], [linear[i] for i in timed], [r[7] for r in res])))
         these = []
         for i, (d, p, did) in enumerate(zip(designs, params, ids)):
             row = {"design_id": did, **p}
@@ -295,9 +373,10 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
                 row.update(freq_rows[i])
                 reused = False
             else:
-                arr, sc, srs_peak, pen, iso_db, reused, stats = results[i]
+                arr, sc, srs_peak, pen, iso_db, reused, stats, win = results[i]
                 row.update(timed_rows[i] if shared else metric_row(d, arr, inp, sc, srs_peak, pen, iso_db, peak_in,
-                                                                    step=steps[i], stats=stats, linear_valid=linear[i]))
+                                                                    step=steps[i], stats=stats, linear_valid=linear[i],
+                                                                    windows=win))
             row["vibration_reused"] = reused
             row["step_check_diff"] = np.nan
             these.append(row)
@@ -323,17 +402,39 @@ def _compile(designs, todo, compiled, modes, shared):
             compiled[(i, s)], modes[(i, s)] = a, m
 
 
-def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays) -> list:
+def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays, window: int = 0) -> list:
     """Kernel runs of ``designs`` under ``inp``: vibration through :func:`vibration_results`,
-    shocks as one batch; per design (arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats)."""
+    shocks as one batch; per design (arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats,
+    windows), ``windows`` kept when ``window`` > 0 (samples per window)."""
     if not designs:
         return []
     if inp.kind == "vibration":
-        return vibration_results(designs, sets, inp, [st.substeps for st in steps], reuse_vibration, keys, arrays)
+        return vibration_results(designs, sets, inp, [st.substeps for st in steps], reuse_vibration, keys, arrays,
+                                 window)
     batch = make_batch(designs, sets, arrays=arrays, substeps=[st.substeps for st in steps])
-    r = run_batch(batch, inp)
-    return [(batch.arrays[i], r.metrics[i], r.srs_peak_g[i], r.pen_max_m[i, : batch.n_bump[i]], None, False, None)
+    r = run_batch(batch, inp, window=window)
+    return [(batch.arrays[i], r.metrics[i], r.srs_peak_g[i], r.pen_max_m[i, : batch.n_bump[i]], None, False, None,
+             (r.win_met[i], r.win_pen_m[i, :, : batch.n_bump[i]]) if window > 0 else None)
             for i in range(len(designs))]
+
+
+#: designs per streamed batch (exposure: full); a batch holds no history, so its memory is the
+#: input block's and the designs' outputs
+STREAM_BATCH = 64
+
+
+def _stream_results(designs, sets, arrays, steps, inp) -> list:
+    """The kernel's metrics of ``designs`` over the whole test of ``inp``, streamed block by
+    block (:func:`batsusp.sweep.batch.stream_batch` of :func:`batsusp.standards.exposure_blocks`):
+    per design (metrics, srs_peak, pen_max). Every design runs with all its stops (the record's
+    vibration reuse proves nothing about the hours it did not see)."""
+    out = []
+    for start in range(0, len(designs), STREAM_BATCH):
+        part = slice(start, start + STREAM_BATCH)
+        batch = make_batch(designs[part], sets[part], arrays=arrays[part], substeps=[st.substeps for st in steps[part]])
+        r = stream_batch(batch, exposure_blocks(inp), inp.sample_rate_hz)
+        out += [(r.metrics[i], r.srs_peak_g[i], r.pen_max_m[i, : batch.n_bump[i]]) for i in range(len(batch.arrays))]
+    return out
 
 
 def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True):
@@ -352,7 +453,8 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True):
     finer = [dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"]) for i in todo]
     checks = evaluate_designs(finer, [inp], reuse_vibration, step_check=False, shared=shared)
     for i, fine in zip(todo, checks):
-        diff, why = step_check_reason(designs[i], rows[i], fine, rows[i]["substeps"], fine["feasible"], fine["reasons"])
+        diff, why = step_check_reason(designs[i], record_view(rows[i]), record_view(fine), rows[i]["substeps"],
+                                      fine["feasible"], fine["reasons"])
         rows[i]["step_check_diff"] = diff
         if why is not None:
             rows[i]["feasible"] = False

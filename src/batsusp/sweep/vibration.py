@@ -23,7 +23,7 @@ ISOLATION_HZ = 35.0
 VIB_BATCH = 16
 
 
-def vibration_results(designs, sets, inp, substeps, reuse, keys, full):
+def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: int = 0):
     """Vibration metrics with as few 60-s runs as the physics allows (exact).
 
     Bump stops exert no force until engaged, so a design's run equals a run with only the stop
@@ -33,10 +33,13 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full):
     engaging adds it and runs again with its new peers. Without ``reuse`` every design is
     simulated with all its stops. ``full[i]`` is design i's compiled arrays, ``substeps[i]`` its
     RK4 steps per sample (runs are shared only at equal substeps, so sharing stays exact).
+    ``window`` > 0 keeps the metrics per window of that many samples.
 
-    Returns per design ``(arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats)``,
-    ``stats`` the record's :func:`batsusp.frequency.record_statistics` (the expected peak over
-    the input's full test) and ``isolation_db`` {Hz: (3,) dB} at the requirements' frequencies.
+    Returns per design ``(arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats,
+    windows)``, ``stats`` the record's :func:`batsusp.frequency.record_statistics` (the
+    expected peak over the input's full test) and ``isolation_db`` {Hz: (3,) dB} at the
+    requirements' frequencies; ``windows`` None, or ``(win_met, win_pen_m)`` (the design's
+    kernel windows, its stop elements' penetrations in the order of its own arrays).
     """
     n = len(designs)
     results = [None] * n
@@ -81,13 +84,15 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full):
                 maps.append(member_map)
             batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes,
                                substeps=[substeps[members[0]] for members in part])
-            r = run_batch(batch, inp, keep_history=True)
+            r = run_batch(batch, inp, keep_history=True, window=window)
             for k, members in enumerate(part):
                 with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
                     iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
                                                                      input_psd=(f_in, p_in)).db, np.nan)
                 stats = _record_stats(r.hist_g[k], inp, (f_in, p_in), iso_hz, duration_s, sine)
-                rep_pen = dict(zip(batch.arrays[k].bump_labels, r.pen_max_m[k, : batch.n_bump[k]]))
+                labels = batch.arrays[k].bump_labels
+                rep_pen = dict(zip(labels, r.pen_max_m[k, : batch.n_bump[k]]))
+                rep_col = {label: j for j, label in enumerate(labels)}
                 for m, (idx, eng, groups_of) in zip(members, maps[k]):
                     reach = r.probe_max_m[k, idx] if idx.size else np.zeros(0)
                     newly = {g for g, hit in zip(groups_of, reach > eng) if hit}
@@ -97,7 +102,14 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full):
                         continue
                     pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
                     shared = len(members) > 1 or active[m] != set(designs[m].bumps)
-                    results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, stats)
+                    win = None
+                    if window > 0:  # an element of a group the shared run left out never touched: 0
+                        wp = np.zeros((r.win_met.shape[1], len(full[m].bump_labels)))
+                        for j, label in enumerate(full[m].bump_labels):
+                            if label in rep_col:
+                                wp[:, j] = r.win_pen_m[k, :, rep_col[label]]
+                        win = (r.win_met[k], wp)
+                    results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, stats, win)
         pending = still
     return results
 

@@ -1,0 +1,341 @@
+"""The largest response over a test longer than the record: per-window maxima and ACER.
+
+A random test runs for hours (40 min per axis for MIL-STD-810H 514.8 CWV, 12 h for GB 38031);
+the time-domain record is a minute. The largest isolator travel of a minute is not the largest
+of the test, so a verdict on a record shorter than its test reads each metric's *expected
+maximum over the full exposure* and a 95 % upper bound on it, estimated here from the record:
+
+- the record is cut into windows of :data:`WINDOW_S` and each metric's maximum per window is
+  kept (the kernel folds them as it integrates; :func:`window_maxima` cuts a history the same
+  way), so no history is stored;
+- the tail of those window maxima is fitted by the average conditional exceedance rate (ACER)
+  method of Naess & Gaidai [1]_: the rate ε_k(η) at which a window exceeds η while the k − 1
+  windows before it did not (:data:`ACER_K`; conditioning on the windows before removes the
+  clumping of the peaks of a lightly damped response, which a plain exceedance count
+  would count several times), fitted as ε(η) = q·exp(−a·(η − b)^c) with the shape c free in
+  [1, 5]: c = 2 is the Gaussian (Rayleigh) tail of a linear response, c > 2 the lighter tail of
+  a response the stops harden, c < 2 a heavier one;
+- over an exposure of N windows, P(max ≤ η) = exp(−N·ε(η)); the expected maximum integrates it,
+  and the upper bound is the 95 % quantile of the maximum under the curve fitted to the upper
+  95 % confidence limits of ε̂ (from the spread of ε̂ over :data:`ACER_SUBRECORDS` sub-records,
+  Student's t), so it carries both the randomness of the test and the fit's own uncertainty.
+
+The minimum record for the fit is :data:`MIN_WINDOWS` windows with at least
+:data:`MIN_TAIL_WINDOWS` window maxima in the fitted tail (above the 70th percentile of the
+window maxima, whose levels are fitted): a shorter record, or a metric whose tail the record
+does not sample, has no bound (``inf``), and the verdict calls it unresolved.
+
+References
+----------
+.. [1] A. Naess, O. Gaidai, O. Karpa, "Estimation of extreme values by the average conditional
+   exceedance rate method", Journal of Probability and Statistics 2013, 797014.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
+
+#: the length of the windows whose maxima the fit reads (s): half a period at 10 Hz, the
+#: isolators' modes lie above; short enough for a minute to give 1200 windows
+WINDOW_S = 0.05
+#: ACER's conditioning: a window counts at η when it exceeds η and the one before did not
+ACER_K = 2
+#: the fewest windows a record must give (20 s at WINDOW_S) for the exposure to be extrapolated
+MIN_WINDOWS = 400
+#: the fewest window maxima the fitted tail must hold (above its lowest level)
+MIN_TAIL_WINDOWS = 20
+#: sub-records the confidence limits of ε̂ come from (Student's t with ACER_SUBRECORDS − 1 dof)
+ACER_SUBRECORDS = 10
+_CHI2_95_1 = 3.8415  # χ² with 1 degree of freedom, 95 %
+_T_975_9 = 2.2622  # Student's t, 97.5 %, 9 degrees of freedom (ACER_SUBRECORDS − 1)
+#: the bound is this quantile of the maximum over the exposure
+CONFIDENCE = 0.95
+#: the tail fitted: levels from this quantile of the window maxima to the third largest
+_TAIL_QUANTILE = 0.7
+_N_LEVELS = 40
+_C_GRID = np.linspace(1.0, 5.0, 17)
+_B_FRAC = np.concatenate([[0.0], np.geomspace(0.02, 20.0, 24)])  # b = lowest level − span·frac
+
+
+def window_maxima(values, window: int) -> np.ndarray:
+    """Maxima of ``values`` (n, m) over consecutive windows of ``window`` samples (the last
+    one may be shorter), as the kernel folds them: (ceil(n / window), m)."""
+    v = np.asarray(values, dtype=float)
+    v = v.reshape(v.shape[0], -1)
+    n = v.shape[0]
+    full = n // window
+    out = v[: full * window].reshape(full, window, -1).max(axis=1)
+    if n > full * window:
+        out = np.vstack([out, v[full * window:].max(axis=0)])
+    return out
+
+
+def window_samples(sample_rate_hz: float) -> int:
+    """Samples per window at ``sample_rate_hz`` (at least 1)."""
+    return max(1, int(round(WINDOW_S * sample_rate_hz)))
+
+
+def _acer_counts(w: np.ndarray, levels: np.ndarray, k: int = ACER_K) -> tuple[np.ndarray, int]:
+    """(count of windows j ≥ k−1 with w_j > η and max(w_{j−k+1..j−1}) ≤ η, per level η; the
+    number of windows counted)."""
+    if k == 1:
+        before = np.full(w.size, -np.inf)
+    else:
+        before = np.concatenate([np.full(k - 1, np.inf), sliding_window_view(w[:-1], k - 1).max(axis=1)])
+    ww, bb = w[k - 1:], before[k - 1:]
+    above = np.searchsorted(np.sort(ww), levels, side="right")
+    both = np.searchsorted(np.sort(np.minimum(ww, bb)), levels, side="right")
+    return both - above, ww.size  # #(w > η) − #(min(w, before) > η)
+
+
+def _fit(levels, log_eps, weight, profile: bool = False):
+    """Weighted least squares of log ε = log q − a·(η − b)^c: for each (b, c) of the grid the
+    best (log q, a) in closed form, then the (b, c) of least residual with a > 0.
+
+    Returns (log q, a, b, c); with ``profile`` a list of them, one per shape c whose residual
+    is within the 95 % profile band of the best (χ²₁ = 3.84 times the residual variance), so
+    that the bound can take the worst shape the record does not rule out.
+    """
+    lo, span = levels[0], levels[-1] - levels[0]
+    b = lo - span * _B_FRAC
+    z = (levels[None, None, :] - b[:, None, None]) ** _C_GRID[None, :, None]
+    sw, swz, swzz = weight.sum(), (weight * z).sum(-1), (weight * z * z).sum(-1)
+    swy, swzy = (weight * log_eps).sum(), (weight * z * log_eps).sum(-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = (sw * swzy - swz * swy) / (sw * swzz - swz * swz)
+    icpt = (swy - slope * swz) / sw
+    res = (weight * (icpt[..., None] + slope[..., None] * z - log_eps) ** 2).sum(-1)
+    res = np.where(np.isfinite(slope) & (slope < 0), res, np.inf)
+    best_b = np.argmin(res, axis=0)  # per c
+    per_c = res[best_b, np.arange(_C_GRID.size)]
+    j = int(np.argmin(per_c))
+    pick = lambda jj: (float(icpt[best_b[jj], jj]), float(-slope[best_b[jj], jj]), float(b[best_b[jj]]),  # noqa: E731
+                       float(_C_GRID[jj]))
+    if not profile:
+        return pick(j)
+    band = per_c[j] * (1.0 + _CHI2_95_1 / max(levels.size - 4, 1))  # residual variance from the best fit
+    return [pick(jj) for jj in range(_C_GRID.size) if per_c[jj] <= band]
+
+
+def _rate(p, eta):
+    log_q, a, b, c = p
+    return np.exp(log_q - a * np.maximum(eta - b, 0.0) ** c)
+
+
+def _max_distribution(p, n_windows: float, lo: float, hi: float):
+    """(levels, P(max over ``n_windows`` windows ≤ level)) from ``lo`` to ``hi``."""
+    grid = np.linspace(lo, hi, 4001)
+    return grid, np.exp(-n_windows * _rate(p, grid))
+
+
+def extrapolate(w, exposure_windows: float) -> tuple[float, float]:
+    """Expected maximum and upper bound over ``exposure_windows`` windows of one metric whose
+    window maxima over the record are ``w`` (ACER, module docstring).
+
+    Returns ``(expected, upper)``; both are the record's maximum for a metric the record does
+    not vary (an axis it leaves still), and ``(nan, inf)`` when the record is too short or its
+    tail too thin for the fit (:data:`MIN_WINDOWS`, :data:`MIN_TAIL_WINDOWS`).
+    """
+    w = np.asarray(w, dtype=float)
+    top = float(w.max())
+    if w.size and np.all(w == w[0]):
+        return top, top
+    if w.size < MIN_WINDOWS or not np.isfinite(w).all():
+        return float("nan"), float("inf")
+    ranked = np.sort(w)
+    levels = np.linspace(np.quantile(w, _TAIL_QUANTILE), ranked[-3], _N_LEVELS)
+    if levels[-1] <= levels[0] or (w > levels[0]).sum() < MIN_TAIL_WINDOWS:
+        return float("nan"), float("inf")
+    count, m = _acer_counts(w, levels)
+    ok = count > 0
+    levels, count = levels[ok], count[ok].astype(float)
+    if levels.size < 4:
+        return float("nan"), float("inf")
+    eps = count / m
+    central = _fit(levels, np.log(eps), count)
+    parts = np.array_split(w, ACER_SUBRECORDS)
+    sub = np.array([_acer_counts(s, levels)[0] / (s.size - ACER_K + 1) for s in parts])
+    upper_eps = eps + _T_975_9 * sub.std(axis=0, ddof=1) / np.sqrt(ACER_SUBRECORDS)
+    span = top - levels[0]
+    hi = top + 50.0 * span
+    grid, prob = _max_distribution(central, exposure_windows, levels[0], hi)
+    expected = levels[0] + float(np.trapezoid(1.0 - prob, grid))
+    bound = top
+    for p in _fit(levels, np.log(upper_eps), count, profile=True):
+        grid, prob = _max_distribution(p, exposure_windows, levels[0], hi)
+        bound = max(bound, float(np.interp(CONFIDENCE, prob, grid)) if prob[-1] >= CONFIDENCE else float("inf"))
+    return expected, bound
+
+
+def exposure_maxima(window_max, exposure_s: float, window_s: float = WINDOW_S) -> dict:
+    """Each metric's record maximum, expected maximum and upper bound over ``exposure_s``.
+
+    Parameters
+    ----------
+    window_max : (n_windows, m) array_like
+        Per-window maxima of m metrics over the record (the kernel's window outputs, or
+        :func:`window_maxima` of a history); larger is worse for every column (pass −min for
+        a minimum).
+    exposure_s : float
+        The duration judged (s): the standard's full test on this axis.
+    window_s : float
+        The windows' length (s).
+
+    Returns
+    -------
+    dict
+        ``record`` (m,) the record's maxima, ``expected`` (m,) the expected maxima over the
+        exposure, ``upper95`` (m,) the bounds (``inf`` where the fit is not possible).
+
+    Examples
+    --------
+    A Gaussian process of unit σ sampled once per window: its maximum over 10⁵ windows is
+    about √(2 ln 10⁵) ≈ 4.8 σ, and the fit from 2000 windows finds it:
+
+    >>> import numpy as np
+    >>> w = np.random.default_rng(1).standard_normal((2000, 1))
+    >>> out = exposure_maxima(w, exposure_s=1e5 * WINDOW_S)
+    >>> bool(4.2 < out["expected"][0] < 5.2), bool(out["upper95"][0] > out["expected"][0])
+    (True, True)
+    """
+    wm = np.asarray(window_max, dtype=float)
+    wm = wm.reshape(wm.shape[0], -1)
+    n_exp = exposure_s / window_s
+    pairs = [extrapolate(wm[:, j], n_exp) for j in range(wm.shape[1])]
+    return {"record": wm.max(axis=0) if wm.shape[0] else np.full(wm.shape[1], np.nan),
+            "expected": np.array([p[0] for p in pairs]), "upper95": np.array([p[1] for p in pairs])}
+
+
+#: the reason a row is not feasible when the expected maximum over the full test keeps every
+#: limit but the 95 % bound does not
+UNRESOLVED = "unresolved over the full test: run longer or exposure: full"
+#: a sine dwell's record is steady when its last quarter's largest window maximum is within
+#: this fraction of the quarter before (a response still growing, or beating, is not)
+STEADY_TOL = 0.01
+_ISO_COLS, _CORNER_COLS, _PEAK_COLS = 4, 6, 3
+
+
+def _steady_maxima(w):
+    """(expected, upper) of a periodic steady state: its record maximum when the record ends
+    steady (:data:`STEADY_TOL`), else (nan, inf)."""
+    n = w.shape[0]
+    q = n // 4
+    top = float(w.max())
+    if q < 1:
+        return float("nan"), float("inf")
+    last, before = float(w[-q:].max()), float(w[-2 * q:-q].max())
+    if abs(last - before) <= STEADY_TOL * max(abs(before), 1e-300) or last == before:
+        return top, top
+    return float("nan"), float("inf")
+
+
+def exposure_verdict(judge, windows: dict, exposure_s: float, window_s: float = WINDOW_S,
+                     periodic: bool = False) -> dict:
+    """The verdict of a run over a test longer than its record, from per-window maxima.
+
+    Parameters
+    ----------
+    judge : callable
+        ``judge(iso_extremes, corner_extremes, strain_by_group, peak_accel_g)`` → a verdict
+        dict (:func:`batsusp.model.feasibility.verdict` with the run's other arguments bound).
+    windows : dict
+        Per-window maxima over the record: ``iso`` (n_win, 4) max |δx|, |δy|, s, −s;
+        ``corner`` (n_win, 6) max δx, min δx, max δy, min δy, max δz, min δz (as the verdict
+        takes them); ``strain`` {group: (n_win,) or None for a linear stop}; ``peak`` (n_win, 3).
+    exposure_s : float
+        The duration judged (the standard's full test on this axis), s.
+    window_s : float
+        The windows' length, s.
+    periodic : bool
+        A sine dwell: its steady state repeats, so the exposure's maximum is the record's when
+        the record ends steady (:data:`STEADY_TOL`), else unresolved.
+
+    Returns
+    -------
+    dict
+        ``record``, ``expected``, ``upper95``: the verdict of the record's maxima, of the
+        expected maxima over the exposure and of their 95 % bounds; ``peaks`` {the same three:
+        (3,) g}; ``strain`` {the same three: {group: strain}}; ``verdict``: the row's, the
+        expected maxima's with ``feasible`` from the bound: a bound over a limit the expected
+        maximum keeps makes the row not feasible with the reason :data:`UNRESOLVED`.
+    """
+    groups = list(windows["strain"])
+    silicone = [g for g in groups if windows["strain"][g] is not None]
+    corner = np.asarray(windows["corner"], dtype=float) * np.array([1, -1, 1, -1, 1, -1])
+    cols = [np.asarray(windows["iso"], dtype=float), corner, np.asarray(windows["peak"], dtype=float)]
+    cols += [np.asarray(windows["strain"][g], dtype=float)[:, None] for g in silicone]
+    wm = np.hstack(cols)
+    if periodic:
+        pairs = [_steady_maxima(wm[:, j]) for j in range(wm.shape[1])]
+        est = {"record": wm.max(axis=0), "expected": np.array([p[0] for p in pairs]),
+               "upper95": np.array([p[1] for p in pairs])}
+    else:
+        est = exposure_maxima(wm, exposure_s, window_s)
+    out = {"peaks": {}, "strain": {}}
+    for what, v in est.items():
+        iso, c = v[:_ISO_COLS], v[_ISO_COLS:_ISO_COLS + _CORNER_COLS] * np.array([1, -1, 1, -1, 1, -1])
+        peaks = v[_ISO_COLS + _CORNER_COLS:_ISO_COLS + _CORNER_COLS + _PEAK_COLS]
+        strain = {g: None for g in groups}
+        strain.update(zip(silicone, (float(s) for s in v[_ISO_COLS + _CORNER_COLS + _PEAK_COLS:])))
+        out[what] = judge(iso, c, strain, peaks)
+        out["peaks"][what], out["strain"][what] = peaks, strain
+    final = dict(out["expected"])
+    unfit = ~np.isfinite(est["expected"])
+    if unfit.any():
+        final["feasible"] = False
+        final["reasons"] = [r for r in final["reasons"] if not r.startswith("non-finite metric")] + [
+            f"{UNRESOLVED} (the record is too short, or its response too rare, for the tail fit)"]
+    elif final["feasible"] and not out["upper95"]["feasible"]:
+        final["feasible"] = False
+        final["reasons"] = [f"{UNRESOLVED} (the 95 % bound: {'; '.join(out['upper95']['reasons'])})"]
+    out["verdict"] = final
+    return out
+
+
+#: what a row's verdict rests on (``duration_basis``): the whole test simulated, its maximum
+#: extrapolated from a shorter record, the frequency method over the whole test, or the record
+#: alone (an input with no test duration behind it: a shock, a user's record or generator)
+DURATION_BASES = ("full", "extrapolated", "frequency", "record")
+
+
+@dataclass(frozen=True)
+class Exposure:
+    """How a time-domain run of one input is judged: the duration judged ``exposure_s``, the
+    duration simulated ``record_s``, the ``basis`` (:data:`DURATION_BASES`), whether the
+    input is periodic (a sine dwell), the per-window length in samples (``window``, 0 when
+    nothing is extrapolated) and seconds (``window_s``), and whether the whole test is run
+    streamed (``exposure: full``, :func:`batsusp.standards.exposure_blocks`)."""
+
+    exposure_s: float
+    record_s: float
+    basis: str
+    periodic: bool = False
+    window: int = 0
+    window_s: float = 0.0
+    streamed: bool = False
+
+
+def exposure_of(inp) -> Exposure:
+    """The :class:`Exposure` of a time-domain run of ``inp`` (a :class:`batsusp.inputs.TrayInput`).
+
+    A named random standard or sine dwell (``inp.meta['profile_kind']``) is judged over its
+    full test per axis (``full_duration_per_axis_s``): ``extrapolated`` when the record is
+    shorter, ``full`` when it covers it or when ``exposure: full`` streams the whole test
+    (``record_s`` is then the test's duration). Everything else (shocks, sweeps, whose record
+    is one full cycle, a user's record or generator) is judged over its own length, ``record``.
+    """
+    record_s = float(inp.duration_s)
+    kind = inp.meta.get("profile_kind")
+    full_s = inp.meta.get("full_duration_per_axis_s")
+    if kind not in ("random", "sine_dwell") or not full_s:
+        return Exposure(record_s, record_s, "record")
+    full_s = float(full_s)
+    if inp.meta.get("exposure") == "full":
+        return Exposure(full_s, full_s, "full", streamed=True)
+    if full_s <= record_s * (1 + 1e-9):
+        return Exposure(record_s, record_s, "full")
+    window = window_samples(inp.sample_rate_hz)
+    return Exposure(full_s, record_s, "extrapolated", kind == "sine_dwell", window, window / inp.sample_rate_hz)

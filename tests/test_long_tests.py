@@ -1,0 +1,178 @@
+"""Long tests judged over the whole test (docs/long_tests.md): the ACER extrapolation against
+Rice's expected maximum of a linear oscillator, the kernel's per-window maxima against the
+histories', the exposure verdict's rules, and the CWV case of issue 17."""
+
+import copy
+import dataclasses
+
+import numpy as np
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from batsusp import design_from_config, evaluate_designs, load_config, load_input, simulate, summarize
+from batsusp.cli import main
+from batsusp.extremes import (MIN_WINDOWS, UNRESOLVED, exposure_maxima, exposure_of, exposure_verdict, window_maxima,
+                              window_samples)
+from batsusp.frequency import _peak_factor
+from batsusp.sweep.batch import make_batch, run_batch
+
+from conftest import CONFIGS, config_dict
+
+_CWV_Z = {"standard": "mil-std-810h-514.8-cwv", "axis": "z"}
+
+
+def _sdof_runs(seeds, duration_s=3000.0, fs=400.0, fn_hz=20.0, zeta=0.05):
+    """Per seed: the largest |x|/σ over ``duration_s`` of a linear oscillator's response to
+    band-limited white noise (2–150 Hz), and the per-window maxima of its first hundredth;
+    and Rice/Davenport's expected maximum over ``duration_s`` (frequency._peak_factor)."""
+    n = int(duration_s * fs)
+    f = np.fft.rfftfreq(n, 1 / fs)
+    w, wn = 2 * np.pi * f, 2 * np.pi * fn_hz
+    mag = np.abs(1.0 / (wn**2 - w**2 + 2j * zeta * wn * w)) * ((f > 2) & (f < 150))
+    m0, m2 = np.trapezoid(mag**2, f), np.trapezoid(f**2 * mag**2, f)
+    rice = float(_peak_factor(np.sqrt(m2 / m0), duration_s))
+    win = window_samples(fs)
+    out = []
+    for seed in seeds:
+        phase = np.random.default_rng(seed).uniform(0, 2 * np.pi, f.size)
+        x = np.abs(np.fft.irfft(mag * np.exp(1j * phase) * np.sqrt(fs * n / 2), n)) / np.sqrt(m0)
+        out.append((float(x.max()), window_maxima(x[: n // 100, None], win)))
+    return rice, out
+
+
+@pytest.fixture(scope="module")
+def sdof():
+    rice, runs = _sdof_runs(range(40))
+    est = [exposure_maxima(w, 3000.0) for _, w in runs]
+    return rice, np.array([m for m, _ in runs]), np.array([e["expected"][0] for e in est]), \
+        np.array([e["upper95"][0] for e in est])
+
+
+def test_acer_from_a_hundredth_of_the_test_gives_rices_expected_maximum(sdof):
+    rice, full, expected, _ = sdof
+    # the mean of 40 extrapolations (each from 30 s, 600 cycles) within 5 % of the analytical
+    # expected maximum over 3000 s, and of the mean of the 40 full-length maxima
+    assert abs(expected.mean() / rice - 1) < 0.05
+    assert abs(expected.mean() / full.mean() - 1) < 0.05
+    assert abs(full.mean() / rice - 1) < 0.03  # the reference itself: Rice holds for this record
+
+
+def test_the_95_percent_bound_covers_the_full_length_maximum_in_about_95_percent_of_seeds(sdof):
+    _, full, expected, upper = sdof
+    assert (upper > expected).all()
+    assert 0.85 <= (full <= upper).mean() <= 1.0
+
+
+def test_a_metric_the_record_leaves_still_is_its_record_value_and_a_short_record_has_no_bound():
+    still = exposure_maxima(np.zeros((MIN_WINDOWS, 1)), 1e4)
+    assert still["expected"][0] == still["upper95"][0] == 0.0
+    short = exposure_maxima(np.random.default_rng(0).standard_normal((MIN_WINDOWS - 1, 1)), 1e4)
+    assert np.isnan(short["expected"][0]) and short["upper95"][0] == np.inf
+
+
+def _judge(limit):
+    def judge(iso, corners, strain, peaks):
+        ok = iso[2] < limit
+        return {"feasible": bool(ok), "reasons": [] if ok else [f"comp {iso[2]:.2f} ≥ {limit}"], "iso": iso}
+    return judge
+
+
+def _windows(comp):
+    n = comp.size
+    return {"iso": np.column_stack([np.zeros(n), np.zeros(n), comp, -comp]), "corner": np.zeros((n, 6)),
+            "peak": np.zeros((n, 3)), "strain": {"top": None}}
+
+
+def test_a_bound_over_a_limit_the_expected_maximum_keeps_is_unresolved_not_feasible():
+    comp = np.abs(np.random.default_rng(3).standard_normal(1200))
+    out = exposure_verdict(_judge(1e9), _windows(comp), 3600.0, 0.05)
+    lo, hi = out["expected"]["iso"][2], out["upper95"]["iso"][2]
+    assert comp.max() < lo < hi
+    between = exposure_verdict(_judge(0.5 * (lo + hi)), _windows(comp), 3600.0, 0.05)["verdict"]
+    assert not between["feasible"] and between["reasons"][0].startswith(UNRESOLVED)
+    below = exposure_verdict(_judge(0.99 * lo), _windows(comp), 3600.0, 0.05)["verdict"]
+    assert not below["feasible"] and not below["reasons"][0].startswith(UNRESOLVED)
+    assert exposure_verdict(_judge(1.01 * hi), _windows(comp), 3600.0, 0.05)["verdict"]["feasible"]
+
+
+def test_a_sine_dwell_is_its_record_when_steady_and_unresolved_while_it_grows():
+    steady = np.ones(800)
+    growing = np.linspace(0.5, 1.0, 800)
+    ok = exposure_verdict(_judge(1.5), _windows(steady), 3600.0, 0.05, periodic=True)
+    assert ok["verdict"]["feasible"] and ok["expected"]["iso"][2] == 1.0
+    grows = exposure_verdict(_judge(1.5), _windows(growing), 3600.0, 0.05, periodic=True)["verdict"]
+    assert not grows["feasible"] and grows["reasons"][-1].startswith(UNRESOLVED)
+
+
+@pytest.fixture(scope="module")
+def standards_design():
+    """configs/stacked_standards.yaml's design (10 × M6-140-10 and its stops), requirements
+    removed so that only the physical limits judge (issue 17's table)."""
+    return dataclasses.replace(design_from_config(load_config("stacked_standards")), requirements=None)
+
+
+def test_the_kernels_window_maxima_are_the_histories_and_leave_the_run_unchanged(standards_design):
+    inp = load_input({**_CWV_Z, "length_s": 3, "method": "time"}, mass_kg=724)
+    win = window_samples(inp.sample_rate_hz)
+    batch = make_batch([standards_design], ["vibration"])
+    plain, windowed = run_batch(batch, inp), run_batch(batch, inp, window=win)
+    assert plain.metrics.tobytes() == windowed.metrics.tobytes()
+    assert np.array_equal(plain.pen_max_m, windowed.pen_max_m)
+    res = simulate(standards_design, inp)
+    iso = res.iso_defl_m
+    comp = window_maxima(iso[:, :, 2].max(axis=1)[:, None], win)[:, 0]
+    peak_z = window_maxima(np.abs(res.accel_body_m_s2[:, 2:3]) / 9.81, win)[:, 0]
+    corner_min_z = -window_maxima(-res.corner_defl_m[:, :, 2].min(axis=1)[:, None], win)[:, 0]
+    wm = windowed.win_met[0]
+    assert wm.shape[0] == -(-inp.n // win) and (wm["stop_touched"].any())
+    np.testing.assert_allclose(wm["iso_comp_m"], comp, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(wm["peak_z_g"], peak_z, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(wm["corner_z_min_m"], corner_min_z, rtol=1e-9, atol=1e-12)
+    assert wm["contact_samples"].sum() == windowed.metrics[0]["contact_samples"]
+
+
+def test_the_cwv_case_is_not_feasible_over_the_full_test(standards_design):
+    # issue 17: 10 × M6-140-10 under CWV z keeps 95 % of its travel over the default 60-s
+    # record and bottoms out over the standard's 40 minutes (102 % in three full-length runs)
+    inp = load_input({**_CWV_Z, "method": "auto"}, mass_kg=724)
+    [row] = evaluate_designs([standards_design], [inp], step_check=False)
+    assert row["method"] == "time" and row["duration_basis"] == "extrapolated"
+    assert row["exposure_s"] == 2400.0 and row["record_s"] == 60.0
+    assert row["max_iso_comp_frac_record"] < 1.0 <= row["max_iso_comp_frac_upper95"]
+    assert not row["feasible"]
+    s = summarize(simulate(standards_design, inp))
+    assert s["duration_basis"] == "extrapolated" and not s["feasible"]
+    for mode in ("comp", "tension"):
+        assert s["max_iso_frac"][mode] == pytest.approx(row[f"max_iso_{mode}_frac"], rel=1e-6)
+        assert s["max_iso_frac_upper95"][mode] == pytest.approx(row[f"max_iso_{mode}_frac_upper95"], rel=1e-6)
+
+
+def test_every_row_says_what_its_verdict_rests_on(standards_design):
+    shock = load_input({"standard": "un38.3-t4", "axis": "z"}, mass_kg=724)
+    cwv = load_input({**_CWV_Z, "method": "frequency"}, mass_kg=724)
+    rows = evaluate_designs([standards_design], [shock, cwv], step_check=False)
+    assert [r["duration_basis"] for r in rows] == ["record", "frequency"]
+    assert rows[0]["exposure_s"] == rows[0]["record_s"] == shock.duration_s
+    assert rows[0]["max_iso_comp_frac_record"] == rows[0]["max_iso_comp_frac"] == rows[0]["max_iso_comp_frac_upper95"]
+    assert rows[1]["exposure_s"] == 2400.0 and np.isnan(rows[1]["record_s"])
+    assert exposure_of(load_input({"type": "random", "freq_hz": [5, 500], "psd_g2_hz": [0.01, 0.01]})).basis == "record"
+
+
+def test_a_record_too_short_for_the_fit_is_unresolved(standards_design):
+    inp = load_input({**_CWV_Z, "method": "time", "length_s": 10}, mass_kg=724)  # 200 windows < MIN_WINDOWS
+    [row] = evaluate_designs([standards_design], [inp], step_check=False)
+    assert not row["feasible"] and UNRESOLVED in row["reasons"]
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in CONFIGS.glob("*.yaml")))
+def test_simulate_with_method_frequency_on_every_shipped_config(tmp_path, name):
+    # issue 17: simulate ended in a traceback on any method: frequency input (omega_h None)
+    data = copy.deepcopy(config_dict(name))
+    data.pop("sweep", None)
+    data["inputs"] = [{**_CWV_Z, "method": "frequency", "length_s": 1}]
+    cfg = tmp_path / name
+    cfg.write_text(yaml.safe_dump(data))
+    res = CliRunner().invoke(main, ["simulate", str(cfg), "--out", str(tmp_path / "out")])
+    assert res.exit_code == 0, res.output
+    assert "the frequency method over the full test" in res.output
