@@ -12,9 +12,9 @@ from click.testing import CliRunner
 
 from batsusp import design_from_config, evaluate_designs, load_config, load_input, simulate, summarize
 from batsusp.cli import main
-from batsusp.extremes import (MIN_WINDOWS, UNRESOLVED, exposure_maxima, exposure_of, exposure_verdict, window_maxima,
+from batsusp.analysis.extremes import (MIN_WINDOWS, UNRESOLVED, exposure_maxima, exposure_of, exposure_verdict, window_maxima,
                               window_samples)
-from batsusp.frequency import _peak_factor
+from batsusp.analysis.random_vibration import _peak_factor
 from batsusp.sweep.batch import make_batch, run_batch
 
 from conftest import CONFIGS, config_dict

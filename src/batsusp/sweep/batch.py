@@ -1,7 +1,7 @@
 """Batches: several designs' compiled arrays padded into one structure-of-arrays kernel call.
 
 :func:`make_batch` pads; :func:`run_batch` integrates a batch under one input with every sweep
-metric fused in (:func:`batsusp.kernel.sweep_batch`).
+metric fused in (:func:`batsusp.model.kernel.sweep_batch`).
 """
 
 from __future__ import annotations
@@ -10,10 +10,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import analysis, kernel
-from ..design import Design, compile_design
-from ..errors import BatsuspError
-from ..inputs import TrayInput
+from ..analysis import signals as analysis
+from ..core.errors import BatsuspError
+from ..inputs.records import TrayInput
+from ..model import kernel
+from ..model.design import Design, compile_design
 
 #: the sweep's SRS: 1–200 Hz at 1/12 octave, Q = 10 (its frequencies are in every chunk's metadata)
 SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE, SRS_Q = 1.0, 200.0, 12, 10.0
@@ -21,7 +22,7 @@ SRS_F_MIN_HZ, SRS_F_MAX_HZ, SRS_PER_OCTAVE, SRS_Q = 1.0, 200.0, 12, 10.0
 
 @dataclass
 class Batch:
-    """Several designs' kernel bundles padded into one :class:`batsusp.kernel.Designs`."""
+    """Several designs' kernel bundles padded into one :class:`batsusp.model.kernel.Designs`."""
 
     designs: kernel.Designs
     arrays: list  # DesignArrays per design
@@ -43,10 +44,10 @@ def _padded(per_design: list, dtype, shape=()) -> tuple[np.ndarray, np.ndarray]:
 
 def make_batch(designs: list[Design], stiffness_sets: list[str], probes=None, arrays=None, substeps=None) -> Batch:
     """Pad the compiled bundles of ``designs`` into one batch; ``probes[d]``: design d's
-    :data:`batsusp.kernel.PROBE` array (none by default).
+    :data:`batsusp.model.kernel.PROBE` array (none by default).
 
     ``arrays``: the designs' :func:`compile_design` results when the caller has them already;
-    ``substeps``: RK4 steps per sample per design (default 1; :func:`batsusp.steps.plan_steps`).
+    ``substeps``: RK4 steps per sample per design (default 1; :func:`batsusp.model.steps.plan_steps`).
     """
     if arrays is None:
         arrays = [compile_design(d, s) for d, s in zip(designs, stiffness_sets)]
@@ -76,7 +77,7 @@ def srs_setup(sample_rate_hz: float):
 def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False, window: int = 0) -> kernel.Outputs:
     """Integrate a batch under one input with every metric fused (:func:`kernel.sweep_batch`);
     entry d of each output is design d's. ``window`` > 0 keeps the metrics per window of that
-    many samples (``win_met``, ``win_pen_m``: :class:`batsusp.extremes.Exposure`)."""
+    many samples (``win_met``, ``win_pen_m``: :class:`batsusp.analysis.extremes.Exposure`)."""
     freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
     d = batch.designs
     n_win = -(-inp.n // window) if window > 0 else 0
@@ -88,8 +89,8 @@ def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False, window: 
 
 def stream_batch(batch: Batch, blocks, sample_rate_hz: float) -> kernel.Outputs:
     """:func:`run_batch` over an input given as consecutive blocks ((n_i, 3) m/s² arrays, e.g.
-    :func:`batsusp.standards.exposure_blocks`): the state, the metrics and the SRS are carried
-    from block to block (:func:`batsusp.kernel.sweep_batch`'s ``first``/``last``), so memory is
+    :func:`batsusp.inputs.standards.exposure_blocks`): the state, the metrics and the SRS are carried
+    from block to block (:func:`batsusp.model.kernel.sweep_batch`'s ``first``/``last``), so memory is
     that of one block whatever the duration, and the outputs equal, bit for bit, those of
     :func:`run_batch` on the blocks joined (tests/test_long_tests.py). No history is kept."""
     freqs, coef, n_pad = srs_setup(sample_rate_hz)
