@@ -14,7 +14,7 @@ from batsusp import design_from_config, evaluate_designs, load_config, load_inpu
 from batsusp.cli import main
 from batsusp.analysis.extremes import (MIN_WINDOWS, UNRESOLVED, exposure_maxima, exposure_of, exposure_verdict, window_maxima,
                               window_samples)
-from batsusp.analysis.random_vibration import _peak_factor
+from batsusp.analysis.random_vibration import peak_factor
 from batsusp.sweep.batch import make_batch, run_batch
 
 from conftest import CONFIGS, config_dict
@@ -25,13 +25,13 @@ _CWV_Z = {"standard": "mil-std-810h-514.8-cwv", "axis": "z"}
 def _sdof_runs(seeds, duration_s=3000.0, fs=400.0, fn_hz=20.0, zeta=0.05):
     """Per seed: the largest |x|/σ over ``duration_s`` of a linear oscillator's response to
     band-limited white noise (2–150 Hz), and the per-window maxima of its first hundredth;
-    and Rice/Davenport's expected maximum over ``duration_s`` (frequency._peak_factor)."""
+    and Rice/Davenport's expected maximum over ``duration_s`` (analysis.random_vibration.peak_factor)."""
     n = int(duration_s * fs)
     f = np.fft.rfftfreq(n, 1 / fs)
     w, wn = 2 * np.pi * f, 2 * np.pi * fn_hz
     mag = np.abs(1.0 / (wn**2 - w**2 + 2j * zeta * wn * w)) * ((f > 2) & (f < 150))
     m0, m2 = np.trapezoid(mag**2, f), np.trapezoid(f**2 * mag**2, f)
-    rice = float(_peak_factor(np.sqrt(m2 / m0), duration_s))
+    rice = float(peak_factor(np.sqrt(m2 / m0), duration_s))
     win = window_samples(fs)
     out = []
     for seed in seeds:
@@ -176,3 +176,112 @@ def test_simulate_with_method_frequency_on_every_shipped_config(tmp_path, name):
     res = CliRunner().invoke(main, ["simulate", str(cfg), "--out", str(tmp_path / "out")])
     assert res.exit_code == 0, res.output
     assert "the frequency method over the full test" in res.output
+
+
+# --------------------------------------------------------------------------- exposure: full (streamed)
+
+def _cwv_blocks(seconds, block, fs=5000.0):
+    from batsusp.inputs.standards import profile
+    from batsusp.inputs.tray import psd_noise_blocks
+
+    p = profile("mil-std-810h-514.8-cwv").psd["z"]
+    return p, list(psd_noise_blocks(p.freq_hz, p.psd_g2_hz, int(seconds * fs), fs, 0, block))
+
+
+def test_the_streamed_record_keeps_the_profile_on_sixth_octave_bands_across_its_joints():
+    from scipy import signal
+
+    from batsusp.inputs.tray import psd_at
+
+    fs = 5000.0
+    p, blocks = _cwv_blocks(300.0, 2**15, fs)  # 45 joints
+    x = np.concatenate(blocks)
+    f, pxx = signal.welch(x, fs, nperseg=2**16)
+    worst = 0.0
+    for fc in 5.0 * 2 ** (np.arange(1, 40) / 6):
+        lo, hi = fc * 2 ** (-1 / 12), fc * 2 ** (1 / 12)
+        if hi > p.freq_hz[-1]:
+            break
+        ff = np.linspace(lo, hi, 200)
+        ref = np.trapezoid(psd_at(ff, p.freq_hz, p.psd_g2_hz), ff) / (hi - lo)
+        worst = max(worst, abs(10 * np.log10(pxx[(f >= lo) & (f < hi)].mean() / ref)))
+    assert worst < 1.0
+    assert x.std() == pytest.approx(p.grms_g, rel=0.02)
+
+
+def test_the_streamed_records_increments_at_the_joints_are_distributed_as_elsewhere():
+    from scipy import stats
+
+    _, blocks = _cwv_blocks(120.0, 2**11)  # 293 joints
+    x = np.concatenate(blocks)
+    d = np.diff(x)
+    joints = np.cumsum([b.size for b in blocks])[:-1] - 1  # d[j] = x[j + 1] − x[j] crosses the joint after j
+    inside = np.setdiff1d(np.arange(d.size), joints)
+    assert stats.ks_2samp(d[joints], d[inside]).pvalue > 0.01
+    assert d[joints].std() == pytest.approx(d[inside].std(), rel=0.15)
+    # the same record whatever the block length (one noise stream, one convolution)
+    np.testing.assert_allclose(np.concatenate(_cwv_blocks(120.0, 2**16)[1]), x, rtol=0, atol=1e-12)
+
+
+def test_the_same_samples_in_one_block_or_many_give_bit_identical_runs(standards_design):
+    from batsusp.sweep.batch import stream_batch
+
+    inp = load_input({**_CWV_Z, "length_s": 2, "method": "time"}, mass_kg=724)
+    batch = make_batch([standards_design, dataclasses.replace(standards_design, substeps=2)], ["vibration"] * 2)
+    whole = run_batch(batch, inp)
+    cuts = [0, 1, 2, 777, 4000, 4001, inp.n]  # blocks of 1 sample, odd lengths, the last one long
+    parts = stream_batch(batch, (inp.accel_m_s2[a:b] for a, b in zip(cuts, cuts[1:])), inp.sample_rate_hz)
+    assert whole.metrics.tobytes() == parts.metrics.tobytes()
+    for name in ("srs_peak_g", "pen_max_m", "state"):
+        assert getattr(whole, name).tobytes() == getattr(parts, name).tobytes(), name
+    assert whole.metrics["stop_touched"].all()
+
+
+def test_exposure_full_runs_the_whole_test_and_is_refused_where_it_means_nothing(standards_design):
+    from batsusp.core.errors import ConfigError
+
+    inp = load_input({"standard": "gb38031-2025-random", "axis": "z", "exposure": "full", "length_s": 20}, mass_kg=724)
+    inp.meta["full_duration_per_axis_s"] = 40.0  # a short "test" keeps this fast: the rule, not the hours
+    assert exposure_of(inp).streamed and inp.meta["method"] == "time"
+    [row] = evaluate_designs([standards_design], [inp], step_check=False)
+    assert row["duration_basis"] == "full" and row["record_s"] == row["exposure_s"] == 40.0
+    assert row["max_iso_comp_frac_record"] == row["max_iso_comp_frac"] == row["max_iso_comp_frac_upper95"]
+    with pytest.raises(ConfigError, match=r"inputs\[\]\.exposure: full needs a named random standard"):
+        load_input({"standard": "un38.3-t4", "axis": "z", "exposure": "full"}, mass_kg=724)
+    with pytest.raises(ConfigError, match="cannot go with method: frequency"):
+        load_input({**_CWV_Z, "exposure": "extrapolate", "method": "frequency"}, mass_kg=724)
+    with pytest.raises(ConfigError, match="allowed: full, extrapolate, auto"):
+        load_input({**_CWV_Z, "exposure": "whole"}, mass_kg=724)
+
+
+# --------------------------------------------------------------------------- the step check on stretches
+
+def test_the_stretch_check_refuses_on_the_shipped_shocks_exactly_what_the_whole_record_check_refuses(monkeypatch):
+    """The stretches (docs/long_tests.md) applied to the shipped shock records, which are short
+    enough to be checked whole: the stiff-stop designs of tests/test_verdicts.py at substeps auto
+    and 1 (some converge, some do not) are refused by both checks alike."""
+    from batsusp.sweep import rows as sweep_rows
+
+    from test_verdicts import STIFF, stacked_e_with_linear_stops
+
+    designs = [stacked_e_with_linear_stops(k, substeps=s) for k in STIFF[:-1] for s in ("auto", 1)]
+    inputs = [load_input("severe_shock"), load_input("typical_shock")]
+    whole = evaluate_designs(designs, inputs)
+    monkeypatch.setattr(sweep_rows, "STRETCH_MIN_RECORD_S", 0.0)
+    stretched = evaluate_designs(designs, inputs)
+    refused = [("not converged in the step" in r["reasons"]) for r in whole]
+    assert any(refused) and not all(refused)
+    assert [("not converged in the step" in r["reasons"]) for r in stretched] == refused
+    assert [r["feasible"] for r in stretched] == [r["feasible"] for r in whole]
+
+
+def test_simulate_checks_a_long_record_on_the_stretches_the_sweep_reruns(standards_design):
+    inp = load_input({**_CWV_Z, "length_s": 12, "method": "time", "seed": 4}, mass_kg=724)
+    inp.meta["full_duration_per_axis_s"] = 12.0  # judged on the record, so that it can be feasible and checked
+    light = dataclasses.replace(standards_design, bumps={g: dataclasses.replace(b, engage_frac=0.35)
+                                                         for g, b in standards_design.bumps.items()})
+    [row] = evaluate_designs([light], [inp])
+    s = summarize(simulate(light, inp))
+    assert row["stop_touched"] and row["feasible"] == s["feasible"]
+    assert not np.isnan(row["step_check_diff"])
+    assert s["step_check_diff"] == pytest.approx(row["step_check_diff"], rel=1e-6, abs=1e-9)

@@ -211,16 +211,18 @@ def simulate(config, input_names, out_dir, plots, decimate):
     warm_up(echo=lambda text: click.echo(text, err=True))  # compile (or load) before any timing
     for inp in loaded:
         bar = _Progress(f"{design.name} / {inp.name}", "samples", delay_s=1.0)
-        try:
-            res = run(design, inp, progress=bar)
+        target = out if len(specs) == 1 else out / inp.name
+        target.mkdir(parents=True, exist_ok=True)
+        try:  # exposure: full streams the whole test's histories into timeseries.parquet as it runs
+            res = run(design, inp, progress=bar, history_path=target / "timeseries.parquet", decimate=decimate)
         finally:
             bar.close()
-        target = out if len(specs) == 1 else out / inp.name
         summary = write_outputs(res, target, decimate=decimate, step_check=cfg.step_check)
         click.echo(collision_report(summary, design.assembly))
         every = "" if decimate == 1 else f", every {decimate}th stored"
+        n = inp.n if res.full is None else res.full["n"]
         click.echo(f"  wrote {target / 'timeseries.parquet'} and {target / 'summary.json'} "
-                   f"({inp.n} samples{every}, in {res.elapsed_s:.3f} s)")
+                   f"({n} samples{every}, in {res.elapsed_s:.3f} s)")
         if plots:
             from .analysis.plots import write_simulation_figures
 

@@ -15,8 +15,9 @@ from ..model import geometry, kernel
 from ..model.design import ISO_FACES, Design, DesignArrays, compile_design, stiffness_set_for
 from ..model.feasibility import verdict, weight_n
 from ..model.requirements import Response
-from ..model.steps import STEP_CHECK_FACTOR, StepPlan, plan_steps, step_check_reason
-from .extremes import exposure_of, exposure_verdict, window_maxima
+from ..model.steps import (STEP_CHECK_FACTOR, STRETCH_MIN_RECORD_S, StepPlan, check_stretches, fold_extremes,
+                           plan_steps, step_check_reason, stretch_check_reason)
+from .extremes import exposure_of, exposure_verdict, window_maxima, window_samples
 from .frequency import input_spectrum, record_statistics, verdicts
 
 #: the cells' resonance (section 1.2): the vibration metric is the isolation there
@@ -41,6 +42,7 @@ class SimResult:
     step: StepPlan | None = None  # the RK4 substeps it ran with (batsusp.model.steps)
     n_ok: int | None = None  # samples before the state diverged (None: all of them)
     stop_touched: bool = False  # a stop touched at any state RK4 evaluated, between samples too
+    full: dict | None = None  # exposure: full: the whole test's maxima, streamed (_stream_whole_test)
 
     @property
     def t_s(self) -> np.ndarray:
@@ -53,7 +55,8 @@ class SimResult:
         return [f"{f}_{p}" for f in faces for p in self.design.iso_points]
 
 
-def simulate(design: Design, inp: TrayInput, x0=None, progress=None, block_samples: int | None = None) -> SimResult:
+def simulate(design: Design, inp: TrayInput, x0=None, progress=None, block_samples: int | None = None,
+             history_path: Path | None = None, decimate: int = 1) -> SimResult:
     """Integrate ``design`` under ``inp`` with the RK4 kernel and derive every output history.
 
     ``progress(done, total)`` is called after each block of samples (for a progress bar).
@@ -73,6 +76,11 @@ def simulate(design: Design, inp: TrayInput, x0=None, progress=None, block_sampl
         ``progress(samples_done, samples_total)``.
     block_samples : int, optional
         Samples per kernel call between progress calls (default n/50).
+    history_path : path, optional
+        With ``exposure: full`` (:func:`batsusp.analysis.extremes.exposure_of`), the whole test
+        runs too, streamed block by block after the record, and its histories go to this
+        Parquet file as one row group per block (every ``decimate``-th sample), never all in
+        memory; ``full`` then holds its maxima, which the summary judges.
 
     Returns
     -------
@@ -123,6 +131,15 @@ def simulate(design: Design, inp: TrayInput, x0=None, progress=None, block_sampl
         if progress is not None:
             progress(start + 1, n)
     elapsed = time.perf_counter() - t0
+    res = _result(design, inp, arrays, states, forces, elapsed, step, n_ok, touched)
+    if exposure_of(inp).streamed:
+        res.full = _stream_whole_test(res, history_path, decimate, progress)
+    return res
+
+
+def _result(design, inp, arrays, states, forces, elapsed, step, n_ok, touched) -> SimResult:
+    """Every output history of an integration (states and suspension forces per sample)."""
+    n = states.shape[0]
     accel = forces / design.mass_kg
     body = np.empty_like(accel)
     kernel.body_accel(states, accel, body)
@@ -212,6 +229,86 @@ def _timeseries_frame(res: SimResult):
     return pd.DataFrame(cols)
 
 
+#: samples per block of a streamed whole test (exposure: full)
+_STREAM_BLOCK = 2**17
+
+
+def _stream_whole_test(res: SimResult, history_path, decimate: int, progress) -> dict:
+    """Run ``res``'s design over the whole test of its input, streamed
+    (:func:`batsusp.inputs.standards.exposure_blocks`), and fold the per-sample maxima the
+    verdict reads (:func:`_per_sample`): memory is that of one block. Each block continues from
+    the state the one before ended in (:func:`batsusp.model.kernel.integrate`); with
+    ``history_path`` its histories are written as a Parquet row group (every ``decimate``-th
+    sample of the whole test). Returns the folded ``iso`` (4,), ``corner`` (6,), ``peak`` (3,),
+    ``strain`` {group: max or None}, ``contact`` samples, ``n`` samples, ``stop_touched`` and
+    ``diverged_at_s`` (None: it did not)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from ..inputs.standards import exposure_blocks
+
+    inp, design, arrays, step = res.input, res.design, res.arrays, res.step
+    x = res.states[0].copy()
+    fold, writer, prev, done, touched, diverged, contact = None, None, None, 0, False, None, 0
+    total = int(round(float(inp.meta["full_duration_per_axis_s"]) * inp.sample_rate_hz))
+    try:
+        for blk in exposure_blocks(inp, _STREAM_BLOCK):
+            u = blk if prev is None else np.vstack([prev, blk])
+            skip = 0 if prev is None else 1  # row 0 repeats the sample the block before ended on
+            states, forces = np.full((u.shape[0], 12), np.nan), np.full((u.shape[0], 3), np.nan)
+            x, filled, hit = kernel.integrate(x, u, inp.dt_s, step.substeps, *arrays.kernel_args(), states, forces)
+            touched |= hit
+            stop = filled if filled < u.shape[0] else u.shape[0]
+            part = _result(design, TrayInput(inp.name, u[skip:stop] if stop > skip else u[skip:skip + 1],
+                                             inp.sample_rate_hz, inp.kind, meta=inp.meta),
+                           arrays, states[skip:max(stop, skip + 1)], forces[skip:max(stop, skip + 1)], 0.0, step, None,
+                           hit)
+            per = _per_sample(part)
+            here = _extremes_of(per, False)
+            fold = here if fold is None else fold_extremes(fold, here)
+            contact += int(per["contact"].sum())
+            if history_path is not None:
+                frame = _timeseries_frame(part)
+                frame["t_s"] += done * inp.dt_s
+                keep = (np.arange(done, done + len(frame)) % int(decimate)) == 0
+                table = pa.Table.from_pandas(frame[keep], preserve_index=False)
+                if writer is None:
+                    writer = pq.ParquetWriter(str(history_path), table.schema)
+                writer.write_table(table)
+            done += stop - skip
+            if filled < u.shape[0]:
+                diverged = done * inp.dt_s
+                break
+            prev = blk[-1:]
+            if progress is not None:
+                progress(done, total)
+    finally:
+        if writer is not None:
+            writer.close()
+    iso, corner, strain, peak, _ = fold
+    return {"iso": iso, "corner": corner, "strain": strain, "peak": peak, "contact": contact, "n": done,
+            "stop_touched": touched, "diverged_at_s": diverged, "history": None if history_path is None else str(history_path)}
+
+
+def _per_sample(res: SimResult) -> dict:
+    """What the verdict reads of a run, per sample before any divergence: ``iso`` (n, 4) max
+    |δx|, |δy|, s, −s over the isolators; ``corner`` (n, 6) max δx, min δx, … over the
+    corners; ``peak`` (n, 3) |body acceleration| (g); ``strain`` {group: (n,) max strain, None
+    for a linear stop}; ``contact`` (n,) whether any stop is in contact."""
+    ok = slice(0, res.input.n if res.n_ok is None else max(res.n_ok, 1))
+    iso, c, strain = res.iso_defl_m[ok], res.corner_defl_m[ok], _bump_strain(res)[ok]
+    contact = np.zeros(iso.shape[0], dtype=bool)
+    by_group = {}
+    for g, b in res.design.bumps.items():
+        idx = _group_elements(res, g)
+        by_group[g] = None if b.is_linear else strain[:, idx].max(axis=1, initial=0.0)
+        contact |= (res.bump_pen_m[ok][:, idx] > 0).any(axis=1)
+    return {"iso": np.column_stack([np.abs(iso[:, :, 0]).max(axis=1), np.abs(iso[:, :, 1]).max(axis=1),
+                                    iso[:, :, 2].max(axis=1), (-iso[:, :, 2]).max(axis=1)]),
+            "corner": np.column_stack([f(c[:, :, a], axis=1) for a in range(3) for f in (np.max, np.min)]),
+            "peak": np.abs(res.accel_body_m_s2[ok]) / G_M_S2, "strain": by_group, "contact": contact}
+
+
 def summarize(res: SimResult, step_check: bool = True) -> dict:
     """Peaks, travel fractions, clearance margins, bump strains and the feasibility verdict.
 
@@ -241,14 +338,9 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
     """
     d = res.design
     ok = slice(0, res.input.n if res.n_ok is None else max(res.n_ok, 1))  # the samples before any divergence
-    iso = res.iso_defl_m[ok]
-    c = res.corner_defl_m[ok]
-    strain = _bump_strain(res)[ok]
-    max_strain, contact = {}, np.zeros(iso.shape[0], dtype=bool)
-    for g, b in d.bumps.items():
-        idx = [i for i, (f, _) in enumerate(res.arrays.bump_labels) if f in geometry.GROUP_FACES[g]]
-        max_strain[g] = None if b.is_linear else (float(strain[:, idx].max()) if idx else 0.0)
-        contact |= (res.bump_pen_m[ok][:, idx] > 0).any(axis=1)
+    per_sample = _per_sample(res)
+    max_strain = {g: None if v is None else float(v.max(initial=0.0)) for g, v in per_sample["strain"].items()}
+    contact = per_sample["contact"]
     diverged_at = None if res.n_ok is None else res.n_ok * res.input.dt_s
     g_in = res.input.accel_g
     g_out = res.accel_body_m_s2[ok] / G_M_S2
@@ -264,12 +356,6 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
         return verdict(d, iso_extremes, corner_extremes, strain_by_group, diverged_at_s=diverged_at, step=res.step,
                        response=response)
 
-    per_sample = {"iso": np.column_stack([np.abs(iso[:, :, 0]).max(axis=1), np.abs(iso[:, :, 1]).max(axis=1),
-                                          iso[:, :, 2].max(axis=1), (-iso[:, :, 2]).max(axis=1)]),
-                  "corner": np.column_stack([f(c[:, :, a], axis=1) for a in range(3) for f in (np.max, np.min)]),
-                  "peak": np.abs(g_out),
-                  "strain": {g: None if s is None else strain[:, _group_elements(res, g)].max(axis=1, initial=0.0)
-                             for g, s in max_strain.items()}}
     peaks = np.abs(g_out).max(axis=0)
     v = v_record = v_upper = judge(per_sample["iso"].max(axis=0), _extremes(per_sample["corner"]), max_strain, peaks)
     peaks_record = peaks_upper = peaks
@@ -277,7 +363,16 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
     exposure = exposure_of(res.input)
     basis = exposure.basis if diverged_at is None else "record"
     method, fv = _method_verdict(res, spectrum)
-    if method == "frequency":
+    full = res.full
+    if full is not None:  # exposure: full: the whole test's maxima, streamed
+        if full["diverged_at_s"] is not None:
+            diverged_at = full["diverged_at_s"]
+        peaks, max_strain = full["peak"], full["strain"]
+        v = v_record = v_upper = judge(full["iso"], full["corner"], max_strain, peaks)
+        peaks_record = peaks_upper = peaks
+        strain_record = strain_upper = max_strain
+        basis = "full"
+    elif method == "frequency":
         v, basis = fv["verdict"], "frequency"
         v_record = v_upper = peaks_record = peaks_upper = strain_record = strain_upper = None
         peaks = np.asarray(fv["peak_accel_g"], dtype=float)
@@ -314,12 +409,13 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
         "expected_peak_accel_g": _axes(fv["expected_peak_accel_g"] if method == "frequency"
                                        else None if stats is None else stats["expected_peak_accel_g"]),
         **v,
-        "bump_contact_frac": float(contact.mean()) if d.bumps else 0.0,
+        "bump_contact_frac": (float(contact.mean()) if full is None else full["contact"] / max(full["n"], 1))
+        if d.bumps else 0.0,
         "static_load_per_isolator_lbf": weight_n(d.mass_kg) / d.n_iso / LBF_N,
         "uses_estimates": d.uses_estimates(res.arrays.stiffness_set),
         "elapsed_s": res.elapsed_s,
         "step_check_diff": None,
-        "stop_touched": bool(res.stop_touched),
+        "stop_touched": bool(res.stop_touched if full is None else full["stop_touched"]),
         "exposure_s": exposure.exposure_s if method == "time" else spectrum.duration_s,
         "record_s": exposure.record_s if method == "time" else None,
         "duration_basis": basis,
@@ -366,14 +462,60 @@ def _check_step(res: SimResult, summary: dict) -> None:
     import dataclasses
 
     n = STEP_CHECK_FACTOR * res.step.substeps
-    fine_res = simulate(dataclasses.replace(res.design, substeps=n), res.input, x0=res.states[0])
+    if res.input.duration_s >= STRETCH_MIN_RECORD_S and res.n_ok is None:
+        diff, why = _check_stretches(res, n)
+        summary["step_check_diff"] = diff
+        if why is not None:
+            summary["reasons"] = [*summary["reasons"], why]
+            summary["feasible"] = False
+        return
+    coarse_res, coarse, fine_ok = res, summary, None
+    if res.full is not None:  # exposure: full: the check runs on the record (docs/long_tests.md)
+        rec = dataclasses.replace(res.input, meta={**res.input.meta, "exposure": "extrapolate"})
+        coarse_res = dataclasses.replace(res, input=rec, full=None)
+        coarse = summarize(coarse_res, step_check=False)
+    fine_res = simulate(dataclasses.replace(res.design, substeps=n), coarse_res.input, x0=res.states[0])
     fine = summarize(fine_res, step_check=False)
-    diff, why = step_check_reason(res.design, _step_row(res, summary), _step_row(fine_res, fine), res.step.substeps,
-                                  fine["feasible"], "; ".join(fine["reasons"]))
+    fine_ok = fine["feasible"] or (res.full is not None and not coarse["feasible"])
+    diff, why = step_check_reason(res.design, _step_row(coarse_res, coarse), _step_row(fine_res, fine), res.step.substeps,
+                                  fine_ok, "; ".join(fine["reasons"]))
     summary["step_check_diff"] = diff
     if why is not None:
         summary["reasons"] = [*summary["reasons"], why]
         summary["feasible"] = False
+
+
+def _check_stretches(res: SimResult, substeps: int) -> tuple[float, str | None]:
+    """The sweep's step check of a long record (:func:`batsusp.sweep.rows._check_stretches`):
+    the stretches around each metric's largest value (:func:`batsusp.model.steps.check_stretches`
+    of the per-window maxima of the histories) rerun at ``substeps``, each from the run's own
+    state at its start; ``(diff, reason)`` of :func:`batsusp.model.steps.stretch_check_reason`."""
+    import dataclasses
+
+    window = window_samples(res.input.sample_rate_hz)
+    per = _per_sample(res)
+    sign = np.array([1, -1, 1, -1, 1, -1])
+    matrix = np.hstack([per["iso"], per["corner"] * sign, per["peak"]]
+                       + [v[:, None] for v in per["strain"].values() if v is not None])
+    mask = np.zeros(res.input.n, dtype=bool)
+    fine = None
+    for a, b in check_stretches(window_maxima(matrix, window), window / res.input.sample_rate_hz):
+        start, stop = a * window, min(res.input.n, b * window)
+        mask[start:stop] = True
+        seg = TrayInput(res.input.name, res.input.accel_m_s2[start:stop], res.input.sample_rate_hz, res.input.kind)
+        part = simulate(dataclasses.replace(res.design, substeps=substeps), seg, x0=res.states[start])
+        here = _extremes_of(_per_sample(part), part.n_ok is not None)
+        fine = here if fine is None else fold_extremes(fine, here)
+    coarse = _extremes_of({k: v[mask] if k != "strain" else {g: None if x is None else x[mask] for g, x in v.items()}
+                           for k, v in per.items()}, False)
+    return stretch_check_reason(res.design, coarse, fine, res.step.substeps)
+
+
+def _extremes_of(per: dict, diverged: bool) -> tuple:
+    """(iso, corner, strain by group, peaks, diverged) of per-sample arrays (:func:`_per_sample`)."""
+    return (per["iso"].max(axis=0), _extremes(per["corner"]),
+            {g: None if v is None else float(v.max(initial=0.0)) for g, v in per["strain"].items()},
+            per["peak"].max(axis=0), diverged)
 
 
 def _step_row(res: SimResult, summary: dict) -> dict:
@@ -531,10 +673,11 @@ def write_outputs(res: SimResult, out_dir: Path, suffix: str = "", decimate: int
     ``step_check``: see :func:`summarize`."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    df = timeseries_frame(res, decimate)
-    tmp = out_dir / f".timeseries{suffix}.parquet.tmp"
-    df.to_parquet(tmp, index=False)
-    tmp.replace(out_dir / f"timeseries{suffix}.parquet")
+    if res.full is None or res.full["history"] is None:  # a streamed whole test wrote its own, block by block
+        df = timeseries_frame(res, decimate)
+        tmp = out_dir / f".timeseries{suffix}.parquet.tmp"
+        df.to_parquet(tmp, index=False)
+        tmp.replace(out_dir / f"timeseries{suffix}.parquet")
     summary = {**summarize(res, step_check), "stored_every": int(decimate)}
     (out_dir / f"summary{suffix}.json").write_text(json.dumps(_nan_to_null(summary), indent=2, default=_json_default))
     return summary

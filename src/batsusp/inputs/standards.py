@@ -877,7 +877,7 @@ def exposure_blocks(inp, block: int = 2**18):
     p = prof.psd[axis]
     gain = G_M_S2 * float(meta.get("scale", 1.0))
     i = "xyz".index(axis)
-    n = int(round(p.duration_s * inp.sample_rate_hz))
+    n = int(round(float(meta["full_duration_per_axis_s"]) * inp.sample_rate_hz))
     for y in psd_noise_blocks(p.freq_hz, p.psd_g2_hz, n, inp.sample_rate_hz, meta["options"]["seed"], block):
         out = np.zeros((y.size, 3))
         out[:, i] = y * gain

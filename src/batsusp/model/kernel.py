@@ -137,6 +137,7 @@ class Outputs(NamedTuple):
     hist_g: np.ndarray  # (n, len(u), 3) body accelerations when kept, else (n, 0, 3)
     win_met: np.ndarray  # (n, n_win) METRICS per window of the record when kept, else (n, 0)
     win_pen_m: np.ndarray  # (n, n_win, max_bump) largest penetration per window and bump element
+    win_state: np.ndarray  # (n, n_win, 12) the state each kept window ends on (the next one's first sample)
     # what a run carries from one input block to the next (sweep_batch's first/last):
     state: np.ndarray  # (n, 12) the state at the next sample
     srs_w: np.ndarray  # (n, SRS_STATE + 9, n_freq) the SRS filters' coefficients and states (srs_work)
@@ -151,7 +152,7 @@ class Outputs(NamedTuple):
         windows kept per design (:func:`sweep_batch`'s ``window``)."""
         return cls(np.zeros(n, METRICS), np.zeros((n, 3, n_freq)), np.zeros((n, max_bump)),
                    np.zeros((n, max_probe)), np.zeros((n, n_hist, 3)), np.zeros((n, n_win), METRICS),
-                   np.zeros((n, n_win, max_bump)), np.zeros((n, 12)), np.zeros((n, SRS_STATE + 9, n_freq)),
+                   np.zeros((n, n_win, max_bump)), np.zeros((n, n_win, 12)), np.zeros((n, 12)), np.zeros((n, SRS_STATE + 9, n_freq)),
                    np.zeros((n, 2 + SRS_BLOCK, 3)), np.zeros(n, CARRY), np.zeros(n, METRICS), np.zeros((n, max_bump)))
 
 
@@ -839,7 +840,7 @@ def _fold_window(met, wm, pen_max, wpen):
 
 @njit(cache=True, fastmath=FAST)
 def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
-               met, srs_peak, pen_max, probe_max, hist, window, win_met, win_pen,
+               met, srs_peak, pen_max, probe_max, hist, window, win_met, win_pen, win_state,
                x, w, xb, carry, wm, wpen, first, last):
     """Integrate one design over its input (or one block of it), folding every metric in as it goes.
 
@@ -853,9 +854,11 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
 
     The metrics are folded per window of ``window`` samples (≤ 0: one window, the record) and
     each window into the run's (:func:`_fold_window`); when ``win_met`` (a :data:`METRICS`
-    array) has a row per window closed in this call, window w's metrics are kept there and its
+    array) has a row per window closed in this call, window w's metrics are kept there, its
     stops' penetrations in ``win_pen[w]`` (the per-window maxima the exposure's extrapolation
-    reads, :mod:`batsusp.analysis.extremes`); a window cut short by a divergence is kept too.
+    reads, :mod:`batsusp.analysis.extremes`) and the state it ends on in ``win_state[w]`` (where
+    the step check's rerun of a stretch starts, :mod:`batsusp.model.steps`); a window cut short
+    by a divergence is kept too.
 
     A long input runs block by block: ``first`` starts the run from ``x0``, ``last`` ends it
     (the SRS's free decay, the last state's probes, the open window). Every state a block leaves
@@ -913,7 +916,7 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
                 wm.stop_touched = True
         filled += 1
         if filled == span:
-            n_win = _close_window(met, wm, pen_max, wpen, win_met, win_pen, n_win)
+            n_win = _close_window(met, wm, pen_max, wpen, win_met, win_pen, win_state, x, n_win)
             filled = 0
     carry.samples_done += n if not carry.ended else 0
     carry.windows_closed += n_win
@@ -921,7 +924,7 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
     carry.srs_queued = nb
     if last or carry.ended:
         if filled:
-            _close_window(met, wm, pen_max, wpen, win_met, win_pen, n_win)
+            _close_window(met, wm, pen_max, wpen, win_met, win_pen, win_state, x, n_win)
             carry.windows_closed += 1
             carry.window_filled = 0
         _update_probes(x, probes, probe_max)
@@ -932,13 +935,14 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
 
 
 @njit(cache=True, inline="always")
-def _close_window(met, wm, pen_max, wpen, win_met, win_pen, n_win):
-    """Fold window ``n_win`` into the run (:func:`_fold_window`), keep it when ``win_met`` has
-    its row, and start the next; returns the next window's index."""
+def _close_window(met, wm, pen_max, wpen, win_met, win_pen, win_state, x, n_win):
+    """Fold window ``n_win`` into the run (:func:`_fold_window`), keep it (and the state ``x``
+    it ends on) when ``win_met`` has its row, and start the next; returns the next window's index."""
     _fold_window(met, wm, pen_max, wpen)
     if n_win < win_met.shape[0]:
         win_met[n_win] = wm
         win_pen[n_win, :] = wpen
+        win_state[n_win, :] = x
     _reset_metrics(wm)
     wpen[:] = 0.0
     return n_win + 1
@@ -982,7 +986,8 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bo
 
 @njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
 def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_m, n_iso, bumps, n_bump, probes,
-                 n_probe, metrics, srs_peak_g, pen_max_m, probe_max_m, hist_g, win_met, win_pen_m, state, srs_w, srs_q,
+                 n_probe, metrics, srs_peak_g, pen_max_m, probe_max_m, hist_g, win_met, win_pen_m, win_state, state, srs_w,
+                 srs_q,
                  carry, open_win, open_pen_m, window, first, last):
     """:func:`_run_design` for every design d, in parallel: the fields of :class:`Designs`
     (``substeps`` … ``n_probe``) and of :class:`Outputs` (``metrics`` … ``hist_g``), in their
@@ -992,7 +997,8 @@ def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_
         nb, npr = n_bump[d], n_probe[d]
         _run_design(u, dt, substeps[d], x0[d], body[d], isolators[d], iso_pos_m[d, :n_iso[d]], bumps[d, :nb],
                     srs_coef, n_pad, probes[d, :npr], metrics[d], srs_peak_g[d], pen_max_m[d, :nb],
-                    probe_max_m[d, :npr], hist_g[d], window, win_met[d], win_pen_m[d, :, :nb], state[d], srs_w[d],
+                    probe_max_m[d, :npr], hist_g[d], window, win_met[d], win_pen_m[d, :, :nb], win_state[d], state[d],
+                    srs_w[d],
                     srs_q[d], carry[d], open_win[d], open_pen_m[d, :nb], first, last)
 
 

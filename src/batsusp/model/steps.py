@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.units import IN_M
 from . import geometry, kernel
 
 #: the largest ω·h (highest linearised angular frequency × RK4 step) a verdict accepts; the
@@ -298,3 +299,88 @@ def step_check_reason(design, coarse: dict, fine: dict, substeps: int, fine_feas
         return diff, (f"not converged in the step: feasible at {substeps} substeps, not at "
                       f"{STEP_CHECK_FACTOR * substeps} ({fine_reasons})")
     return diff, None
+
+
+# --------------------------------------------------------------------------- the check on a long record
+
+#: a record at least this long (s) is step-checked on stretches around its largest responses,
+#: not whole (every shipped shock record is shorter: its check is the whole record)
+STRETCH_MIN_RECORD_S = 10.0
+#: each stretch starts this long (s) before the window of a metric's largest value: five decay
+#: times 1/(ζω) of a 5 %-damped 3 Hz mode, below every isolator mode, so that an error the coarse
+#: step made before the stretch has decayed to under 1 % of itself when the largest value comes
+STRETCH_LEAD_S = 2.5
+#: and ends this long (s) after it (the finer run's largest value may fall a little later)
+STRETCH_TAIL_S = 0.5
+
+
+def check_stretches(window_max, window_s: float) -> list[tuple[int, int]]:
+    """The stretches a long record's step check reruns: for each metric (a column of
+    ``window_max``, the per-window maxima, larger is worse), the windows from
+    :data:`STRETCH_LEAD_S` before the window of its largest value to :data:`STRETCH_TAIL_S`
+    after it; overlapping stretches merged. Returns ``(first window, end window)`` pairs
+    (end exclusive), in order.
+
+    >>> import numpy as np
+    >>> w = np.zeros((400, 2)); w[100, 0] = 1.0; w[110, 1] = 2.0; w[300, 0] = 0.5
+    >>> check_stretches(w, 0.05)
+    [(50, 121)]
+    """
+    wm = np.asarray(window_max, dtype=float).reshape(len(window_max), -1)
+    lead, tail = int(math.ceil(STRETCH_LEAD_S / window_s)), int(math.ceil(STRETCH_TAIL_S / window_s))
+    spans = sorted({(max(0, int(k) - lead), min(wm.shape[0], int(k) + tail + 1))
+                    for k in np.nanargmax(np.where(np.isfinite(wm), wm, -np.inf), axis=0)})
+    merged: list[list[int]] = []
+    for a, b in spans:
+        if merged and a <= merged[-1][1]:
+            merged[-1][1] = max(merged[-1][1], b)
+        else:
+            merged.append([a, b])
+    return [(a, b) for a, b in merged]
+
+
+def stretch_row(design, iso_extremes, corner_extremes, strain_by_group, peak_accel_g, diverged: bool) -> tuple[dict, dict]:
+    """(the metric row :func:`step_difference` reads, the verdict) of a run's extremes over its
+    checked stretches: the design's physical limits only (the requirements judge statistics of
+    the whole record, which a stretch does not have); the SRS is not compared on a stretch (no
+    requirement judges the SRS of a vibration, and a stretch has no residual)."""
+    import dataclasses
+
+    from .feasibility import verdict
+
+    v = verdict(dataclasses.replace(design, requirements=None), iso_extremes, corner_extremes, strain_by_group,
+                diverged_at_s=0.0 if diverged else None)
+    row = {"diverged": diverged}
+    for i, x in enumerate("xyz"):
+        row[f"peak_accel_{x}_g"] = float(peak_accel_g[i])
+        row[f"srs_{x}_g"] = np.zeros(1)
+    for m in ("shear", "roll", "comp", "tension"):
+        row[f"max_iso_{m}_frac"] = v["max_iso_frac"][m]
+    for g in geometry.GROUPS:
+        row[f"min_clearance_{g}_in"] = v["min_clearance_in"][g]
+        row[f"clearance_{g}_in"] = design.clearance_m[g] / IN_M
+        s = strain_by_group.get(g)
+        row[f"max_bump_strain_{g}"] = float("nan") if s is None else s
+    return row, v
+
+
+def stretch_check_reason(design, coarse: tuple, fine: tuple, substeps: int) -> tuple[float, str | None]:
+    """:func:`step_check_reason` of a long record's stretches: ``coarse`` and ``fine`` are
+    ``(iso_extremes, corner_extremes, strain_by_group, peak_accel_g, diverged)`` of the run and
+    of its rerun at ``STEP_CHECK_FACTOR`` × ``substeps`` over the same stretches, the rerun
+    starting from the run's own state at each stretch's start. The finer run's verdict counts
+    only against the coarse one's over the same stretches (a limit the stretches cross at the
+    finer step and not at the run's own)."""
+    row_c, v_c = stretch_row(design, *coarse)
+    row_f, v_f = stretch_row(design, *fine)
+    return step_check_reason(design, row_c, row_f, substeps, v_f["feasible"] or not v_c["feasible"],
+                             "; ".join(v_f["reasons"]))
+
+
+def fold_extremes(a: tuple, b: tuple) -> tuple:
+    """The extremes of two stretches of one run: each ``(iso (4,), corner (6,) max δx, min δx,
+    …, strain {group: max or None}, peaks (3,), diverged)``, the tuple
+    :func:`stretch_check_reason` and the streamed whole test (``exposure: full``) fold."""
+    corner = np.where(np.arange(6) % 2 == 0, np.maximum(a[1], b[1]), np.minimum(a[1], b[1]))
+    strain = {g: None if v is None else max(v, b[2][g]) for g, v in a[2].items()}
+    return np.maximum(a[0], b[0]), corner, strain, np.maximum(a[3], b[3]), a[4] or b[4]

@@ -20,7 +20,7 @@ import dataclasses
 import numpy as np
 
 from ..analysis import signals as analysis
-from ..analysis.extremes import exposure_of, exposure_verdict
+from ..analysis.extremes import exposure_of, exposure_verdict, window_samples
 from ..analysis.frequency import input_spectrum, linear_system, verdicts
 from ..core.units import IN_M
 from ..inputs.records import DEFAULT_METHOD, TrayInput, has_spectrum
@@ -30,7 +30,8 @@ from ..model.design import Design, compile_design, compile_designs, stiffness_se
 from ..model.feasibility import verdict
 from ..model.requirements import Response
 from ..model.space import design_id, design_params, designs_params, silicone_area_in2
-from ..model.steps import STEP_CHECK_FACTOR, plan_steps, step_check_reason, stiffest_mode, stiffest_modes
+from ..model.steps import (STEP_CHECK_FACTOR, STRETCH_MIN_RECORD_S, check_stretches, fold_extremes, plan_steps,
+                           step_check_reason, stiffest_mode, stiffest_modes, stretch_check_reason)
 from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch, stream_batch
 from .vibration import vibration_results
 
@@ -126,8 +127,8 @@ def _metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: n
 
         v = judge(cols["iso_extremes"][i], cols["corner_extremes"][i], strain, cols["peak_g"][i])
         basis, ext = exposure.basis, None
-        if windows[i] is not None and diverged_at_s is None:
-            win_met, win_pen = windows[i]
+        if windows[i] is not None and diverged_at_s is None and basis == "extrapolated":
+            win_met, win_pen = windows[i][:2]
             ext = exposure_verdict(judge, _window_columns(design, arr, win_met, win_pen), exposure.exposure_s,
                                    exposure.window_s, exposure.periodic)
         elif basis == "extrapolated":  # a diverged run: nothing to extrapolate, its verdict is the divergence
@@ -354,7 +355,7 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
         results = dict(zip(timed, _time_results([designs[i] for i in timed], [sets[i] for i in timed], inp,
                                                 [steps[i] for i in timed], reuse_vibration,
                                                 None if keys is None else [keys[i] for i in timed],
-                                                [arrays[i] for i in timed], exposure_of(inp).window)))
+                                                [arrays[i] for i in timed], _window_of(inp, step_check))))
         if exposure_of(inp).streamed and timed:  # exposure: full: the metrics of the whole test, streamed
             for i, (met, srs_peak, pen) in zip(timed, _stream_results(
                     [designs[i] for i in timed], [sets[i] for i in timed], [arrays[i] for i in timed],
@@ -382,9 +383,20 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
             row["step_check_diff"] = np.nan
             these.append(row)
         if step_check:
-            check_steps(designs, these, inp, reuse_vibration, shared)
+            check_steps(designs, these, inp, reuse_vibration, shared,
+                        {i: (results[i][0], *results[i][7]) for i in timed if results[i][7] is not None})
         rows += these
     return rows
+
+
+def _window_of(inp, step_check: bool) -> int:
+    """Samples per kept window of the kernel's runs of ``inp`` (0: none): the extrapolation's
+    (:func:`batsusp.analysis.extremes.exposure_of`), or for the step check of a long record
+    (:data:`batsusp.model.steps.STRETCH_MIN_RECORD_S`), whose stretches start on window ends."""
+    window = exposure_of(inp).window
+    if not window and step_check and inp.duration_s >= STRETCH_MIN_RECORD_S:
+        window = window_samples(inp.sample_rate_hz)
+    return window
 
 
 def _compile(designs, todo, compiled, modes, shared):
@@ -415,7 +427,7 @@ def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays, wind
     batch = make_batch(designs, sets, arrays=arrays, substeps=[st.substeps for st in steps])
     r = run_batch(batch, inp, window=window)
     return [(batch.arrays[i], r.metrics[i], r.srs_peak_g[i], r.pen_max_m[i, : batch.n_bump[i]], None, False, None,
-             (r.win_met[i], r.win_pen_m[i, :, : batch.n_bump[i]]) if window > 0 else None)
+             (r.win_met[i], r.win_pen_m[i, :, : batch.n_bump[i]], r.win_state[i]) if window > 0 else None)
             for i in range(len(designs))]
 
 
@@ -438,7 +450,7 @@ def _stream_results(designs, sets, arrays, steps, inp) -> list:
     return out
 
 
-def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True):
+def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, windows: dict | None = None):
     """The step check (in place): a feasible row whose run touched a stop (at any RK4 stage:
     a contact with a stiff stop can begin and end between two samples) is run again at
     STEP_CHECK_FACTOR × its substeps. Contacts make the right-hand side non-smooth (a stop's
@@ -447,16 +459,85 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True):
     (benchmarks/README.md, "Step control"); no step chosen beforehand can promise such a run.
     ``step_check_diff`` records the largest change (:func:`batsusp.model.steps.step_difference`); above
     STEP_CHECK_TOL, or when the finer run is not feasible, the row is not feasible, with that as
-    its reason."""
+    its reason.
+
+    A record of :data:`batsusp.model.steps.STRETCH_MIN_RECORD_S` or more is checked on the
+    stretches around its largest responses (:func:`_check_stretches`, ``windows``: per row
+    index the run's ``(arrays, win_met, win_pen_m, win_state)``), a shorter one whole. The
+    check always runs on the record, also for ``exposure: full`` (docs/long_tests.md)."""
     todo = [i for i, r in enumerate(rows) if r["feasible"] and r["stop_touched"]]
     if not todo:
         return
+    if windows is not None and inp.duration_s >= STRETCH_MIN_RECORD_S and all(i in windows for i in todo):
+        _check_stretches(designs, rows, inp, todo, windows)
+        return
     finer = [dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"]) for i in todo]
+    base = rows
+    if exposure_of(inp).streamed:  # the rows hold the whole test's maxima: check the record's, at both steps
+        inp = dataclasses.replace(inp, meta={**inp.meta, "exposure": "extrapolate"})
+        base = dict(zip(todo, evaluate_designs([designs[i] for i in todo], [inp], reuse_vibration, step_check=False,
+                                               shared=shared)))
     checks = evaluate_designs(finer, [inp], reuse_vibration, step_check=False, shared=shared)
     for i, fine in zip(todo, checks):
-        diff, why = step_check_reason(designs[i], record_view(rows[i]), record_view(fine), rows[i]["substeps"],
-                                      fine["feasible"], fine["reasons"])
+        diff, why = step_check_reason(designs[i], record_view(base[i]), record_view(fine), rows[i]["substeps"],
+                                      fine["feasible"] or not base[i]["feasible"], fine["reasons"])
         rows[i]["step_check_diff"] = diff
         if why is not None:
             rows[i]["feasible"] = False
             rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], why]))
+
+
+def _stretch_extremes(cols: dict, mask) -> tuple:
+    """(iso, corner, strain by group, peaks) over the windows ``mask`` of per-window columns
+    ``cols`` (:func:`_window_columns`): what :func:`batsusp.model.steps.stretch_check_reason` compares."""
+    corner = cols["corner"][mask]
+    corners = np.where(np.arange(6) % 2 == 0, corner.max(axis=0), corner.min(axis=0))
+    strain = {g: None if v is None else float(v[mask].max(initial=0.0)) for g, v in cols["strain"].items()}
+    return cols["iso"][mask].max(axis=0), corners, strain, cols["peak"][mask].max(axis=0)
+
+
+def _check_stretches(designs, rows, inp, todo, windows) -> None:
+    """The step check of a long record (:func:`check_steps`), in place: per row, the stretches
+    around each metric's largest value (:func:`batsusp.model.steps.check_stretches` of the run's
+    per-window maxima) rerun at STEP_CHECK_FACTOR × its substeps, each from the run's own state
+    at the stretch's start (the kernel's ``win_state``); the run's extremes over the same
+    windows are its per-window maxima, so nothing else reruns. Rows whose stretches are the
+    same (the input's largest events drive most designs alike) share one kernel call."""
+    n, window = inp.n, window_samples(inp.sample_rate_hz)
+    coarse, groups = {}, {}
+    for i in todo:
+        arr, win_met, win_pen, _ = windows[i]
+        cols = _window_columns(designs[i], arr, win_met, win_pen)
+        matrix = np.hstack([cols["iso"], cols["corner"] * np.array([1, -1, 1, -1, 1, -1]), cols["peak"]]
+                           + [v[:, None] for v in cols["strain"].values() if v is not None])
+        mask = np.zeros(win_met.shape[0], dtype=bool)
+        for a, b in check_stretches(matrix, window / inp.sample_rate_hz):
+            mask[a:b] = True
+            groups.setdefault((a, b), []).append(i)
+        coarse[i] = (*_stretch_extremes(cols, mask), False)
+    fine: dict = {}
+    for (a, b), members in groups.items():
+        start, stop = a * window, min(n, b * window)
+        seg = TrayInput(inp.name, inp.accel_m_s2[start:stop], inp.sample_rate_hz, inp.kind)
+        finer = [dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"],
+                                     initial_state=None if a == 0 else windows[i][3][a - 1].copy()) for i in members]
+        arrays = [windows[i][0] for i in members]
+        batch = make_batch(finer, [arr.stiffness_set for arr in arrays], arrays=arrays,
+                           substeps=[d.substeps for d in finer])
+        r = run_batch(batch, seg)
+        cols = _kernel_columns(r.metrics, r.srs_peak_g)
+        for k, i in enumerate(members):
+            thick, rows_of = arrays[k].bumps["thickness_m"], arrays[k].group_rows
+            pen = r.pen_max_m[k, : batch.n_bump[k]]
+            strain = {g: None if grp.is_linear else float((pen[rows_of[g]] / thick[rows_of[g]]).max())
+                      for g, grp in designs[i].bumps.items()}
+            here = (cols["iso_extremes"][k], cols["corner_extremes"][k], strain, cols["peak_g"][k],
+                    bool(cols["diverged_at"][k] >= 0))
+            fine[i] = here if i not in fine else fold_extremes(fine[i], here)
+    for i in todo:
+        diff, why = stretch_check_reason(designs[i], coarse[i], fine[i], rows[i]["substeps"])
+        rows[i]["step_check_diff"] = diff
+        if why is not None:
+            rows[i]["feasible"] = False
+            rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], why]))
+

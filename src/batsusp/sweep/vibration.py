@@ -39,8 +39,8 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     Returns per design ``(arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats,
     windows)``, ``stats`` the record's :func:`batsusp.analysis.frequency.record_statistics` (the
     expected peak over the input's full test) and ``isolation_db`` {Hz: (3,) dB} at the
-    requirements' frequencies; ``windows`` None, or ``(win_met, win_pen_m)`` (the design's
-    kernel windows, its stop elements' penetrations in the order of its own arrays).
+    requirements' frequencies; ``windows`` None, or ``(win_met, win_pen_m, win_state)`` (the
+    design's kernel windows, its stop elements' penetrations in the order of its own arrays).
     """
     n = len(designs)
     results = [None] * n
@@ -109,7 +109,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                         for j, label in enumerate(full[m].bump_labels):
                             if label in rep_col:
                                 wp[:, j] = r.win_pen_m[k, :, rep_col[label]]
-                        win = (r.win_met[k], wp)
+                        win = (r.win_met[k], wp, r.win_state[k])
                     results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, stats, win)
         pending = still
     return results
