@@ -11,10 +11,10 @@ import yaml
 from click.testing import CliRunner
 
 from batsusp import design_from_config, evaluate_designs, load_config, load_input, simulate, summarize
-from batsusp.cli import main
-from batsusp.analysis.extremes import (MIN_WINDOWS, UNRESOLVED, exposure_maxima, exposure_of, exposure_verdict, window_maxima,
-                              window_samples)
+from batsusp.analysis.extremes import (DURATION_BASES, MIN_WINDOWS, UNRESOLVED, exposure_maxima, exposure_of,
+                                       exposure_verdict, window_maxima, window_samples)
 from batsusp.analysis.random_vibration import peak_factor
+from batsusp.cli import main
 from batsusp.sweep.batch import make_batch, run_batch
 
 from conftest import CONFIGS, config_dict
@@ -152,7 +152,7 @@ def test_every_row_says_what_its_verdict_rests_on(standards_design):
     shock = load_input({"standard": "un38.3-t4", "axis": "z"}, mass_kg=724)
     cwv = load_input({**_CWV_Z, "method": "frequency"}, mass_kg=724)
     rows = evaluate_designs([standards_design], [shock, cwv], step_check=False)
-    assert [r["duration_basis"] for r in rows] == ["record", "frequency"]
+    assert [r["duration_basis"] for r in rows] == ["record", "frequency"] and set(DURATION_BASES) >= {"record", "frequency"}
     assert rows[0]["exposure_s"] == rows[0]["record_s"] == shock.duration_s
     assert rows[0]["max_iso_comp_frac_record"] == rows[0]["max_iso_comp_frac"] == rows[0]["max_iso_comp_frac_upper95"]
     assert rows[1]["exposure_s"] == 2400.0 and np.isnan(rows[1]["record_s"])

@@ -131,7 +131,7 @@ def _max_distribution(p, n_windows: float, lo: float, hi: float):
     return grid, np.exp(-n_windows * _rate(p, grid))
 
 
-def extrapolate(w, exposure_windows: float) -> tuple[float, float]:
+def _extrapolate(w, exposure_windows: float) -> tuple[float, float]:
     """Expected maximum and upper bound over ``exposure_windows`` windows of one metric whose
     window maxima over the record are ``w`` (ACER, module docstring).
 
@@ -204,7 +204,7 @@ def exposure_maxima(window_max, exposure_s: float, window_s: float = WINDOW_S) -
     wm = np.asarray(window_max, dtype=float)
     wm = wm.reshape(wm.shape[0], -1)
     n_exp = exposure_s / window_s
-    pairs = [extrapolate(wm[:, j], n_exp) for j in range(wm.shape[1])]
+    pairs = [_extrapolate(wm[:, j], n_exp) for j in range(wm.shape[1])]
     return {"record": wm.max(axis=0) if wm.shape[0] else np.full(wm.shape[1], np.nan),
             "expected": np.array([p[0] for p in pairs]), "upper95": np.array([p[1] for p in pairs])}
 

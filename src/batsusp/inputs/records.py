@@ -469,13 +469,14 @@ EXPOSURES = ("full", "extrapolate", "auto")
 DEFAULT_EXPOSURE = "auto"
 
 
-def _exposure_of(spec, key: str) -> str:
-    if isinstance(spec, dict) and "exposure" in spec:
-        e = spec["exposure"]
-        if e not in EXPOSURES:
-            _fail(f"{key}.exposure", f"allowed: {', '.join(EXPOSURES)}", e)
-        return e
-    return DEFAULT_EXPOSURE
+def _choice_of(spec, key: str, option: str, allowed: tuple, default: str) -> str:
+    """The value of ``option`` (``method``, ``exposure``) of a mapping input, one of ``allowed``."""
+    if isinstance(spec, dict) and option in spec:
+        value = spec[option]
+        if value not in allowed:
+            _fail(f"{key}.{option}", f"allowed: {', '.join(allowed)}", value)
+        return value
+    return default
 
 
 def _apply_exposure(inp: TrayInput, exposure: str, key: str) -> TrayInput:
@@ -494,15 +495,6 @@ def _apply_exposure(inp: TrayInput, exposure: str, key: str) -> TrayInput:
                                  "(use exposure: auto)", exposure)
     inp.meta = {**inp.meta, "exposure": exposure, "method": "time"}
     return inp
-
-
-def _method_of(spec, key: str) -> str:
-    if isinstance(spec, dict) and "method" in spec:
-        m = spec["method"]
-        if m not in METHODS:
-            _fail(f"{key}.method", f"allowed: {', '.join(METHODS)}", m)
-        return m
-    return DEFAULT_METHOD
 
 
 #: the generators whose vibration the frequency method reads from their parameters
@@ -597,8 +589,8 @@ def load_input(spec, base_dir: Path | None = None, key: str = _NO_KEY, mass_kg: 
         return spec
     if isinstance(spec, dict):
         scale = _scale_of(spec, key)
-        method = _method_of(spec, key)
-        exposure = _exposure_of(spec, key)
+        method = _choice_of(spec, key, "method", METHODS, DEFAULT_METHOD)
+        exposure = _choice_of(spec, key, "exposure", EXPOSURES, DEFAULT_EXPOSURE)
         body = {kk: v for kk, v in spec.items() if kk not in ("scale", "method", "exposure")}
         if "standard" in body:
             from .standards import standard_input

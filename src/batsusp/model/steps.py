@@ -339,7 +339,7 @@ def check_stretches(window_max, window_s: float) -> list[tuple[int, int]]:
     return [(a, b) for a, b in merged]
 
 
-def stretch_row(design, iso_extremes, corner_extremes, strain_by_group, peak_accel_g, diverged: bool) -> tuple[dict, dict]:
+def _stretch_row(design, iso_extremes, corner_extremes, strain_by_group, peak_accel_g, diverged: bool) -> tuple[dict, dict]:
     """(the metric row :func:`step_difference` reads, the verdict) of a run's extremes over its
     checked stretches: the design's physical limits only (the requirements judge statistics of
     the whole record, which a stretch does not have); the SRS is not compared on a stretch (no
@@ -371,8 +371,8 @@ def stretch_check_reason(design, coarse: tuple, fine: tuple, substeps: int) -> t
     starting from the run's own state at each stretch's start. The finer run's verdict counts
     only against the coarse one's over the same stretches (a limit the stretches cross at the
     finer step and not at the run's own)."""
-    row_c, v_c = stretch_row(design, *coarse)
-    row_f, v_f = stretch_row(design, *fine)
+    row_c, v_c = _stretch_row(design, *coarse)
+    row_f, v_f = _stretch_row(design, *fine)
     return step_check_reason(design, row_c, row_f, substeps, v_f["feasible"] or not v_c["feasible"],
                              "; ".join(v_f["reasons"]))
 

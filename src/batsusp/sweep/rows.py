@@ -433,7 +433,7 @@ def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays, wind
 
 #: designs per streamed batch (exposure: full); a batch holds no history, so its memory is the
 #: input block's and the designs' outputs
-STREAM_BATCH = 64
+_STREAM_BATCH = 64
 
 
 def _stream_results(designs, sets, arrays, steps, inp) -> list:
@@ -442,8 +442,8 @@ def _stream_results(designs, sets, arrays, steps, inp) -> list:
     per design (metrics, srs_peak, pen_max). Every design runs with all its stops (the record's
     vibration reuse proves nothing about the hours it did not see)."""
     out = []
-    for start in range(0, len(designs), STREAM_BATCH):
-        part = slice(start, start + STREAM_BATCH)
+    for start in range(0, len(designs), _STREAM_BATCH):
+        part = slice(start, start + _STREAM_BATCH)
         batch = make_batch(designs[part], sets[part], arrays=arrays[part], substeps=[st.substeps for st in steps[part]])
         r = stream_batch(batch, exposure_blocks(inp), inp.sample_rate_hz)
         out += [(r.metrics[i], r.srs_peak_g[i], r.pen_max_m[i, : batch.n_bump[i]]) for i in range(len(batch.arrays))]
@@ -520,7 +520,8 @@ def _check_stretches(designs, rows, inp, todo, windows) -> None:
         start, stop = a * window, min(n, b * window)
         seg = TrayInput(inp.name, inp.accel_m_s2[start:stop], inp.sample_rate_hz, inp.kind)
         finer = [dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"],
-                                     initial_state=None if a == 0 else windows[i][3][a - 1].copy()) for i in members]
+                                     initial_state=designs[i].initial_state if a == 0 else windows[i][3][a - 1].copy())
+                 for i in members]
         arrays = [windows[i][0] for i in members]
         batch = make_batch(finer, [arr.stiffness_set for arr in arrays], arrays=arrays,
                            substeps=[d.substeps for d in finer])
