@@ -154,9 +154,41 @@ def _line(e) -> str:
             f"full {e['feasible_full']}; {e['short_s']:.0f} s + {e['full_s']:.0f} s")
 
 
+_SHORT = {"max_iso_comp_frac": "comp", "max_iso_tension_frac": "tension", "min_clearance_bottom_in": "clear. bottom",
+          "min_clearance_top_in": "clear. top", "max_bump_strain_top": "strain top",
+          "max_bump_strain_bottom": "strain bottom", "peak_accel_z_g": "peak z"}
+
+
+def table() -> str:
+    """The Markdown table of docs/long_tests.md from benchmarks/results_long_tests.json."""
+    data = json.loads((ROOT / "benchmarks" / "results_long_tests.json").read_text())
+    lines = ["| pair | exposure | metric | full-length mean | default record (3 seeds) | extrapolated (3 seeds) | "
+             "error of the extrapolation | 95 % bound |", "|---|---|---|---|---|---|---|---|"]
+    for p in data.get("pairs", []):
+        for m, v in p["metrics"].items():
+            f3 = lambda xs: " / ".join(f"{x:.3g}" for x in xs)  # noqa: E731
+            lines.append(f"| {p['pair']} | {p['exposure_s'] / 60:g} min | {_SHORT.get(m, m)} | {v['full_mean']:.3g} | "
+                         f"{f3(v['record'])} | {f3(v['expected'])} | "
+                         f"{' / '.join(f'{100 * e:+.1f} %' for e in v['error'])} | {f3(v['upper95'])} |")
+    lines += ["", "| pair | exposure | feasible, default record (seeds 0, 1, 2) | feasible, full length (seeds 100, 101, 102) "
+              "| contradicted |", "|---|---|---|---|---|"]
+    for p in data.get("pairs", []):
+        lines.append(f"| {p['pair']} | {p['exposure_s'] / 60:g} min | {p['feasible_default']} | {p['feasible_full']} | "
+                     f"{p['contradicted']} |")
+    if data.get("memory"):
+        lines += ["", "| streamed whole test (GB 38031 z, exposure: full) | peak RSS | before the run | run time |",
+                  "|---|---|---|---|"]
+        for r in data["memory"]:
+            lines.append(f"| {r['duration_s'] / 60:g} min | {r['peak_rss_mib']:.0f} MiB | {r['rss_before_mib']:.0f} MiB | "
+                         f"{r['run_s']:.0f} s |")
+    return "\n".join(lines) + f"\n\nMachine: {data['machine']}.\n"
+
+
 if __name__ == "__main__":
     args = sys.argv[1:]
-    if "--memory" in args:
+    if "--table" in args:
+        print(table())
+    elif "--memory" in args:
         memory(tuple(float(x) for x in args[args.index("--memory") + 1].split(",")) if len(args) > args.index("--memory") + 1
                else (60.0, 600.0, 3600.0))
     else:

@@ -285,3 +285,26 @@ def test_simulate_checks_a_long_record_on_the_stretches_the_sweep_reruns(standar
     assert row["stop_touched"] and row["feasible"] == s["feasible"]
     assert not np.isnan(row["step_check_diff"])
     assert s["step_check_diff"] == pytest.approx(row["step_check_diff"], rel=1e-6, abs=1e-9)
+
+
+def test_simulate_streams_the_whole_test_to_parquet_row_groups_and_judges_it_as_the_sweep(standards_design, tmp_path,
+                                                                                           monkeypatch):
+    import pyarrow.parquet as pq
+
+    from batsusp.analysis import simulation
+
+    monkeypatch.setattr(simulation, "_STREAM_BLOCK", 2**14)
+    inp = load_input({**_CWV_Z, "exposure": "full", "length_s": 2}, mass_kg=724)
+    inp.meta["full_duration_per_axis_s"] = 20.0  # 100 000 samples at 5 kHz: seven blocks
+    res = simulate(standards_design, inp, history_path=tmp_path / "timeseries.parquet", decimate=3)
+    s = simulation.write_outputs(res, tmp_path, decimate=3, step_check=False)
+    meta = pq.ParquetFile(tmp_path / "timeseries.parquet").metadata
+    assert meta.num_row_groups == 7 and meta.num_rows == -(-100_000 // 3)
+    t = pq.read_table(tmp_path / "timeseries.parquet", columns=["t_s"])["t_s"].to_numpy()
+    np.testing.assert_allclose(np.diff(t), 3 / inp.sample_rate_hz, rtol=1e-9)
+    assert s["duration_basis"] == "full" and s["record_s"] == 20.0 and res.full["n"] == 100_000
+    [row] = evaluate_designs([standards_design], [inp], step_check=False)
+    for mode in ("comp", "tension"):
+        assert s["max_iso_frac"][mode] == pytest.approx(row[f"max_iso_{mode}_frac"], rel=1e-9)
+    assert s["min_clearance_in"]["bottom"] == pytest.approx(row["min_clearance_bottom_in"], rel=1e-9)
+    assert s["feasible"] == row["feasible"]

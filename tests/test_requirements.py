@@ -154,7 +154,9 @@ def test_a_fast_t3_sweep_reaches_the_steady_state_the_frequency_method_gives():
     scaled into the linear regime: the record's peak is 97 % of the steady-state amplitude."""
     d = make_design(drop=("bump_stops",))
     inp = load_input({"standard": "un38.3-t3", "axis": "z", "sweep_minutes": 1.5, "scale": 0.01}, mass_kg=724)
-    peak = summarize(simulate(d, inp))["peak_accel_g"]["z"]
+    s = summarize(simulate(d, inp))
+    assert s["method"] == "frequency"  # the verdict's peaks are the frequency method's; the record's are kept beside
+    peak = s["peak_accel_g_record"]["z"]
     sp = frequency.input_spectrum(inp)
     steady = sine.sine_response(d, sp.freq_hz, sp.level)["max_accel_amplitude_z_g"][0]
     assert 0.95 < peak / steady < 1.0

@@ -13,8 +13,9 @@ maximum over the full exposure* and a 95 % upper bound on it, estimated here fro
   windows before it did not (:data:`ACER_K`; conditioning on the windows before removes the
   clumping of the peaks of a lightly damped response, which a plain exceedance count
   would count several times), fitted as ε(η) = q·exp(−a·(η − b)^c) with the shape c free in
-  [1, 5]: c = 2 is the Gaussian (Rayleigh) tail of a linear response, c > 2 the lighter tail of
-  a response the stops harden, c < 2 a heavier one;
+  [0.4, 5]: c = 2 is the Gaussian (Rayleigh) tail of a linear response, c > 2 the lighter tail
+  of a response the stops harden, c < 2 a heavier one (the acceleration of a stop contact,
+  about the cube of a penetration, has c near 2/3);
 - over an exposure of N windows, P(max ≤ η) = exp(−N·ε(η)); the expected maximum integrates it,
   and the upper bound is the 95 % quantile of the maximum under the curve fitted to the upper
   95 % confidence limits of ε̂ (from the spread of ε̂ over :data:`ACER_SUBRECORDS` sub-records,
@@ -56,7 +57,9 @@ CONFIDENCE = 0.95
 #: the tail fitted: levels from this quantile of the window maxima to the third largest
 _TAIL_QUANTILE = 0.7
 _N_LEVELS = 40
-_C_GRID = np.linspace(1.0, 5.0, 17)
+#: the tail shapes c the fit tries: down to 0.4 for the peak acceleration, whose stop contacts make it
+#: about the cube of a Gaussian penetration (c ≈ 2/3), up to 5 for the travel the stops harden
+_C_GRID = np.concatenate([np.arange(0.4, 1.0, 0.1), np.linspace(1.0, 5.0, 17)])
 _B_FRAC = np.concatenate([[0.0], np.geomspace(0.02, 20.0, 24)])  # b = lowest level − span·frac
 
 
@@ -91,23 +94,31 @@ def _acer_counts(w: np.ndarray, levels: np.ndarray, k: int = ACER_K) -> tuple[np
     return both - above, ww.size  # #(w > η) − #(min(w, before) > η)
 
 
-def _fit(levels, log_eps, weight, profile: bool = False):
-    """Weighted least squares of log ε = log q − a·(η − b)^c: for each (b, c) of the grid the
-    best (log q, a) in closed form, then the (b, c) of least residual with a > 0.
+def _shapes(levels):
+    """The (b, c) grid of the fit and (η − b)^c on it: ``(b (nb,), z (nb, nc, levels))``, shared
+    by every fit over the same levels."""
+    lo, span = levels[0], levels[-1] - levels[0]
+    b = lo - span * _B_FRAC
+    log_d = np.log(np.maximum(levels[None, :] - b[:, None], 1e-300))
+    return b, np.exp(_C_GRID[None, :, None] * log_d[:, None, :])
+
+
+def _fit(shapes, log_eps, weight, profile: bool = False):
+    """Weighted least squares of log ε = log q − a·(η − b)^c on the levels of ``shapes``
+    (:func:`_shapes`): for each (b, c) of the grid the best (log q, a) in closed form, then the
+    (b, c) of least residual with a > 0.
 
     Returns (log q, a, b, c); with ``profile`` a list of them, one per shape c whose residual
     is within the 95 % profile band of the best (χ²₁ = 3.84 times the residual variance), so
     that the bound can take the worst shape the record does not rule out.
     """
-    lo, span = levels[0], levels[-1] - levels[0]
-    b = lo - span * _B_FRAC
-    z = (levels[None, None, :] - b[:, None, None]) ** _C_GRID[None, :, None]
+    b, z = shapes
     sw, swz, swzz = weight.sum(), (weight * z).sum(-1), (weight * z * z).sum(-1)
     swy, swzy = (weight * log_eps).sum(), (weight * z * log_eps).sum(-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         slope = (sw * swzy - swz * swy) / (sw * swzz - swz * swz)
-    icpt = (swy - slope * swz) / sw
-    res = (weight * (icpt[..., None] + slope[..., None] * z - log_eps) ** 2).sum(-1)
+        icpt = (swy - slope * swz) / sw
+        res = (weight * log_eps * log_eps).sum() - icpt * swy - slope * swzy  # the residual at the solution
     res = np.where(np.isfinite(slope) & (slope < 0), res, np.inf)
     best_b = np.argmin(res, axis=0)  # per c
     per_c = res[best_b, np.arange(_C_GRID.size)]
@@ -116,7 +127,7 @@ def _fit(levels, log_eps, weight, profile: bool = False):
                        float(_C_GRID[jj]))
     if not profile:
         return pick(j)
-    band = per_c[j] * (1.0 + _CHI2_95_1 / max(levels.size - 4, 1))  # residual variance from the best fit
+    band = per_c[j] * (1.0 + _CHI2_95_1 / max(z.shape[-1] - 4, 1))  # residual variance from the best fit
     return [pick(jj) for jj in range(_C_GRID.size) if per_c[jj] <= band]
 
 
@@ -155,7 +166,8 @@ def _extrapolate(w, exposure_windows: float) -> tuple[float, float]:
     if levels.size < 4:
         return float("nan"), float("inf")
     eps = count / m
-    central = _fit(levels, np.log(eps), count)
+    shapes = _shapes(levels)
+    central = _fit(shapes, np.log(eps), count)
     parts = np.array_split(w, ACER_SUBRECORDS)
     sub = np.array([_acer_counts(s, levels)[0] / (s.size - ACER_K + 1) for s in parts])
     upper_eps = eps + _T_975_9 * sub.std(axis=0, ddof=1) / np.sqrt(ACER_SUBRECORDS)
@@ -164,9 +176,10 @@ def _extrapolate(w, exposure_windows: float) -> tuple[float, float]:
     grid, prob = _max_distribution(central, exposure_windows, levels[0], hi)
     expected = levels[0] + float(np.trapezoid(1.0 - prob, grid))
     bound = top
-    for p in _fit(levels, np.log(upper_eps), count, profile=True):
-        grid, prob = _max_distribution(p, exposure_windows, levels[0], hi)
-        bound = max(bound, float(np.interp(CONFIDENCE, prob, grid)) if prob[-1] >= CONFIDENCE else float("inf"))
+    for p in _fit(shapes, np.log(upper_eps), count, profile=True):  # the level where N·ε = −ln(CONFIDENCE)
+        log_q, a, b, c = p
+        need = log_q - np.log(-np.log(CONFIDENCE) / exposure_windows)
+        bound = max(bound, b + (need / a) ** (1.0 / c) if need > 0 else levels[0])
     return expected, bound
 
 

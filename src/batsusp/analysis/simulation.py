@@ -373,8 +373,8 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
         strain_record = strain_upper = max_strain
         basis = "full"
     elif method == "frequency":
-        v, basis = fv["verdict"], "frequency"
-        v_record = v_upper = peaks_record = peaks_upper = strain_record = strain_upper = None
+        v, basis = fv["verdict"], "frequency"  # the record's own maxima stay in the _record keys
+        v_upper = peaks_upper = strain_upper = None
         peaks = np.asarray(fv["peak_accel_g"], dtype=float)
     elif basis == "extrapolated":
         w = exposure.window
@@ -596,6 +596,8 @@ def collision_report(summary: dict, assembly: str) -> str:
     how = ("the frequency method over the full test, no time step" if summary["substeps"] is None else
            f"{summary['substeps']} RK4 substeps per sample, ω·h = {summary['omega_h']:.2g}")
     lines = [f"Design {summary['design']} under {summary['input']} ({summary['stiffness_set']} stiffness, {how})"]
+    if summary.get("duration_basis") == "full" and summary["record_s"] > summary["duration_s"]:
+        lines.append(f"Judged over the whole test ({summary['exposure_s'] / 60:g} min), run streamed block by block")
     if summary.get("duration_basis") == "extrapolated":
         lines.append(f"Judged over the full test ({summary['exposure_s'] / 60:g} min): each maximum extrapolated "
                      f"from the {summary['record_s']:g}-s record (ACER), the verdict on its 95 % bound")
