@@ -841,7 +841,7 @@ def _fold_window(met, wm, pen_max, wpen):
 @njit(cache=True, fastmath=FAST)
 def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
                met, srs_peak, pen_max, probe_max, hist, window, win_met, win_pen, win_state,
-               x, w, xb, carry, wm, wpen, first, last):
+               x_carry, w_carry, xb_carry, carry, wm_carry, wpen_carry, first, last):
     """Integrate one design over its input (or one block of it), folding every metric in as it goes.
 
     The design is as in :func:`integrate`; ``srs_coef`` (5, nf) the SRS filter bank
@@ -862,9 +862,11 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
 
     A long input runs block by block: ``first`` starts the run from ``x0``, ``last`` ends it
     (the SRS's free decay, the last state's probes, the open window). Every state a block leaves
-    — ``x`` (12,), the SRS work ``w`` and queue ``xb``, the :data:`CARRY` record ``carry``, the
-    open window's ``wm`` and ``wpen`` and the metrics — is where the next block starts, so the
-    same samples in one block or in many give bit-identical results. A block that is not the
+    — ``x_carry`` (12,), the SRS work ``w_carry`` and queue ``xb_carry``, the :data:`CARRY`
+    record ``carry``, the open window's metrics ``wm_carry`` (a (1,) :data:`METRICS` array) and
+    penetrations ``wpen_carry``, and the metrics — is where the next block starts, so the same
+    samples in one block or in many give bit-identical results. The block works on local copies
+    of them (arrays of its own, which the compiler knows alias nothing) and writes them back. A block that is not the
     last holds one more row than it has samples: the next block's first, which the RK4 step
     after its last sample interpolates to.
     """
@@ -872,18 +874,21 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
     k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
     g = np.empty(3)
     if first:
-        x[:] = x0
-        w[:] = srs_work(srs_coef, 3)
-        xb[:] = 0.0
+        x_carry[:] = x0
+        w_carry[:] = srs_work(srs_coef, 3)
+        xb_carry[:] = 0.0
         carry.srs_queued = carry.samples_done = carry.window_filled = carry.windows_closed = 0
         carry.ended = False
         _reset_metrics(met)
-        _reset_metrics(wm)
-        wpen[:] = 0.0
+        _reset_metrics(wm_carry[0])
+        wpen_carry[:] = 0.0
         pen_max[:] = 0.0
         probe_max[:] = -np.inf
     if carry.ended:
         return
+    x, w, xb, wpen = x_carry.copy(), w_carry.copy(), xb_carry.copy(), wpen_carry.copy()
+    wm_arr = wm_carry.copy()
+    wm = wm_arr[0]
     nb = carry.srs_queued
     keep = hist.shape[0] == n
     span = window if window > 0 else np.iinfo(np.int64).max
@@ -932,6 +937,11 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
         carry.ended = True
     for c in range(3):
         srs_peak[c, :] = w[SRS_STATE + 3 * c + 2]
+    x_carry[:] = x
+    w_carry[:] = w
+    xb_carry[:] = xb
+    wpen_carry[:] = wpen
+    wm_carry[0] = wm
 
 
 @njit(cache=True, inline="always")
@@ -999,7 +1009,7 @@ def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_
                     srs_coef, n_pad, probes[d, :npr], metrics[d], srs_peak_g[d], pen_max_m[d, :nb],
                     probe_max_m[d, :npr], hist_g[d], window, win_met[d], win_pen_m[d, :, :nb], win_state[d], state[d],
                     srs_w[d],
-                    srs_q[d], carry[d], open_win[d], open_pen_m[d, :nb], first, last)
+                    srs_q[d], carry[d], open_win[d:d + 1], open_pen_m[d, :nb], first, last)
 
 
 sweep_batch.kernel = _sweep_batch  # the compiled function behind the wrapper (cache_is_warm reads it)
