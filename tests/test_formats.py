@@ -141,6 +141,7 @@ def _short_config(tmp_path, **change):
     cfg = yaml.safe_load((CONFIGS / "single_F.yaml").read_text())
     cfg["inputs"] = SHORT
     cfg["bump_stops"] = {"x": {**cfg["bump_stops"]["x"], "engage_frac": 0.4}}
+    del cfg["engage_frac"]  # single_F searches its engage (test_engage_auto); these test the given ones
     cfg.update(change)
     path = tmp_path / "f.yaml"
     path.write_text(yaml.safe_dump(cfg))
@@ -170,6 +171,8 @@ def test_optimize_bumpstop_says_which_limit_removed_the_options(tmp_path):
 
 
 @pytest.mark.parametrize("args,option", [(["--engage", "z=0.5"], "--engage"), (["--engage", "x=2"], "--engage"),
+                                         (["--engage", "2"], "--engage"), (["--engage", "top=aut"], "--engage"),
+                                         (["--engage", "half"], "--engage"),
                                          (["--materials", "HT-12"], "--materials"), (["--areas-in2", "6,x"], "--areas-in2")])
 def test_option_types_name_the_option_and_echo_the_value(tmp_path, args, option):
     res = CliRunner().invoke(main, ["optimize-bumpstop", str(CONFIGS / "stacked_E.yaml"), "--out", str(tmp_path / "o"), *args])

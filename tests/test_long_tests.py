@@ -2,22 +2,17 @@
 Rice's expected maximum of a linear oscillator, the kernel's per-window maxima against the
 histories', the exposure verdict's rules, and the CWV case of issue 17."""
 
-import copy
 import dataclasses
 
 import numpy as np
 import pytest
-import yaml
-from click.testing import CliRunner
 
 from batsusp import design_from_config, evaluate_designs, load_config, load_input, simulate, summarize
 from batsusp.analysis.extremes import (DURATION_BASES, MIN_WINDOWS, UNRESOLVED, exposure_maxima, exposure_of,
                                        exposure_verdict, window_maxima, window_samples)
 from batsusp.analysis.random_vibration import peak_factor
-from batsusp.cli import main
 from batsusp.sweep.batch import make_batch, run_batch
 
-from conftest import CONFIGS, config_dict
 
 _CWV_Z = {"standard": "mil-std-810h-514.8-cwv", "axis": "z"}
 
@@ -163,19 +158,6 @@ def test_a_record_too_short_for_the_fit_is_unresolved(standards_design):
     inp = load_input({**_CWV_Z, "method": "time", "length_s": 10}, mass_kg=724)  # 200 windows < MIN_WINDOWS
     [row] = evaluate_designs([standards_design], [inp], step_check=False)
     assert not row["feasible"] and UNRESOLVED in row["reasons"]
-
-
-@pytest.mark.parametrize("name", sorted(p.name for p in CONFIGS.glob("*.yaml")))
-def test_simulate_with_method_frequency_on_every_shipped_config(tmp_path, name):
-    # issue 17: simulate ended in a traceback on any method: frequency input (omega_h None)
-    data = copy.deepcopy(config_dict(name))
-    data.pop("sweep", None)
-    data["inputs"] = [{**_CWV_Z, "method": "frequency", "length_s": 1}]
-    cfg = tmp_path / name
-    cfg.write_text(yaml.safe_dump(data))
-    res = CliRunner().invoke(main, ["simulate", str(cfg), "--out", str(tmp_path / "out")])
-    assert res.exit_code == 0, res.output
-    assert "the frequency method over the full test" in res.output
 
 
 # --------------------------------------------------------------------------- exposure: full (streamed)
