@@ -681,8 +681,15 @@ def write_outputs(res: SimResult, out_dir: Path, suffix: str = "", decimate: int
         df.to_parquet(tmp, index=False)
         tmp.replace(out_dir / f"timeseries{suffix}.parquet")
     summary = {**summarize(res, step_check), "stored_every": int(decimate)}
-    (out_dir / f"summary{suffix}.json").write_text(json.dumps(_nan_to_null(summary), indent=2, default=_json_default))
+    write_summary(summary, out_dir / f"summary{suffix}.json")
     return summary
+
+
+def write_summary(summary: dict, path) -> Path:
+    """``summary`` as JSON at ``path`` (NaN as null, numpy scalars as numbers)."""
+    path = Path(path)
+    path.write_text(json.dumps(_nan_to_null(summary), indent=2, default=_json_default))
+    return path
 
 
 def _nan_to_null(x):
@@ -712,7 +719,8 @@ def robustness_report(robust: dict) -> str:
     for r in robust["inputs"]:
         verdict = "robust" if r["feasible_robust"] else "NOT robust"
         lines.append(f"  {r['input']}: nominal {'feasible' if r['feasible'] else 'infeasible'}, "
-                     f"p_feasible {r['p_feasible']:.2f} ({verdict})"
+                     f"p_feasible {r['p_feasible']:.2f} ({verdict}; {r['samples_used']} samples, "
+                     f"{100 * robust['confidence']:g} % interval {r['p_feasible_lo']:.2f}–{r['p_feasible_hi']:.2f})"
                      + (f", fragile to {r['fragile_to']}" if r["fragile_to"] else ""))
         worst = ", ".join(f"{m} {100 * r[f'worst_iso_{m}_frac']:.0f} %" for m in ("shear", "roll", "comp", "tension"))
         lines.append(f"    worst isolator travel: {worst}")

@@ -93,12 +93,17 @@ class ToleranceConfig(_Strict):
 
 
 class UncertaintyConfig(_Strict):
-    """Feasibility under tolerances: ``samples`` Latin hypercube draws per design (issue 13)."""
+    """Feasibility under tolerances: up to ``samples`` Latin hypercube draws per design (issue 13),
+    run ``batch`` at a time until the verdict is decided (docs/model.md §16.2): ``confidence`` is
+    that of the Clopper–Pearson interval that stops a design early (1: only a verdict the samples
+    left cannot change stops it); ``batch`` ≥ ``samples`` runs every sample."""
 
     samples: int = Field(default=64, ge=1, le=4096)
     seed: int = Field(default=1, ge=0)
     tolerance: ToleranceConfig = ToleranceConfig()
     p_required: float = Field(default=0.95, gt=0, le=1)
+    confidence: float = Field(default=0.95, gt=0, le=1)
+    batch: int = Field(default=2, ge=1, le=4096)
 
 
 class AxisLimitsConfig(_Strict):
@@ -156,6 +161,29 @@ class IsolationRequirementConfig(_Strict):
         return self
 
 
+#: frequencies (Hz), at least one, each > 0
+_FrequenciesHz = Annotated[list[Annotated[float, Field(gt=0)]], Field(min_length=1)]
+
+
+class DamageReferenceConfig(_Strict):
+    """The test whose FDS bounds the life damage: a named vibration standard (sine sweep,
+    dwell or random) along one of its axes; ``mass_kg`` picks a mass class (default: the
+    battery's), ``options`` the profile's options (batsusp.inputs.standards)."""
+
+    standard: str
+    axis: Literal["x", "y", "z"] = "z"
+    mass_kg: float | None = Field(default=None, gt=0)
+    options: dict[str, Any] = {}
+
+
+class DamageRatioConfig(AxisLimitsConfig):
+    """Most life damage over the reference test's FDS per axis (at least one) at ``at_hz``
+    (docs/durability.md)."""
+
+    reference: DamageReferenceConfig
+    at_hz: _FrequenciesHz = [35.0]
+
+
 class RequirementsConfig(_Strict):
     """The battery's limits (:mod:`batsusp.model.requirements`): each is checked where it applies."""
 
@@ -164,6 +192,33 @@ class RequirementsConfig(_Strict):
     min_isolation_db: IsolationRequirementConfig | None = None
     max_response_grms: AxisLimitsConfig | None = None
     max_silicone_area_in2: float | None = Field(default=None, gt=0)
+    max_damage_ratio: DamageRatioConfig | None = None  # life damage over a test's FDS (needs mission:)
+
+
+class MissionEntryConfig(_Strict):
+    """One duty-cycle entry: ``count`` passes of an input's record, or ``hours`` of it."""
+
+    input: str
+    count: float | None = Field(default=None, ge=0)
+    hours: float | None = Field(default=None, ge=0)
+
+    @model_validator(mode="after")
+    def _count_or_hours(self):
+        if (self.count is None) == (self.hours is None):
+            raise ValueError("needs count: N (passes of the record) or hours: H, one of them")
+        return self
+
+
+class MissionConfig(_Strict):
+    """The duty cycle over the life (batsusp.model.mission, docs/durability.md): entries per year
+    with ``years``, else totals; the FDS's ``q`` and Basquin ``b``; ``at_hz`` the sweep's columns
+    (35 Hz always among them)."""
+
+    duty: list[MissionEntryConfig] = Field(min_length=1)
+    years: float | None = Field(default=None, gt=0)
+    q: float = Field(default=10.0, gt=0.5)
+    b: float = Field(default=6.0, gt=0)
+    at_hz: _FrequenciesHz = [35.0]
 
 
 class DesignConfig(_Strict):
@@ -185,6 +240,7 @@ class DesignConfig(_Strict):
 
 
     requirements: RequirementsConfig | None = None  # the battery's limits (batsusp.model.requirements)
+    mission: MissionConfig | None = None  # the duty cycle whose life damage is reported (batsusp.model.mission)
     #: the engage fractions tune-linear and optimize-bumpstop design the stops with (their
     #: ``--engage`` overrides it): ``auto`` (searched on a grid, docs/engage_auto.md), a fraction
     #: of the rated travel, or per direction (x, y, top, bottom) either; a direction left out
@@ -306,9 +362,16 @@ def parse_config(data: dict, source: str = "config") -> DesignConfig:
             raise ConfigError(f"inputs[{i}]: an input is a shipped name (vibration, typical_shock, severe_shock), "
                               f"a file path or a mapping (got {spec!r})")
     try:
-        return DesignConfig.model_validate(data)
+        cfg = DesignConfig.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(format_validation_error(exc)) from None
+    if cfg.requirements is not None and cfg.requirements.max_damage_ratio is not None:
+        if cfg.mission is None:
+            raise ConfigError("requirements.max_damage_ratio: needs a mission: block (the duty cycle whose life damage it judges)")
+        if cfg.uncertainty is not None:  # the tolerance samples run no mission: feasible_robust would not judge it
+            raise ConfigError("requirements.max_damage_ratio: not judged under uncertainty: (its tolerance samples run no "
+                              "mission); leave one of the two out")
+    return cfg
 
 
 def load_yaml(path) -> dict:

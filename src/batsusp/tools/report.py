@@ -8,13 +8,12 @@ designs under the vibration input (the sweep keeps no time history).
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
-from ..core.errors import BatsuspError
 from ..model.labels import design_label, varying_columns
+from .explore import EXPLORE_DIR
 
 _TOP = 5
 
@@ -90,17 +89,11 @@ def write_report(out_dir, top: int = _TOP) -> Path:
     import pandas as pd
 
     from ..analysis import plots, signals as analysis
-    from ..sweep import MANIFEST, summary_table, trade_table
+    from ..sweep import read_manifest, summary_table, trade_table
     from ..sweep.summary import feasible_all_inputs
 
     out = Path(out_dir)
-    man_path = out / MANIFEST
-    if not man_path.exists():
-        raise BatsuspError(f"{out} holds no sweep (no {MANIFEST}); run `batsusp sweep CONFIG --out {out}` first")
-    manifest = json.loads(man_path.read_text())
-    if not manifest["n_designs"]:
-        raise BatsuspError(f"{out}: the sweep has no designs left after static pruning "
-                           f"({', '.join(f'{v} by {k}' for k, v in manifest['pruned'].items())}); nothing to report")
+    manifest = read_manifest(out, "report")
     df = pd.read_parquet(out)
     rep = out / _REPORT_DIR
     rep.mkdir(exist_ok=True)
@@ -116,6 +109,10 @@ def write_report(out_dir, top: int = _TOP) -> Path:
              f"{manifest['n_designs_total']} designs in the space, {manifest['n_designs']} after static pruning "
              f"({', '.join(f'{v} by {k}' for k, v in manifest['pruned'].items()) or 'none pruned'}), "
              f"inputs {', '.join(manifest['inputs'])}.", "", "```", summary_table(df), "```", ""]
+    page = out / EXPLORE_DIR / "index.html"
+    if page.exists():  # batsusp explore OUT wrote it
+        lines += [f"Explore every design interactively: [{EXPLORE_DIR}/index.html](../{EXPLORE_DIR}/index.html) "
+                  "(`batsusp explore` wrote it; it opens from disk).", ""]
     figures = []
     inputs = list(dict.fromkeys(df["input"]))
     shock_inputs = [i for i in inputs if (df["input"] == i).any() and df.loc[df["input"] == i, "input_kind"].iloc[0] == "shock"]
@@ -126,10 +123,13 @@ def write_report(out_dir, top: int = _TOP) -> Path:
         figures.append(path)
         lines += ["## Trade-off", "", f"{int(t['feasible_all'].sum())} designs are feasible under every input, "
                   f"{int(t['pareto'].sum())} of them on the Pareto front of {sev} peak, {typ} peak and silicone area.",
-                  *([f"Colour: p_feasible, the share of each design's {int(t['robust_samples'].iloc[0])} tolerance "
-                     f"samples feasible under every input; {int(feasible_all_inputs(df, 'feasible_robust').sum())} designs are "
+                  *([f"Colour: p_feasible, the share of each design's tolerance samples (up to "
+                     f"{int(t['robust_samples'].iloc[0])}, sampled until the verdict is decided) feasible under every "
+                     f"input; {int(feasible_all_inputs(df, 'feasible_robust').sum())} designs are "
                      "feasible_robust under every input."] if "p_feasible_all_inputs" in t.columns else []),
                   "", f"![trade-off]({path.name})", ""]
+    if any(c.startswith("life_damage_") for c in df.columns) and shock_inputs:
+        lines += _durability_section(df, shock_inputs[0], name, rep, figures, {d: key[d] for d in picks})
     if study:
         verdicts = _design_verdicts(df)
         best = top_designs(df, top)
@@ -173,6 +173,32 @@ def write_report(out_dir, top: int = _TOP) -> Path:
     path = rep / "report.md"
     path.write_text("\n".join(lines))
     return path
+
+
+def _durability_section(df, severe, name, rep, figures, keys) -> list[str]:
+    """The report's severe peak against 35 Hz life damage: a table of every design and its figure."""
+    from ..analysis import plots
+    from ..sweep.summary import damage_trade
+
+    t = damage_trade(df, severe)
+    keys = {d: keys.get(d, d[:8]) for d in t.index}
+    path = plots.save(plots.plot_damage_trade(t, keys, f"{name}: {severe} peak vs 35 Hz life damage"), rep / "damage.png")
+    figures.append(path)
+    inputs = [c[: -len("_share")] for c in t.columns if c.endswith("_share")]
+    margins = [c for c in t.columns if c.startswith("margin_max_damage_ratio_")]
+    lines = ["## Durability: severe peak against 35 Hz life damage", "",
+             f"The life damage is the fatigue damage spectrum of the battery's response at 35 Hz summed over the "
+             f"mission (docs/durability.md). {int(t['feasible_all'].sum())} designs are feasible under every input, "
+             f"{int(t['pareto'].sum())} of them on the Pareto front of {severe} peak and 35 Hz life damage (largest axis).", "",
+             "| design | feasible | front | " + f"{severe} peak [g] | life damage 35 Hz x / y / z | "
+             + " / ".join(inputs) + " share | " + " | ".join(margins) + (" |" if margins else ""),
+             "|---|---|---|---|---|---|" + "---|" * len(margins)]
+    for did, r in t.sort_values("severe_peak_g").iterrows():
+        lines.append(f"| {keys[did]} `{did}` | {'yes' if r['feasible_all'] else 'no'} | {'yes' if r['pareto'] else ''} | "
+                     f"{r['severe_peak_g']:.1f} | " + " / ".join(f"{r[f'life_damage_{a}']:.3g}" for a in "xyz") + " | "
+                     + " / ".join(f"{r[f'{i}_share']:.3g}" for i in inputs) + " | "
+                     + " | ".join(f"{r[m]:+.3g}" for m in margins) + (" |" if margins else ""))
+    return lines + ["", f"![severe peak against life damage]({path.name})", ""]
 
 
 def _plan(manifest):
