@@ -107,9 +107,10 @@ def test_shipped_config_simulates_a_frequency_method_input(tmp_path, config):
     # the time step the frequency method does not have); the config's design under CWV z
     data = copy.deepcopy(config_dict(f"{config}.yaml"))
     data.pop("sweep", None)
-    data["inputs"] = [{"standard": "mil-std-810h-514.8-cwv", "axis": "z", "method": "frequency", "length_s": 1}]
+    data["inputs"] = [*data["inputs"], {"standard": "mil-std-810h-514.8-cwv", "axis": "z", "method": "frequency",
+                                        "length_s": 1, "name": "cwv-frequency"}]  # the others stay: a mission names them
     path = tmp_path / f"{config}.yaml"
     path.write_text(yaml.safe_dump(data))
-    res = CliRunner().invoke(main, ["simulate", str(path), "--out", str(tmp_path / "out")])
+    res = CliRunner().invoke(main, ["simulate", str(path), "--input", "cwv-frequency", "--out", str(tmp_path / "out")])
     assert "Traceback" not in res.output and res.exit_code == 0, res.output
     assert "the frequency method over the full test" in res.output
