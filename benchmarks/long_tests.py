@@ -16,7 +16,6 @@ whole test at several durations, each in a fresh process.
 from __future__ import annotations
 
 import copy
-import dataclasses
 import json
 import sys
 import time
@@ -31,9 +30,9 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from run import machine  # noqa: E402
 
 from batsusp import design_from_config, evaluate_designs, load_input  # noqa: E402
+from batsusp.core.paths import configs_dir  # noqa: E402
 from batsusp.model.config import parse_config  # noqa: E402
 from batsusp.model.geometry import layout_points  # noqa: E402
-from batsusp.core.paths import configs_dir  # noqa: E402
 
 METRICS = ("max_iso_comp_frac", "max_iso_tension_frac", "min_clearance_bottom_in", "min_clearance_top_in",
            "max_bump_strain_top", "max_bump_strain_bottom", "peak_accel_z_g")

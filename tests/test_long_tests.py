@@ -8,11 +8,18 @@ import numpy as np
 import pytest
 
 from batsusp import design_from_config, evaluate_designs, load_config, load_input, simulate, summarize
-from batsusp.analysis.extremes import (DURATION_BASES, MIN_WINDOWS, UNRESOLVED, exposure_maxima, exposure_of,
-                                       exposure_verdict, window_maxima, window_samples)
+from batsusp.analysis.extremes import (
+    DURATION_BASES,
+    MIN_WINDOWS,
+    UNRESOLVED,
+    exposure_maxima,
+    exposure_of,
+    exposure_verdict,
+    window_maxima,
+    window_samples,
+)
 from batsusp.analysis.random_vibration import peak_factor
 from batsusp.sweep.batch import make_batch, run_batch
-
 
 _CWV_Z = {"standard": "mil-std-810h-514.8-cwv", "axis": "z"}
 
@@ -242,9 +249,9 @@ def test_the_stretch_check_refuses_on_the_shipped_shocks_exactly_what_the_whole_
     """The stretches (docs/long_tests.md) applied to the shipped shock records, which are short
     enough to be checked whole: the stiff-stop designs of tests/test_verdicts.py at substeps auto
     and 1 (some converge, some do not) are refused by both checks alike."""
-    from batsusp.sweep import rows as sweep_rows
-
     from test_verdicts import STIFF, stacked_e_with_linear_stops
+
+    from batsusp.sweep import rows as sweep_rows
 
     designs = [stacked_e_with_linear_stops(k, substeps=s) for k in STIFF[:-1] for s in ("auto", 1)]
     inputs = [load_input("severe_shock"), load_input("typical_shock")]

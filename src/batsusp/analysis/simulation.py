@@ -15,8 +15,16 @@ from ..model import geometry, kernel
 from ..model.design import ISO_FACES, Design, DesignArrays, compile_design, stiffness_set_for
 from ..model.feasibility import verdict, weight_n
 from ..model.requirements import Response
-from ..model.steps import (STEP_CHECK_FACTOR, STRETCH_MIN_RECORD_S, StepPlan, check_stretches, fold_extremes,
-                           plan_steps, step_check_reason, stretch_check_reason)
+from ..model.steps import (
+    STEP_CHECK_FACTOR,
+    STRETCH_MIN_RECORD_S,
+    StepPlan,
+    check_stretches,
+    fold_extremes,
+    plan_steps,
+    step_check_reason,
+    stretch_check_reason,
+)
 from .extremes import exposure_of, exposure_verdict, window_maxima, window_samples
 from .frequency import input_spectrum, record_statistics, verdicts
 

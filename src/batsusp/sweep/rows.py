@@ -30,8 +30,17 @@ from ..model.design import Design, compile_design, compile_designs, stiffness_se
 from ..model.feasibility import verdict
 from ..model.requirements import Response
 from ..model.space import design_id, design_params, designs_params, silicone_area_in2
-from ..model.steps import (STEP_CHECK_FACTOR, STRETCH_MIN_RECORD_S, check_stretches, fold_extremes, plan_steps,
-                           step_check_reason, stiffest_mode, stiffest_modes, stretch_check_reason)
+from ..model.steps import (
+    STEP_CHECK_FACTOR,
+    STRETCH_MIN_RECORD_S,
+    check_stretches,
+    fold_extremes,
+    plan_steps,
+    step_check_reason,
+    stiffest_mode,
+    stiffest_modes,
+    stretch_check_reason,
+)
 from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch, stream_batch
 from .vibration import vibration_results
 
