@@ -109,6 +109,10 @@ def _save(new: dict) -> dict:
         if key == "pairs":
             done = {(p["pair"], p["exposure_s"]) for p in value}
             value = [p for p in out.get("pairs", []) if (p["pair"], p["exposure_s"]) not in done] + value
+        if key == "memory":  # a new duration joins the rows measured before
+            done = {r["duration_s"] for r in value}
+            value = sorted([r for r in out.get("memory", []) if r["duration_s"] not in done] + value,
+                           key=lambda r: r["duration_s"])
         out[key] = value
     path.write_text(json.dumps(out, indent=2))
     return out
