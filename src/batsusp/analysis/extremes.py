@@ -332,7 +332,7 @@ class Exposure:
 
 
 def exposure_of(inp) -> Exposure:
-    """The :class:`Exposure` of a time-domain run of ``inp`` (a :class:`batsusp.inputs.TrayInput`).
+    """The :class:`Exposure` of a time-domain run of ``inp`` (a :class:`batsusp.inputs.tray.TrayInput`).
 
     A named random standard or sine dwell (``inp.meta['profile_kind']``) is judged over its
     full test per axis (``full_duration_per_axis_s``): ``extrapolated`` when the record is
