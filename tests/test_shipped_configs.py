@@ -3,19 +3,23 @@ those that apply to it (issue 19): designs and modes (static), simulate (for rea
 shortest input of each kind the config has, picked by name with ``--input``: stacked_standards'
 3 h vibration tests would take minutes), sweep (``--dry-run``: the space, the pruning and the
 estimate; the sweeps themselves are tests/test_sweep's), optimize-bumpstop and tune-linear
-where the header names them (for real, every input). Each ends with exit 0 and no traceback."""
+where the header names them (for real, every input), and simulate once more with a ``method:
+frequency`` input (issue 17: that path ended in a traceback). Each ends with exit 0 and no
+traceback."""
 
+import copy
 import json
 import re
 import shlex
 
 import pytest
+import yaml
 from click.testing import CliRunner
 
 from batsusp.cli import main
 from batsusp.inputs.shipped import shipped_configs
 
-from conftest import CONFIGS
+from conftest import CONFIGS, config_dict
 
 #: the commands a header may name that this walk runs (report needs a finished sweep)
 COMMANDS = ("sweep", "simulate", "optimize-bumpstop", "tune-linear", "designs", "modes")
@@ -95,3 +99,18 @@ def test_shipped_config_runs_with_its_command(tmp_path, command, config, args):
     where = f"batsusp {' '.join(argv)}\n{res.output}"
     assert "Traceback" not in res.output and (res.exception is None or isinstance(res.exception, SystemExit)), where
     assert res.exit_code == 0, where
+
+
+@pytest.mark.parametrize("config", sorted(c.key for c in shipped_configs()))
+def test_shipped_config_simulates_a_frequency_method_input(tmp_path, config):
+    # issue 17: simulate of a method: frequency input ended in a traceback (its report formatted
+    # the time step the frequency method does not have); the config's design under CWV z
+    data = copy.deepcopy(config_dict(f"{config}.yaml"))
+    data.pop("sweep", None)
+    data["inputs"] = [*data["inputs"], {"standard": "mil-std-810h-514.8-cwv", "axis": "z", "method": "frequency",
+                                        "length_s": 1, "name": "cwv-frequency"}]  # the others stay: a mission names them
+    path = tmp_path / f"{config}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    res = CliRunner().invoke(main, ["simulate", str(path), "--input", "cwv-frequency", "--out", str(tmp_path / "out")])
+    assert "Traceback" not in res.output and res.exit_code == 0, res.output
+    assert "the frequency method over the full test" in res.output

@@ -12,7 +12,7 @@ Each requirement applies where its quantity is defined:
 requirement                quantity                                    inputs
 =========================  ==========================================  ======================
 ``max_accel_g``            peak battery acceleration, body axes (g)    shock
-``srs_limit_g``            maximax SRS of the battery response, Q = 10  shock
+``srs_limit_g``            maximax SRS of the battery response (Q=10)  shock
 ``min_isolation_db``       attenuation at ``at_hz`` (dB, > 0 below      vibration, excited axes
                            the input)
 ``max_response_grms``      response RMS (g)                            random vibration
