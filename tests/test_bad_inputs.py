@@ -220,3 +220,12 @@ def test_calibrate_names_a_missing_record_as_record(tmp_path):
     lines = [line for line in res.output.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("Error: RECORD: ") and "does not exist" in lines[0], res.output
     assert not (tmp_path / "o").exists()
+
+
+def test_catalog_list_refuses_a_kind_that_contradicts_what():
+    """'catalog list silicones --kind isolator' listed the isolators, exit 0."""
+    res = _run(["catalog", "list", "silicones", "--kind", "isolator"])
+    assert res.exit_code == 2 and "Traceback" not in res.output, res.output
+    lines = [line for line in res.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("Error: --kind: "), res.output
+    assert _run(["catalog", "list", "silicones", "--kind", "silicone"]).exit_code == 0

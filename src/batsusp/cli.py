@@ -602,6 +602,10 @@ def catalog_list(what, kind, family, fmt):
     """List catalogued parts; the estimates column counts values that are estimates."""
     from .model.catalog import list_tables
 
+    if kind is not None and what != "all" and kind != what.removesuffix("s"):
+        from .core.errors import BatsuspError
+
+        raise BatsuspError(f"--kind: {kind} contradicts WHAT {what}; allowed: --kind {what.removesuffix('s')}, or WHAT all")
     if kind is None and what != "all":
         kind = what.removesuffix("s")
     tables = list_tables(kind, family)
