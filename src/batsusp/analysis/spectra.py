@@ -119,11 +119,10 @@ def psd_spectrum(file, resolution_hz: float = 0.5, at_hz: float = 35.0) -> Spect
     """
     import pandas as pd
 
+    from ..core.errors import BatsuspError
     from ..inputs.records import read_history
     from . import signals as analysis
     from .plots import plot_psd
-
-    from ..core.errors import BatsuspError
 
     if not resolution_hz > 0:
         raise BatsuspError(f"--resolution: {resolution_hz:g} Hz; allowed: a resolution > 0 Hz")
