@@ -45,11 +45,12 @@ def _shipped_root() -> Path:
         raise BatsuspError(f"the packaged data ({package}) is not on the file system; install batsusp "
                            f"unzipped, or set {ENV_VAR} to a folder with catalogs/, configs/ and inputs/")
     packaged = package / "data"
-    if packaged.is_dir():  # a wheel (or any non-editable install)
-        return packaged
     checkout = package.parents[1]  # src/batsusp -> the repository root
-    if all((checkout / name).is_dir() for name in DATA_FOLDERS):
-        return checkout
+    # a wheel (or any non-editable install) first; all three folders, so that a leftover
+    # src/batsusp/data of a checkout from before the move (a stray __pycache__) is no data root
+    for root in (packaged, checkout):
+        if all((root / name).is_dir() for name in DATA_FOLDERS):
+            return root
     raise BatsuspError(f"no shipped data: neither {packaged} nor {checkout}/{{catalogs,configs,inputs}} exists; "
                        f"reinstall batsusp, or set {ENV_VAR} to a folder with catalogs/, configs/ and inputs/")
 
