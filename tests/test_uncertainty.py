@@ -120,11 +120,20 @@ def test_tolerance_zero_is_the_nominal_verdict(tmp_path):
     assert df["feasible"].any() and not df["feasible"].all()  # both verdicts are tested
     assert (df["p_feasible"] == df["feasible"].astype(float)).all()
     assert (df["feasible_robust"] == df["feasible"]).all()
+    # the samples of a design the nominal run refused stop at their failure (shocks): their
+    # extremes are the nominal run's up to there, the others' the nominal run's whole record
+    cut = df["samples_cut"] > 0
+    assert cut.any() and not df.loc[cut, "feasible"].any() and (df.loc[cut, "input_kind"] == "shock").all()
+    assert (df.loc[cut, "samples_cut"] == df.loc[cut, "samples_used"]).all()
+    whole, part = df[~cut], df[cut]
     for m in ("shear", "roll", "comp", "tension"):
-        assert np.array_equal(df[f"worst_iso_{m}_frac"], df[f"max_iso_{m}_frac"])
+        assert np.array_equal(whole[f"worst_iso_{m}_frac"], whole[f"max_iso_{m}_frac"])
+        assert (part[f"worst_iso_{m}_frac"] <= part[f"max_iso_{m}_frac"]).all()
     for g in ("x", "y", "top", "bottom"):
-        assert np.array_equal(df[f"worst_clearance_{g}_in"], df[f"min_clearance_{g}_in"])
-        assert np.array_equal(df[f"worst_bump_strain_{g}"], df[f"max_bump_strain_{g}"], equal_nan=True)
+        assert np.array_equal(whole[f"worst_clearance_{g}_in"], whole[f"min_clearance_{g}_in"])
+        assert np.array_equal(whole[f"worst_bump_strain_{g}"], whole[f"max_bump_strain_{g}"], equal_nan=True)
+        assert (part[f"worst_clearance_{g}_in"] >= part[f"min_clearance_{g}_in"]).all()
+        assert not (part[f"worst_bump_strain_{g}"] > part[f"max_bump_strain_{g}"]).any()
     assert df["fragile_to"].isna().all()
 
 
@@ -287,3 +296,56 @@ def test_sequential_sampling_decides_as_full_sampling_does(bare, near_the_line):
             assert c["worst_iso_comp_frac"] == max(r["max_iso_comp_frac"] for r in rows[:n])
             assert decided(int(o[:n].sum()), n, 32, 0.6, confidence)
             assert not any(decided(int(o[:k].sum()), k, 32, 0.6, confidence) for k in range(2, n, 2))
+
+
+def test_samples_cut_at_their_failure_decide_as_whole_records_do(bare, near_the_line):
+    """The screen (``nominal`` False: every sample of the design stops at the look after it
+    fails) against every sample run over its whole record (``near_the_line``'s brute force):
+    ``feasible_robust``, ``p_feasible`` and ``samples_used`` are those of the whole records,
+    at 95 % and with confidence 1, and every sample the screen cut had failed; a cut sample's
+    extremes stop at its cut, so ``worst_*`` may only be smaller (and equal where none was cut)."""
+    from batsusp.sweep.robust import robust_columns
+
+    inputs, unc, per_sample = near_the_line
+    ok = [np.array([r["feasible"] for r in rows]) for rows in per_sample]
+    stop_all = [False] * len(inputs)
+    full = robust_columns([bare], inputs, UncertaintyConfig(**unc, batch=32), nominal=stop_all)
+    assert [c["p_feasible"] for c in full] == [o.mean() for o in ok]
+    assert sum(c["samples_cut"] for c in full) > 0.25 * 32 * len(inputs)
+    for confidence in (0.95, 1.0):
+        cfg = UncertaintyConfig(**unc, confidence=confidence)
+        whole = robust_columns([bare], inputs, cfg)
+        cut = robust_columns([bare], inputs, cfg, nominal=stop_all)
+        assert [c["feasible_robust"] for c in cut] == [c["feasible_robust"] for c in full]
+        assert sum(c["samples_cut"] for c in cut) > 0 and sum(c["samples_cut"] for c in whole) == 0
+        for c, w, o, rows in zip(cut, whole, ok, per_sample):
+            n = c["samples_used"]
+            assert n == w["samples_used"] and c["p_feasible"] == w["p_feasible"] == o[:n].mean()
+            assert c["samples_cut"] <= n - o[:n].sum()  # only failed samples are cut
+            assert w["worst_iso_comp_frac"] == max(r["max_iso_comp_frac"] for r in rows[:n])
+            assert c["worst_iso_comp_frac"] <= w["worst_iso_comp_frac"]
+            if c["samples_cut"] == 0:
+                assert c["worst_iso_comp_frac"] == w["worst_iso_comp_frac"]
+
+
+def test_screen_stops_only_samples_that_fail_over_the_whole_record(bare, near_the_line):
+    """:func:`batsusp.sweep.robust._screen` of each input's 32 samples: each sample it stops is
+    infeasible over its whole record (``evaluate_designs``), stopped at a look before the
+    record's end, with extremes no larger than the whole record's; under the pulse that fails
+    every sample (120 % of the travel, at its peak, well before the last look) it stops all."""
+    from batsusp.sweep.robust import _screen
+
+    inputs, unc, per_sample = near_the_line
+    samples, _, _ = sample_designs(bare, UncertaintyConfig(**unc), ("shock",))
+    stopped_total = 0
+    for inp, rows in zip(inputs, per_sample):
+        stopped = _screen(samples, inp)
+        stopped_total += len(stopped)
+        for j, r in stopped.items():
+            assert not rows[j]["feasible"] and not r["feasible"]
+            assert 0 < r["cut_at_s"] < inp.duration_s
+            assert r["max_iso_comp_frac"] <= rows[j]["max_iso_comp_frac"]
+            assert r["peak_accel_z_g"] <= rows[j]["peak_accel_z_g"]
+        if not any(r["feasible"] for r in rows):
+            assert len(stopped) == 32
+    assert stopped_total > 0.25 * 32 * len(inputs)
