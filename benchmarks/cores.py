@@ -4,19 +4,23 @@
 time domain; ``--designs 2`` keeps the first two damping values, ``--length-s`` sets the record)
 swept by :func:`batsusp.run_sweep` on 1 worker and on 2, alternating, best of ``--repeats``, in
 one process, compile excluded (a short warm-up sweep first). One chunk: with fewer chunks than
-workers the chunk's kernel takes the idle cores (:class:`batsusp.sweep.LocalExecutor`). Writes
-``benchmarks/results_cores.json``.
+workers the chunk takes the idle cores (:class:`batsusp.sweep.LocalExecutor`), its vibration
+runs as tasks on them (:func:`batsusp.sweep.vibration._schedule`). The rows of 1 and 2 workers
+are compared (equal in every column). Prints the table with the load average (1 min) before
+and after each case; writes ``benchmarks/results_cores.json``.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -24,7 +28,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from run import machine  # noqa: E402
 
-from batsusp.sweep import run_sweep  # noqa: E402
+from batsusp.sweep import read_results, run_sweep  # noqa: E402
 
 CONFIG = ROOT / "benchmarks" / "configs" / "long3.yaml"
 
@@ -38,6 +42,12 @@ def _config(tmp: Path, length_s: float, designs: int) -> Path:
     return path
 
 
+def _same_rows(a: Path, b: Path) -> bool:
+    ra, rb = (read_results(p).sort_values(["design_id", "input"]).reset_index(drop=True) for p in (a, b))
+    return all(all(np.array_equal(x, y, equal_nan=True) for x, y in zip(ra[c], rb[c])) if ra[c].dtype == object
+               else ra[c].equals(rb[c]) for c in ra.columns)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--length-s", type=float, default=300.0)
@@ -48,20 +58,29 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         run_sweep(_config(tmp, 2.0, 1), tmp / "warm", workers=1)  # compile or load the caches
+        run_sweep(_config(tmp, 2.0, 2), tmp / "warm2", workers=2)
         for n in args.designs:
             cfg = _config(tmp, args.length_s, n)
             times = {1: [], 2: []}
+            load = [os.getloadavg()[0]]
             for r in range(args.repeats):
                 for w in (1, 2):
                     t0 = time.perf_counter()
                     run_sweep(cfg, tmp / f"out-{n}-{w}-{r}", workers=w)
                     times[w].append(time.perf_counter() - t0)
+            load.append(os.getloadavg()[0])
             case = {"designs": n, "seconds_1_worker": min(times[1]), "seconds_2_workers": min(times[2]),
-                    "runs_s": times, "speedup": min(times[1]) / min(times[2]), "bound": n / -(-n // 2)}
+                    "runs_s": times, "speedup": min(times[1]) / min(times[2]),
+                    "load_average_1min": {"start": load[0], "end": load[1]},
+                    "rows_equal": _same_rows(tmp / f"out-{n}-1-0", tmp / f"out-{n}-2-0")}
             res["cases"].append(case)
-            print(f"{n} designs, {args.length_s:g}-s record: 1 worker {case['seconds_1_worker']:.2f} s, "
-                  f"2 workers {case['seconds_2_workers']:.2f} s: {case['speedup']:.2f}× (bound {case['bound']:.2f}×)")
     (ROOT / "benchmarks" / "results_cores.json").write_text(json.dumps(res, indent=1))
+    print(f"{res['machine']}; a {args.length_s:g}-s record, best of {args.repeats}")
+    print(f"{'designs':>7s} {'1 worker (s)':>13s} {'2 workers (s)':>14s} {'speedup':>8s} {'load':>11s} {'rows equal':>10s}")
+    for c in res["cases"]:
+        ld = c["load_average_1min"]
+        print(f"{c['designs']:7d} {c['seconds_1_worker']:13.2f} {c['seconds_2_workers']:14.2f} {c['speedup']:7.2f}× "
+              f"{ld['start']:5.2f}–{ld['end']:<5.2f} {str(c['rows_equal']):>10s}")
     return res
 
 

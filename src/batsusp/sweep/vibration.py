@@ -52,67 +52,131 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     sine = spectrum is not None and spectrum.kind == "sine"
     excited = np.abs(inp.accel_m_s2).max(axis=0) > 0
     active = [set() if reuse else set(d.bumps) for d in designs]
-    pending = list(range(n))
-    while pending:
+
+    def runs_of(members) -> list:
+        """The runs of ``members`` (all of one family, or all): one per (isolator design,
+        substeps, active groups), the unit a run is shared by."""
         groups: dict = {}
-        for i in pending:
+        for i in members:
             key = (keys[i][0], substeps[i], tuple((g, keys[i][1][g]) for g in sorted(active[i])))
             groups.setdefault(key, []).append(i)
-        runs = list(groups.values())
+        return list(groups.values())
+
+    def run(part) -> list:
+        """Simulate the runs ``part`` as one batch, fill ``results`` of the members they
+        settle; returns the members whose probes show another group engaging (to run again)."""
         still = []
-        for start in range(0, len(runs), VIB_BATCH):
-            part = runs[start:start + VIB_BATCH]
-            reps, probes, maps = [], [], []
-            for members in part:
-                d0 = designs[members[0]]
-                reps.append(dataclasses.replace(d0, bumps={g: b for g, b in d0.bumps.items() if g in active[members[0]]}))
-                index: dict = {}
-                rows, member_map = [], []
-                for m in members:
-                    arr = full[m]
-                    idle = [j for j, (face, _) in enumerate(arr.bump_labels) if _group_of(face) not in active[m]]
-                    idx = []
-                    for j in idle:
-                        b = arr.bumps[j]
-                        k = (b["x_m"], b["y_m"], b["z_m"], b["axis"], b["sigma"])  # a kernel.PROBE record
-                        if k not in index:
-                            index[k] = len(rows)
-                            rows.append(k)
-                        idx.append(index[k])
-                    member_map.append((np.array(idx, dtype=int), arr.bumps["engage_m"][idle],
-                                       [_group_of(arr.bump_labels[j][0]) for j in idle]))
-                probes.append(np.array(rows, dtype=kernel.PROBE))
-                maps.append(member_map)
-            batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes,
-                               substeps=[substeps[members[0]] for members in part])
-            r = run_batch(batch, inp, keep_history=True, window=window)
-            for k, members in enumerate(part):
-                with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
-                    iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
-                                                                     input_psd=(f_in, p_in)).db, np.nan)
-                stats = _record_stats(r.hist_g[k], inp, (f_in, p_in), iso_hz, duration_s, sine)
-                labels = batch.arrays[k].bump_labels
-                rep_pen = dict(zip(labels, r.pen_max_m[k, : batch.n_bump[k]]))
-                rep_col = {label: j for j, label in enumerate(labels)}
-                for m, (idx, eng, groups_of) in zip(members, maps[k]):
-                    reach = r.probe_max_m[k, idx] if idx.size else np.zeros(0)
-                    newly = {g for g, hit in zip(groups_of, reach > eng) if hit}
-                    if newly:
-                        active[m] |= newly
-                        still.append(m)
-                        continue
-                    pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
-                    shared = len(members) > 1 or active[m] != set(designs[m].bumps)
-                    win = None
-                    if window > 0:  # an element of a group the shared run left out never touched: 0
-                        wp = np.zeros((r.win_met.shape[1], len(full[m].bump_labels)))
-                        for j, label in enumerate(full[m].bump_labels):
-                            if label in rep_col:
-                                wp[:, j] = r.win_pen_m[k, :, rep_col[label]]
-                        win = (r.win_met[k], wp, r.win_state[k])
-                    results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, stats, win)
-        pending = still
+        reps, probes, maps = [], [], []
+        for members in part:
+            d0 = designs[members[0]]
+            reps.append(dataclasses.replace(d0, bumps={g: b for g, b in d0.bumps.items() if g in active[members[0]]}))
+            index: dict = {}
+            rows, member_map = [], []
+            for m in members:
+                arr = full[m]
+                idle = [j for j, (face, _) in enumerate(arr.bump_labels) if _group_of(face) not in active[m]]
+                idx = []
+                for j in idle:
+                    b = arr.bumps[j]
+                    k = (b["x_m"], b["y_m"], b["z_m"], b["axis"], b["sigma"])  # a kernel.PROBE record
+                    if k not in index:
+                        index[k] = len(rows)
+                        rows.append(k)
+                    idx.append(index[k])
+                member_map.append((np.array(idx, dtype=int), arr.bumps["engage_m"][idle],
+                                   [_group_of(arr.bump_labels[j][0]) for j in idle]))
+            probes.append(np.array(rows, dtype=kernel.PROBE))
+            maps.append(member_map)
+        batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes,
+                           substeps=[substeps[members[0]] for members in part])
+        r = run_batch(batch, inp, keep_history=True, window=window)
+        for k, members in enumerate(part):
+            iso_db = stats = None  # computed for the first member the run settles (none: not at all)
+            labels = batch.arrays[k].bump_labels
+            rep_pen = dict(zip(labels, r.pen_max_m[k, : batch.n_bump[k]]))
+            rep_col = {label: j for j, label in enumerate(labels)}
+            for m, (idx, eng, groups_of) in zip(members, maps[k]):
+                reach = r.probe_max_m[k, idx] if idx.size else np.zeros(0)
+                newly = {g for g, hit in zip(groups_of, reach > eng) if hit}
+                if newly:
+                    active[m] |= newly
+                    still.append(m)
+                    continue
+                if stats is None:
+                    with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
+                        iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
+                                                                         input_psd=(f_in, p_in)).db, np.nan)
+                    stats = _record_stats(r.hist_g[k], inp, (f_in, p_in), iso_hz, duration_s, sine)
+                pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
+                shared = len(members) > 1 or active[m] != set(designs[m].bumps)
+                win = None
+                if window > 0:  # an element of a group the shared run left out never touched: 0
+                    wp = np.zeros((r.win_met.shape[1], len(full[m].bump_labels)))
+                    for j, label in enumerate(full[m].bump_labels):
+                        if label in rep_col:
+                            wp[:, j] = r.win_pen_m[k, :, rep_col[label]]
+                    win = (r.win_met[k], wp, r.win_state[k])
+                results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, stats, win)
+        return still
+
+    _schedule(runs_of(range(n)), run, runs_of, [(keys[i][0], substeps[i]) for i in range(n)])
     return results
+
+
+def _schedule(first: list, run, runs_of, family: list) -> None:
+    """Run ``first`` (lists of members) and what they lead to: ``run(part)`` simulates a list
+    of runs and returns the members to run again, ``runs_of(members)`` groups those into runs.
+
+    Runs share only within a family (``family[i]``: design i's isolator design and substeps,
+    the head of every run's key), so each family's next runs are grouped from its members
+    left over once all its runs of the round are done: the same runs as rounds over all the
+    designs at once, whatever the order. On one thread (numba's count in this thread, set by
+    :class:`batsusp.sweep.LocalExecutor`) the runs go in rounds, :data:`VIB_BATCH` a batch;
+    on more, each run is a task of its own on a thread of its own (its kernel on one core), and
+    a family's next round starts as soon as its own runs are done: the three designs of a
+    long record run their two rounds as six tasks, not as two rounds of three on two cores
+    (docs/performance.md, "Every core busy")."""
+    import numba
+
+    threads = numba.get_num_threads()
+    if threads <= 1:
+        todo = first
+        while todo:
+            still = []
+            for start in range(0, len(todo), VIB_BATCH):
+                still += run(todo[start:start + VIB_BATCH])
+            todo = runs_of(still)
+        return
+    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+
+    def task(members):
+        numba.set_num_threads(1)
+        return run([members])
+
+    open_runs: dict = {}  # family -> its runs in flight
+    left: dict = {}  # family -> members to run again once its runs in flight are done
+    with ThreadPoolExecutor(threads, thread_name_prefix="batsusp-vibration") as pool:
+        pending = set()
+
+        def submit(members):
+            f = family[members[0]]
+            open_runs[f] = open_runs.get(f, 0) + 1
+            fut = pool.submit(task, members)
+            fut.family = f
+            pending.add(fut)
+
+        for members in first:
+            submit(members)
+        while pending:
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in done:
+                pending.discard(fut)
+                f = fut.family
+                left.setdefault(f, []).extend(fut.result())
+                open_runs[f] -= 1
+                if open_runs[f] == 0 and left[f]:
+                    for members in runs_of(left.pop(f)):
+                        submit(members)
 
 
 def _record_stats(hist_g, inp: TrayInput, input_psd, iso_hz, duration_s, sine: bool) -> dict:
