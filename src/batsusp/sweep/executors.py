@@ -83,10 +83,14 @@ class LocalExecutor:
     Notes
     -----
     A sweep with fewer chunks than workers (a handful of designs, or one long test) would leave
-    workers idle: each chunk's kernel then gets the idle workers' cores as threads of its own
-    (it runs its designs in parallel, one design per thread), ``workers // chunks`` each. A
-    design's run is one trajectory and cannot be split, so n designs on w cores scale by
-    n / ⌈n / w⌉ at best: 2 designs on 2 cores 2×, 3 designs 1.5× (benchmarks/README.md).
+    workers idle: each chunk then gets the idle workers' cores as threads of its own,
+    ``workers // chunks`` each (numba's thread count in the chunk's thread). Its kernel calls
+    run their designs in parallel, one design per thread, and its vibration runs go as tasks,
+    one run per thread, each isolator design's next round (the variants whose probes show a
+    stop engaging) as soon as its own runs are done
+    (:func:`batsusp.sweep.vibration._schedule`): three designs under a long record run their six
+    runs as six tasks on two cores instead of two rounds of three, where one design's run, one
+    trajectory, bounded the round at 1.5× (benchmarks/README.md, "Every core busy").
     """
 
     def __init__(self, workers: int | None = None):

@@ -11,6 +11,13 @@ lies wholly on one side of ``p_required``). A design far from ``p_required`` sto
 samples; the rows say how many ran (``samples_used``) and the interval (``p_feasible_lo``,
 ``p_feasible_hi``).
 
+A sample that has failed stops there (:func:`_screen`): under a shock, for a design whose
+nominal run failed, the record runs in blocks and a sample whose verdict on the record so far
+fails leaves the batch; every dynamic rule of a shock reads running extremes, so the verdict,
+``p_feasible`` and ``feasible_robust`` are those of the whole record, while the stopped
+sample's extremes (``worst_*``) are those up to its stop (``samples_cut`` counts them;
+docs/model.md §16.2).
+
 The draws of a design are seeded by the config's seed and its *isolator design* (the design
 parameters without the stops, :func:`_isolator_key`): the stop variants of one isolator design
 see the same draws (common random numbers), so their samples share vibration runs exactly as
