@@ -42,10 +42,17 @@ def _config(tmp: Path, length_s: float, designs: int) -> Path:
     return path
 
 
+def _same(x, y) -> bool:
+    if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+        x, y = np.asarray(x), np.asarray(y)
+        return np.array_equal(x, y, equal_nan=x.dtype.kind == "f" and y.dtype.kind == "f")
+    return x == y or (x != x and y != y) or (x is None and y is None)
+
+
 def _same_rows(a: Path, b: Path) -> bool:
+    """Whether two datasets hold equal rows in every column (NaN equal to NaN)."""
     ra, rb = (read_results(p).sort_values(["design_id", "input"]).reset_index(drop=True) for p in (a, b))
-    return all(all(np.array_equal(x, y, equal_nan=True) for x, y in zip(ra[c], rb[c])) if ra[c].dtype == object
-               else ra[c].equals(rb[c]) for c in ra.columns)
+    return list(ra.columns) == list(rb.columns) and all(_same(x, y) for c in ra.columns for x, y in zip(ra[c], rb[c]))
 
 
 def main(argv=None):
