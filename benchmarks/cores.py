@@ -6,8 +6,10 @@ swept by :func:`batsusp.run_sweep` on 1 worker and on 2, alternating, best of ``
 one process, compile excluded (a short warm-up sweep first). One chunk: with fewer chunks than
 workers the chunk takes the idle cores (:class:`batsusp.sweep.LocalExecutor`), its vibration
 runs as tasks on them (:func:`batsusp.sweep.vibration._schedule`). The rows of 1 and 2 workers
-are compared (equal in every column). Prints the table with the load average (1 min) before
-and after each case; writes ``benchmarks/results_cores.json``.
+are compared (equal in every column). Then the ceiling: the kernel alone on two designs in one
+batch on 1 and 2 threads (perfectly parallel work: what the machine gives a second core at the
+time). Prints the table with the load average (1 min) before and after each case; writes
+``benchmarks/results_cores.json``.
 """
 
 from __future__ import annotations
@@ -40,6 +42,33 @@ def _config(tmp: Path, length_s: float, designs: int) -> Path:
     path = tmp / f"long-{length_s:g}-{designs}.yaml"
     path.write_text(yaml.safe_dump(data))
     return path
+
+
+def _ceiling(tmp: Path, repeats: int) -> dict:
+    """What the machine gives a second core now: the kernel alone on two of the designs in one
+    batch (20 s of the record, each design one thread), on 1 thread and on 2, alternating, best
+    of ``repeats``: perfectly parallel work, so its ratio is the most any sweep can scale by."""
+    import numba
+
+    from batsusp.model.design import stiffness_set_for
+    from batsusp.sweep import make_batch, plan_sweep, run_batch
+
+    plan = plan_sweep(_config(tmp, 20.0, 2))
+    inp, designs = plan.inputs[0], plan.space.designs(0, 2)
+    batch = make_batch(designs, [stiffness_set_for(d, inp.kind) for d in designs])
+    times = {1: [], 2: []}
+    before = numba.get_num_threads()
+    try:
+        for _ in range(repeats):
+            for w in (1, 2):
+                numba.set_num_threads(w)
+                t0 = time.perf_counter()
+                run_batch(batch, inp)
+                times[w].append(time.perf_counter() - t0)
+    finally:
+        numba.set_num_threads(before)
+    return {"seconds_1_thread": min(times[1]), "seconds_2_threads": min(times[2]), "runs_s": times,
+            "speedup": min(times[1]) / min(times[2])}
 
 
 def _same(x, y) -> bool:
@@ -81,6 +110,7 @@ def main(argv=None):
                     "load_average_1min": {"start": load[0], "end": load[1]},
                     "rows_equal": _same_rows(tmp / f"out-{n}-1-0", tmp / f"out-{n}-2-0")}
             res["cases"].append(case)
+        res["ceiling"] = _ceiling(tmp, args.repeats)
     (ROOT / "benchmarks" / "results_cores.json").write_text(json.dumps(res, indent=1))
     print(f"{res['machine']}; a {args.length_s:g}-s record, best of {args.repeats}")
     print(f"{'designs':>7s} {'1 worker (s)':>13s} {'2 workers (s)':>14s} {'speedup':>8s} {'load':>11s} {'rows equal':>10s}")
@@ -88,6 +118,9 @@ def main(argv=None):
         ld = c["load_average_1min"]
         print(f"{c['designs']:7d} {c['seconds_1_worker']:13.2f} {c['seconds_2_workers']:14.2f} {c['speedup']:7.2f}× "
               f"{ld['start']:5.2f}–{ld['end']:<5.2f} {str(c['rows_equal']):>10s}")
+    c = res["ceiling"]
+    print(f"ceiling: the kernel alone, 2 designs in one batch, 1 thread {c['seconds_1_thread']:.2f} s, "
+          f"2 threads {c['seconds_2_threads']:.2f} s: {c['speedup']:.2f}× (what this machine gives a second core now)")
     return res
 
 

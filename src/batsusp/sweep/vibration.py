@@ -44,7 +44,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     """
     n = len(designs)
     results = [None] * n
-    f_in, p_in = _input_psd(inp)
+    input_psd = _lazy(lambda: _input_psd(inp))  # on the first run that needs it (a task, beside another's kernel)
     iso_hz = sorted({d.requirements.isolation_hz for d in designs
                      if d.requirements is not None and d.requirements.needs_isolation})
     spectrum = input_spectrum(inp)
@@ -105,8 +105,8 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                 if stats is None:
                     with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
                         iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
-                                                                         input_psd=(f_in, p_in)).db, np.nan)
-                    stats = _record_stats(r.hist_g[k], inp, (f_in, p_in), iso_hz, duration_s, sine)
+                                                                         input_psd=input_psd()).db, np.nan)
+                    stats = _record_stats(r.hist_g[k], inp, input_psd(), iso_hz, duration_s, sine)
                 pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
                 shared = len(members) > 1 or active[m] != set(designs[m].bumps)
                 win = None
@@ -196,6 +196,20 @@ def _record_stats(hist_g, inp: TrayInput, input_psd, iso_hz, duration_s, sine: b
 
 
 _INPUT_PSDS: dict = {}
+
+
+def _lazy(make):
+    """``make()`` once, on the first call of what this returns, from any thread."""
+    import threading
+
+    lock, box = threading.Lock(), []
+
+    def get():
+        with lock:
+            if not box:
+                box.append(make())
+            return box[0]
+    return get
 
 
 def _input_psd(inp: TrayInput):
