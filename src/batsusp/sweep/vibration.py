@@ -91,7 +91,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                            substeps=[substeps[members[0]] for members in part])
         r = run_batch(batch, inp, keep_history=True, window=window)
         for k, members in enumerate(part):
-            iso_db = stats = None  # computed for the first member the run settles (none: not at all)
+            iso_db = st = None  # computed for the first member the run settles (none: not at all)
             labels = batch.arrays[k].bump_labels
             rep_pen = dict(zip(labels, r.pen_max_m[k, : batch.n_bump[k]]))
             rep_col = {label: j for j, label in enumerate(labels)}
@@ -102,11 +102,11 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                     active[m] |= newly
                     still.append(m)
                     continue
-                if stats is None:
+                if st is None:
                     with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
                         iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
                                                                          input_psd=input_psd()).db, np.nan)
-                    stats = _record_stats(r.hist_g[k], inp, input_psd(), iso_hz, duration_s, sine)
+                    st = _record_stats(r.hist_g[k], inp, input_psd(), iso_hz, duration_s, sine)
                 pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
                 shared = len(members) > 1 or active[m] != set(designs[m].bumps)
                 win = None
@@ -116,7 +116,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                         if label in rep_col:
                             wp[:, j] = r.win_pen_m[k, :, rep_col[label]]
                     win = (r.win_met[k], wp, r.win_state[k])
-                results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, stats, win)
+                results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, st, win)
         return still
 
     _schedule(runs_of(range(n)), run, runs_of, [(keys[i][0], substeps[i]) for i in range(n)])
