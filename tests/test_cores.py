@@ -7,8 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from batsusp.sweep import evaluate_designs, plan_sweep
-from batsusp.sweep import vibration as vib
+from batsusp.sweep import evaluate_designs, plan_sweep, vibration as vib
 
 from conftest import TESTS
 
