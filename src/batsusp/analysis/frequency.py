@@ -12,6 +12,8 @@ import numpy as np
 from ..core.errors import BatsuspError
 from ..inputs.tray import psd_at
 from ..model.design import stiffness_set_for
+from ..core.units import IN_M
+from ..model.geometry import GROUPS
 from .linear import AXES, LinearSystem, linear_system
 from .random_vibration import peak_factor, random_response, trapezoid_weights
 from .sine import sine_response
@@ -167,6 +169,59 @@ def _band_ratio_db(f, s_out, s_in, at_hz: float):
         return np.where(p_in > 0, 10 * np.log10(p_out / np.where(p_in > 0, p_in, 1.0)), np.nan)
 
 
+#: the reason a design whose linear answer does not hold (:func:`batsusp.analysis.linear.linear_valid`) is refused
+NOT_LINEAR_REASON = ("frequency method: not linear (an expected peak passes the damping breakpoint or a stop's "
+                     "engage distance, or puts an isolator in tension); use method: auto or time")
+
+
+def _linear_answer(designs: list, spectrum: Spectrum, isolation_hz: float, system: LinearSystem | None) -> dict:
+    """What the verdicts read of the designs' linear response and limits, as arrays over the designs.
+
+    ``peak``, ``grms`` (n, 3) (grms NaN for a sine); ``iso_db`` (n, 3) at ``isolation_hz``;
+    ``req_db`` (n, 3) at each design's requirements' ``isolation_hz`` (``iso_db`` without
+    requirements); ``iso`` (n, 4) the isolator extremes the verdict takes (|δx|, |δy|, s, −s);
+    ``corner`` (n, 3) the corners' peak |δ| per axis; ``valid`` (n,) :func:`linear_valid`;
+    ``travel`` (n, 4), ``clearance`` (n, 4) and ``shear_axis`` (n,) of the LinearSystem. A
+    config's stiffness (shock on some designs) is one system per stiffness set, the arrays in
+    the designs' order.
+    """
+    sets = [stiffness_set_for(d, "vibration") for d in designs]
+    if system is None and len(set(sets)) > 1:
+        by = {st: [i for i, s in enumerate(sets) if s == st] for st in dict.fromkeys(sets)}
+        parts = {st: _linear_answer([designs[i] for i in idx], spectrum, isolation_hz, None) for st, idx in by.items()}
+        some = next(iter(parts.values()))
+        out = {k: np.empty((len(designs), *v.shape[1:]), dtype=v.dtype) for k, v in some.items()}
+        for st, idx in by.items():
+            for k, v in parts[st].items():
+                out[k][idx] = v
+        return out
+    system = system if system is not None else linear_system(designs, sets[0])
+    if spectrum.kind == "random":
+        res = random_response(system, spectrum.freq_hz, spectrum.level, spectrum.duration_s)
+        stat, s_out, s_in = "expected_peak", res["response_psd_g2_hz"], spectrum.level
+        peak = np.column_stack([res[f"expected_peak_accel_{a}_g"] for a in AXES])
+        grms = np.column_stack([res[f"response_grms_{a}"] for a in AXES])
+    else:
+        res = sine_response(system, spectrum.freq_hz, spectrum.level)
+        stat, s_out, s_in = "max_amplitude", res["accel_amplitude_g"] ** 2, spectrum.level**2
+        peak = np.column_stack([res[f"max_accel_amplitude_{a}_g"] for a in AXES])
+        grms = np.full_like(peak, np.nan)
+    iso_db = _band_ratio_db(spectrum.freq_hz, s_out, s_in, isolation_hz)
+    req_db = iso_db.copy()
+    at_hz = [d.requirements.isolation_hz if d.requirements is not None else isolation_hz for d in designs]
+    for f in set(at_hz) - {isolation_hz}:
+        mine = np.array([h == f for h in at_hz])
+        req_db[mine] = _band_ratio_db(spectrum.freq_hz, s_out, s_in, f)[mine]
+    sh = system.shear_axis == 0
+    iso = np.column_stack([np.where(sh, res[f"iso_shear_{stat}_m"], res[f"iso_roll_{stat}_m"]),
+                           np.where(sh, res[f"iso_roll_{stat}_m"], res[f"iso_shear_{stat}_m"]),
+                           res[f"iso_comp_{stat}_m"], res[f"iso_tension_{stat}_m"]])
+    corner = np.column_stack([res[f"corner_{stat}_{a}_m"] for a in AXES])
+    return {"peak": peak, "grms": grms, "iso_db": iso_db, "req_db": req_db, "iso": iso, "corner": corner,
+            "valid": res["linear_valid"], "travel": system.travel_m, "clearance": system.clearance_m,
+            "shear_axis": system.shear_axis}
+
+
 def verdicts(designs, inp, spectrum: Spectrum | None = None, isolation_hz: float = 35.0,
              system: LinearSystem | None = None) -> list[dict]:
     """The frequency method's verdict on each design under one vibration input.
@@ -197,8 +252,9 @@ def verdicts(designs, inp, spectrum: Spectrum | None = None, isolation_hz: float
     The expected peaks enter the verdict as symmetric extremes: an isolator's ±peak along x
     and y, s = D_static ± peak in z, a corner's ±peak along each axis; stops stay unengaged,
     so silicone strain is 0. Where :func:`linear_valid` is false the linear answer does not
-    hold and the verdict says so as a reason ("frequency method: not linear …"); method
-    ``auto`` runs the time domain for exactly those designs instead.
+    hold and the verdict says so as a reason (:data:`NOT_LINEAR_REASON`); method ``auto`` runs
+    the time domain for exactly those designs instead. :func:`verdict_columns` gives the same
+    verdicts as columns (what a sweep's rows read).
 
     Examples
     --------
@@ -216,52 +272,134 @@ def verdicts(designs, inp, spectrum: Spectrum | None = None, isolation_hz: float
     from ..model.requirements import Response
 
     designs = list(designs)
-    spectrum = spectrum or input_spectrum(inp)
-    if spectrum is None:
-        raise BatsuspError(f"input {inp.name}: the frequency method needs a vibration input given by its spectrum")
-    sets = {stiffness_set_for(d, "vibration") for d in designs}
-    if len(sets) > 1 and system is None:  # a config's stiffness: shock on some designs: one batch per set, in order
-        by = {st: [i for i, d in enumerate(designs) if stiffness_set_for(d, "vibration") == st] for st in sets}
-        parts = {st: verdicts([designs[i] for i in idx], inp, spectrum, isolation_hz) for st, idx in by.items()}
-        out = [None] * len(designs)
-        for st, idx in by.items():
-            for i, r in zip(idx, parts[st]):
-                out[i] = r
-        return out
-    system = system if system is not None else linear_system(designs, sets.pop())
-    if spectrum.kind == "random":
-        res = random_response(system, spectrum.freq_hz, spectrum.level, spectrum.duration_s)
-        stat, s_out, s_in = "expected_peak", res["response_psd_g2_hz"], spectrum.level
-        peak = np.column_stack([res[f"expected_peak_accel_{a}_g"] for a in AXES])
-        grms = np.column_stack([res[f"response_grms_{a}"] for a in AXES])
-    else:
-        res = sine_response(system, spectrum.freq_hz, spectrum.level)
-        stat, s_out, s_in = "max_amplitude", res["accel_amplitude_g"] ** 2, spectrum.level**2
-        peak = np.column_stack([res[f"max_accel_amplitude_{a}_g"] for a in AXES])
-        grms = np.full_like(peak, np.nan)
-    iso_db = _band_ratio_db(spectrum.freq_hz, s_out, s_in, isolation_hz)
-    at_hz = {d.requirements.isolation_hz for d in designs if d.requirements is not None} - {isolation_hz}
-    req_db = {f: _band_ratio_db(spectrum.freq_hz, s_out, s_in, f) for f in at_hz}
-    req_db[isolation_hz] = iso_db
-    sh = system.shear_axis == 0
-    ax_x = np.where(sh, res[f"iso_shear_{stat}_m"], res[f"iso_roll_{stat}_m"])
-    ax_y = np.where(sh, res[f"iso_roll_{stat}_m"], res[f"iso_shear_{stat}_m"])
-    comp = res[f"iso_comp_{stat}_m"]
-    tens = res[f"iso_tension_{stat}_m"]
-    corner = np.column_stack([res[f"corner_{stat}_{a}_m"] for a in AXES])
-    valid = res["linear_valid"]
+    spectrum = _spectrum_of(inp, spectrum)
+    ans = _linear_answer(designs, spectrum, isolation_hz, system)
+    peak, grms, iso, corner, valid = ans["peak"], ans["grms"], ans["iso"], ans["corner"], ans["valid"]
     out = []
     for i, d in enumerate(designs):
         strain = {g: (None if b.is_linear else 0.0) for g, b in d.bumps.items()}
         cx, cy, cz = corner[i]
-        r = req_db[d.requirements.isolation_hz][i] if d.requirements is not None else iso_db[i]
-        response = Response("vibration", random=spectrum.kind == "random", peak_accel_g=peak[i], isolation_db=r,
-                            response_grms_g=grms[i])
-        v = verdict(d, (ax_x[i], ax_y[i], comp[i], tens[i]), (cx, -cx, cy, -cy, cz, -cz), strain, response=response)
+        response = Response("vibration", random=spectrum.kind == "random", peak_accel_g=peak[i],
+                            isolation_db=ans["req_db"][i], response_grms_g=grms[i])
+        v = verdict(d, tuple(iso[i]), (cx, -cx, cy, -cy, cz, -cz), strain, response=response)
         if not valid[i]:
-            v["reasons"].append("frequency method: not linear (an expected peak passes the damping breakpoint or a "
-                                "stop's engage distance, or puts an isolator in tension); use method: auto or time")
+            v["reasons"].append(NOT_LINEAR_REASON)
             v["feasible"] = False
         out.append({"verdict": v, "method": "frequency", "linear_valid": bool(valid[i]), "peak_accel_g": peak[i],
-                    "expected_peak_accel_g": peak[i], "response_grms_g": grms[i], "isolation_db": iso_db[i]})
+                    "expected_peak_accel_g": peak[i], "response_grms_g": grms[i], "isolation_db": ans["iso_db"][i]})
     return out
+
+
+def _spectrum_of(inp, spectrum: Spectrum | None) -> Spectrum:
+    spectrum = spectrum or input_spectrum(inp)
+    if spectrum is None:
+        raise BatsuspError(f"input {inp.name}: the frequency method needs a vibration input given by its spectrum")
+    return spectrum
+
+
+#: the walls of :func:`batsusp.model.feasibility.verdict`'s clearances, in its order: (wall,
+#: column of the LinearSystem's ``clearance_m``, corner axis); with symmetric extremes ±c
+#: every wall's margin is its clearance less the corners' peak c along its axis
+_VERDICT_WALLS = (("front", 0, 0), ("back", 0, 0), ("right", 1, 1), ("left", 1, 1), ("bottom", 3, 2), ("top", 2, 2))
+
+
+def verdict_columns(designs, inp, spectrum: Spectrum | None = None, isolation_hz: float = 35.0,
+                    system: LinearSystem | None = None) -> dict:
+    """:func:`verdicts` as columns: the same verdicts, judged as arrays over the designs.
+
+    Parameters
+    ----------
+    designs, inp, spectrum, isolation_hz, system
+        As :func:`verdicts`.
+
+    Returns
+    -------
+    dict
+        Per design (n,) arrays ``linear_valid``, ``collision``, ``bottom_out``, ``feasible``
+        (bool), ``max_iso_frac`` and ``min_clearance_in`` (group → (n,) float, the verdict's
+        keys), ``max_bump_strain`` (group → (n,) float: 0 for a silicone stop, NaN for a
+        linear one or none); (n, 3) ``peak_accel_g`` (also ``expected_peak_accel_g``),
+        ``response_grms_g``, ``isolation_db``; lists ``reasons`` (each design's list of
+        strings), ``meets_requirements`` and ``requirement_margins`` (None for a design
+        without requirements).
+
+    Notes
+    -----
+    The rules of :func:`batsusp.model.feasibility.verdict` for a run that did not diverge and
+    has no step plan, with the numbers of :func:`verdicts`: the static rules, a non-finite
+    metric, bottom-out, collision and silicone strain over the rated strain (the stops stay
+    unengaged: strain 0), the requirements, and :data:`NOT_LINEAR_REASON`, each reason in the
+    order and words :func:`verdicts` gives (``tests/test_frequency_rows.py`` holds them equal).
+    The numbers are the same floating-point operations, so the columns are bit for bit the
+    verdicts' values. The rules and texts that need a design's parts (static rules,
+    requirements) are per design; the dynamic checks are arrays.
+
+    Examples
+    --------
+    >>> from batsusp import design_from_config, load_config, load_input
+    >>> e = design_from_config(load_config("stacked_E"))
+    >>> inp = load_input({"type": "random", "axis": "z", "freq_hz": [5, 200], "psd_g2_hz": [3e-4, 3e-4], "length_s": 1})
+    >>> cols = verdict_columns([e, e], inp)
+    >>> cols["feasible"].tolist(), cols["reasons"][0] == verdicts([e], inp)[0]["verdict"]["reasons"]
+    ([False, False], True)
+    """
+    from ..model.feasibility import bottom_out_reason, collision_reason, non_finite_reason, static_rules, strain_reason
+    from ..model.requirements import Response, evaluate, silicone_area_in2
+
+    designs = list(designs)
+    spectrum = _spectrum_of(inp, spectrum)
+    ans = _linear_answer(designs, spectrum, isolation_hz, system)
+    n = len(designs)
+    travel, iso, corner, sh = ans["travel"], ans["iso"], ans["corner"], ans["shear_axis"] == 0
+    # the isolator modes in the verdict's order: the tray axes' (x, y), compression, tension
+    fracs = np.column_stack([iso[:, 0] / travel[:, 0], iso[:, 1] / travel[:, 1],
+                             np.maximum(iso[:, 2], 0.0) / travel[:, 2], np.maximum(iso[:, 3], 0.0) / travel[:, 3]])
+    modes = {"shear": np.where(sh, fracs[:, 0], fracs[:, 1]), "roll": np.where(sh, fracs[:, 1], fracs[:, 0]),
+             "comp": fracs[:, 2], "tension": fracs[:, 3]}
+    walls = np.column_stack([(ans["clearance"][:, c] - corner[:, a]) / IN_M for _, c, a in _VERDICT_WALLS])
+    clearance = {}
+    for g, cols in (("x", (0, 1)), ("y", (2, 3)), ("bottom", (4,)), ("top", (5,))):
+        least = np.full(n, np.inf)
+        for c in cols:  # min(least, wall) as the verdict takes it: a NaN wall leaves the least
+            least = np.where(walls[:, c] < least, walls[:, c], least)
+        clearance[g] = least
+    bottom, collide = fracs >= 1.0, walls <= 0.0
+    unfinite = ~np.isfinite(fracs)
+    unfinite_walls = ~np.isfinite(walls)
+    strain = {g: np.full(n, np.nan) for g in GROUPS}
+    random, valid = spectrum.kind == "random", ans["valid"]
+    reasons, meets, margins = [], [], []
+    names = {0: ("shear", "roll"), 1: ("roll", "shear")}
+    wall_names = [w for w, *_ in _VERDICT_WALLS]
+    for i, d in enumerate(designs):
+        why = [text for _, text in static_rules(d)]
+        silicone = [(g, b.material.max_strain_frac) for g, b in d.bumps.items() if not b.is_linear]
+        for g, _ in silicone:
+            strain[g][i] = 0.0
+        order = (*names[int(not sh[i])], "comp", "tension")
+        if unfinite[i].any() or unfinite_walls[i].any():
+            why.append(non_finite_reason([f"max_iso_{order[k]}_frac" for k in np.flatnonzero(unfinite[i])]
+                                         + [f"min_clearance_{wall_names[k]}_in" for k in np.flatnonzero(unfinite_walls[i])]))
+        if bottom[i].any():
+            why += [bottom_out_reason(order[k], float(fracs[i, k])) for k in np.flatnonzero(bottom[i])]
+        if collide[i].any():
+            why += [collision_reason(wall_names[k], float(walls[i, k])) for k in np.flatnonzero(collide[i])]
+        why += [strain_reason(g, 0.0, limit) for g, limit in silicone if 0.0 > limit]
+        if d.requirements is not None:
+            response = Response("vibration", random=random, peak_accel_g=ans["peak"][i], isolation_db=ans["req_db"][i],
+                                response_grms_g=ans["grms"][i])
+            m, failed = evaluate(d.requirements, response, silicone_area_in2(d))
+            meets.append(not failed)
+            margins.append(m)
+            why += failed
+        else:
+            meets.append(None)
+            margins.append(None)
+        if not valid[i]:
+            why.append(NOT_LINEAR_REASON)
+        reasons.append(why)
+    return {"linear_valid": valid.astype(bool), "max_iso_frac": modes, "min_clearance_in": clearance,
+            "max_bump_strain": strain, "collision": collide.any(axis=1), "bottom_out": bottom.any(axis=1),
+            "feasible": np.array([not r for r in reasons], dtype=bool), "reasons": reasons,
+            "meets_requirements": meets, "requirement_margins": margins, "peak_accel_g": ans["peak"],
+            "expected_peak_accel_g": ans["peak"], "response_grms_g": ans["grms"], "isolation_db": ans["iso_db"]}

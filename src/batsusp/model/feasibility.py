@@ -292,7 +292,7 @@ def verdict(design, iso_extremes, corner_extremes, strain_by_group: dict, *, div
                   **{f"max_bump_strain_{k}": v for k, v in strain_by_group.items() if v is not None}}
         bad = [k for k, v in values.items() if not np.isfinite(v)]
         if bad:
-            reasons.append(f"non-finite metric: {', '.join(bad)}")
+            reasons.append(non_finite_reason(bad))
         reasons += _dynamic_reasons(out)
         collision = any(m <= 0 for m in by_wall.values())
         bottom_out = any(f >= 1.0 for f in modes.values())
@@ -315,12 +315,34 @@ def _dynamic_reasons(summary: dict) -> list[str]:
     reasons = []
     for mode, frac in summary["max_iso_frac"].items():
         if frac >= 1.0:
-            reasons.append(f"isolator bottom-out in {mode}: {100 * frac:.0f} % of rated travel")
+            reasons.append(bottom_out_reason(mode, frac))
     for wall, margin in summary["min_clearance_in_by_wall"].items():
         if margin <= 0.0:
-            reasons.append(f"collision with the {wall} wall: {-margin:.3f} in past the clearance")
+            reasons.append(collision_reason(wall, margin))
     for group, strain in summary["max_bump_strain"].items():
         limit = summary["bump_strain_limit"].get(group)
         if limit is not None and strain is not None and strain > limit:
-            reasons.append(f"bump stop {group} compressed to {100 * strain:.0f} % > rated {100 * limit:.0f} %")
+            reasons.append(strain_reason(group, strain, limit))
     return reasons
+
+
+# the texts of :func:`verdict`'s reasons (also :func:`batsusp.analysis.frequency.verdict_columns`'s)
+
+def non_finite_reason(keys) -> str:
+    """The reason naming the metric columns ``keys`` that are not finite."""
+    return f"non-finite metric: {', '.join(keys)}"
+
+
+def bottom_out_reason(mode: str, frac: float) -> str:
+    """The reason of isolator mode ``mode`` at ``frac`` (≥ 1) of its rated travel."""
+    return f"isolator bottom-out in {mode}: {100 * frac:.0f} % of rated travel"
+
+
+def collision_reason(wall: str, margin_in: float) -> str:
+    """The reason of a corner ``-margin_in`` (in) past ``wall``'s clearance."""
+    return f"collision with the {wall} wall: {-margin_in:.3f} in past the clearance"
+
+
+def strain_reason(group: str, strain: float, limit: float) -> str:
+    """The reason of stop group ``group`` compressed to ``strain`` over its rated ``limit`` (fractions)."""
+    return f"bump stop {group} compressed to {100 * strain:.0f} % > rated {100 * limit:.0f} %"

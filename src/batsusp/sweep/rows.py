@@ -21,7 +21,7 @@ import numpy as np
 
 from ..analysis import signals as analysis
 from ..analysis.extremes import exposure_of, exposure_verdict, window_samples
-from ..analysis.frequency import input_spectrum, linear_system, verdicts
+from ..analysis.frequency import input_spectrum, linear_system, verdict_columns, verdicts
 from ..core.units import IN_M
 from ..inputs.records import DEFAULT_METHOD, TrayInput, has_spectrum
 from ..inputs.standards import exposure_blocks
@@ -213,7 +213,7 @@ def _exposure_columns(row, exposure_s, record_s, basis, v_record, v_upper, peaks
 
 
 def _frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: dict, n_srs: int,
-                   peak_input_g=None) -> dict:
+                   peak_input_g=None, exposure_s=None) -> dict:
     """A row of the frequency method (:func:`batsusp.analysis.frequency.verdicts`), with the columns of
     :func:`metric_row`: the peaks are the expected peaks over the full test (random) or the
     largest steady-state amplitudes (sine), the SRS lists NaN (no record), no stop touched."""
@@ -233,9 +233,62 @@ def _frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: d
     row.update(zip(_ISOLATION_KEYS, np.asarray(result["isolation_db"], dtype=float).tolist()))
     row = _verdict_columns(row, design, design.uses_estimates(stiffness_set), v, "frequency", result["linear_valid"],
                            result["response_grms_g"], result["expected_peak_accel_g"])
-    spectrum = input_spectrum(inp)
-    _exposure_columns(row, spectrum.duration_s, np.nan, "frequency", None, None, None, None, None, None)
+    exposure_s = input_spectrum(inp).duration_s if exposure_s is None else exposure_s
+    _exposure_columns(row, exposure_s, np.nan, "frequency", None, None, None, None, None, None)
     return row
+
+
+def _frequency_rows(designs: list[Design], sets: list[str], inp: TrayInput, cols: dict, which, n_srs: int,
+                    peak_input_g, exposure_s: float) -> dict:
+    """The rows :func:`_frequency_row` gives designs ``which`` (indices), built from the verdicts as
+    columns (:func:`batsusp.analysis.frequency.verdict_columns`): index → row, the same keys in
+    the same order and the same values (``tests/test_frequency_rows.py``). Columns constant
+    over the designs are made once; the SRS lists (NaN) are one read-only array shared by the rows."""
+    which = list(which)
+    if not which:
+        return {}
+    n = len(which)
+    nan_srs = np.full(n_srs, np.nan)
+    nan_srs.flags.writeable = False
+
+    def pick(a):
+        return np.asarray(a)[which].tolist()
+
+    def per_axis(a):
+        return list(np.asarray(a, dtype=float)[which].T.tolist())
+
+    const = [None] * n
+    peak_in = _peak_input(inp, peak_input_g)
+    columns = {"input": [inp.name] * n, "input_kind": [inp.kind] * n, "stiffness_set": [sets[i] for i in which],
+               "d_static_in": [designs[i].d_static_m / IN_M for i in which], "substeps": const, "omega_h": const}
+    columns.update(zip(_AX_KEYS["peak_accel"], per_axis(cols["peak_accel_g"])))
+    columns.update((k, [v] * n) for k, v in zip(_AX_KEYS["peak_input"], peak_in))
+    columns.update((k, [np.nan] * n) for k in _AX_KEYS["srs_max"])
+    columns.update((k, [nan_srs] * n) for k in _AX_KEYS["srs"])
+    columns.update((key, pick(cols["max_bump_strain"][g])) for g, key in _STRAIN_KEYS)
+    columns.update(bump_contact_frac=[0.0] * n, stop_touched=[False] * n)
+    columns.update(zip(_ISOLATION_KEYS, per_axis(cols["isolation_db"])))
+    columns.update((key, pick(cols["max_iso_frac"][m])) for key, m in zip(_ISO_KEYS, ("shear", "roll", "comp", "tension")))
+    columns.update((key, pick(cols["min_clearance_in"][g])) for g, key in _CLEAR_KEYS)
+    columns.update(collision=pick(cols["collision"]), bottom_out=pick(cols["bottom_out"]), diverged=[False] * n,
+                   feasible=pick(cols["feasible"]), reasons=["; ".join(cols["reasons"][i]) for i in which],
+                   silicone_area_in2=[silicone_area_in2(designs[i]) for i in which],
+                   uses_estimates=[designs[i].uses_estimates(sets[i]) for i in which], method=["frequency"] * n,
+                   linear_valid=pick(cols["linear_valid"]))
+    columns.update(zip(_GRMS_KEYS, per_axis(cols["response_grms_g"])))
+    columns.update(zip(_EXPECTED_KEYS, per_axis(cols["expected_peak_accel_g"])))
+    tail: dict = {}
+    _exposure_columns(tail, exposure_s, np.nan, "frequency", None, None, None, None, None, None)
+    keys = list(columns)
+    rows = {}
+    for i, values in zip(which, zip(*columns.values())):
+        row = dict(zip(keys, values))
+        if designs[i].requirements is not None:
+            row["meets_requirements"] = cols["meets_requirements"][i]
+            row.update(cols["requirement_margins"][i])
+        row.update(tail)
+        rows[i] = row
+    return rows
 
 
 def _peak_input(inp, peak_input_g):
@@ -351,10 +404,20 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
             one_set = len(set(sets)) == 1
             if linear_sys is None and one_set:  # one linearisation serves every vibration input
                 linear_sys = linear_system(designs, sets[0])
-            for i, res in enumerate(verdicts(designs, inp, system=linear_sys if one_set else None)):
-                linear[i] = res["linear_valid"]
-                if method == "frequency" or res["linear_valid"]:
-                    freq_rows[i] = _frequency_row(designs[i], sets[i], inp, res, _SRS_FREQS_HZ.size, peak_in)
+            spec = input_spectrum(inp)
+            system = linear_sys if one_set else None
+            if shared:  # the verdicts as arrays, the rows from columns
+                cols = verdict_columns(designs, inp, spec, system=system)
+                linear = cols["linear_valid"].tolist()
+                freq_rows = _frequency_rows(designs, sets, inp, cols, (i for i in range(len(designs))
+                                                                        if method == "frequency" or linear[i]),
+                                            _SRS_FREQS_HZ.size, peak_in, spec.duration_s)
+            else:
+                for i, res in enumerate(verdicts(designs, inp, spec, system=system)):
+                    linear[i] = res["linear_valid"]
+                    if method == "frequency" or res["linear_valid"]:
+                        freq_rows[i] = _frequency_row(designs[i], sets[i], inp, res, _SRS_FREQS_HZ.size, peak_in,
+                                                      spec.duration_s)
         timed = [i for i in range(len(designs)) if i not in freq_rows]  # auto: the designs the linear answer fails
         _compile(designs, [(i, sets[i]) for i in timed if (i, sets[i]) not in compiled], compiled, modes, shared)
         arrays, steps = {}, {}
