@@ -343,7 +343,8 @@ def verdict_columns(designs, inp, spectrum: Spectrum | None = None, isolation_hz
     >>> cols["feasible"].tolist(), cols["reasons"][0] == verdicts([e], inp)[0]["verdict"]["reasons"]
     ([False, False], True)
     """
-    from ..model.feasibility import bottom_out_reason, collision_reason, non_finite_reason, static_rules, strain_reason
+    from ..model.feasibility import (bottom_out_reason, collision_reason, context_rules, group_rules,
+                                     non_finite_reason, strain_reason)
     from ..model.requirements import Response, evaluate, silicone_area_in2
 
     designs = list(designs)
@@ -364,27 +365,47 @@ def verdict_columns(designs, inp, spectrum: Spectrum | None = None, isolation_hz
             least = np.where(walls[:, c] < least, walls[:, c], least)
         clearance[g] = least
     bottom, collide = fracs >= 1.0, walls <= 0.0
-    unfinite = ~np.isfinite(fracs)
-    unfinite_walls = ~np.isfinite(walls)
+    unfinite, unfinite_walls = ~np.isfinite(fracs), ~np.isfinite(walls)
+    nonfinite = (unfinite.any(axis=1) | unfinite_walls.any(axis=1)).tolist()
+    flagged = (bottom.any(axis=1) | collide.any(axis=1)).tolist()
     strain = {g: np.full(n, np.nan) for g in GROUPS}
-    random, valid = spectrum.kind == "random", ans["valid"]
+    random, valid = spectrum.kind == "random", ans["valid"].tolist()
     reasons, meets, margins = [], [], []
-    names = {0: ("shear", "roll"), 1: ("roll", "shear")}
+    order = {True: ("shear", "roll", "comp", "tension"), False: ("roll", "shear", "comp", "tension")}
     wall_names = [w for w, *_ in _VERDICT_WALLS]
+    # the static rules once per part they read (feasibility.context_rules, group_rules): a
+    # chunk's designs share their parts (Space.designs)
+    memo: dict = {}
+    limits: dict = {}  # id(stop group) -> its rated strain (None: a linear stop)
     for i, d in enumerate(designs):
-        why = [text for _, text in static_rules(d)]
-        silicone = [(g, b.material.max_strain_frac) for g, b in d.bumps.items() if not b.is_linear]
-        for g, _ in silicone:
-            strain[g][i] = 0.0
-        order = (*names[int(not sh[i])], "comp", "tension")
-        if unfinite[i].any() or unfinite_walls[i].any():
-            why.append(non_finite_reason([f"max_iso_{order[k]}_frac" for k in np.flatnonzero(unfinite[i])]
+        key = ("context", id(d.isolator), d.mass_kg, len(d.iso_points), d.assembly, d.isolator_bay_m, d.clearance_m["x"])
+        why = memo.get(key)
+        if why is None:
+            why = memo[key] = [text for _, text in context_rules(d)]
+        why = list(why)
+        for g, b in d.bumps.items():
+            key = ("group", g, id(b), id(d.isolator), d.assembly, tuple(d.size_m), d.clearance_m[g])
+            got = memo.get(key)
+            if got is None:
+                got = memo[key] = [text for _, text in group_rules(d, g)]
+            why += got
+        if nonfinite[i]:
+            names = order[bool(sh[i])]
+            why.append(non_finite_reason([f"max_iso_{names[k]}_frac" for k in np.flatnonzero(unfinite[i])]
                                          + [f"min_clearance_{wall_names[k]}_in" for k in np.flatnonzero(unfinite_walls[i])]))
-        if bottom[i].any():
-            why += [bottom_out_reason(order[k], float(fracs[i, k])) for k in np.flatnonzero(bottom[i])]
-        if collide[i].any():
-            why += [collision_reason(wall_names[k], float(walls[i, k])) for k in np.flatnonzero(collide[i])]
-        why += [strain_reason(g, 0.0, limit) for g, limit in silicone if 0.0 > limit]
+        if flagged[i]:
+            names = order[bool(sh[i])]
+            f, w = fracs[i].tolist(), walls[i].tolist()
+            why += [bottom_out_reason(names[k], f[k]) for k, hit in enumerate(bottom[i].tolist()) if hit]
+            why += [collision_reason(wall_names[k], w[k]) for k, hit in enumerate(collide[i].tolist()) if hit]
+        for g, b in d.bumps.items():
+            limit = limits.get(id(b), limits)
+            if limit is limits:
+                limit = limits[id(b)] = None if b.is_linear else b.material.max_strain_frac
+            if limit is not None:
+                strain[g][i] = 0.0  # the stops stay unengaged
+                if 0.0 > limit:
+                    why.append(strain_reason(g, 0.0, limit))
         if d.requirements is not None:
             response = Response("vibration", random=random, peak_accel_g=ans["peak"][i], isolation_db=ans["req_db"][i],
                                 response_grms_g=ans["grms"][i])
@@ -398,7 +419,7 @@ def verdict_columns(designs, inp, spectrum: Spectrum | None = None, isolation_hz
         if not valid[i]:
             why.append(NOT_LINEAR_REASON)
         reasons.append(why)
-    return {"linear_valid": valid.astype(bool), "max_iso_frac": modes, "min_clearance_in": clearance,
+    return {"linear_valid": ans["valid"].astype(bool), "max_iso_frac": modes, "min_clearance_in": clearance,
             "max_bump_strain": strain, "collision": collide.any(axis=1), "bottom_out": bottom.any(axis=1),
             "feasible": np.array([not r for r in reasons], dtype=bool), "reasons": reasons,
             "meets_requirements": meets, "requirement_margins": margins, "peak_accel_g": ans["peak"],

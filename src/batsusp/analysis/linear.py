@@ -111,18 +111,20 @@ _ARRAY_FIELDS = ("mass", "stiffness", "damping", "iso_pos_m", "iso_mask", "corne
                  "shear_axis")
 
 
-def _padded(rows, width, fill, tail=()):
-    out = np.full((len(rows), width, *tail), fill, dtype=float)
-    for i, r in enumerate(rows):
-        out[i, :len(r)] = r
-    return out
+def _compiled_parts(designs: list, stiffness_set: str):
+    """The compiled parts :func:`linear_system` reads, each compiled once: per distinct context
+    (isolator, points, mass, box, travel factors, clearances, damping) its body and isolator
+    records and points, and per distinct stop group of a context its elements. Parts equal by
+    value count as one (designs built one by one, ``Space.design``, share no objects but most
+    values); :func:`batsusp.model.design.compile_designs` compiles one representative design
+    per context (its stops dropped) and per group (that group alone), so every number is its.
 
-
-def _sharing_parts(designs: list) -> list:
-    """Shallow copies of ``designs`` in which parts equal by value are one object (the isolator,
-    the clearances, the damping, the travel factors, each stop group), so that
-    :func:`batsusp.model.design.compile_designs`, which shares its work by identity, compiles
-    each once: designs built one by one (``Space.design``) share no objects but most values."""
+    Returns
+    -------
+    (context_of, blocks_of, contexts, blocks)
+        Per design its context's index and its groups' block indices in its groups' order;
+        the contexts' and the blocks' DesignArrays.
+    """
     reps: dict = {}  # value key -> the part that stands for it
     seen: dict = {}  # id(part) -> its representative (every design lives through this call)
 
@@ -132,21 +134,38 @@ def _sharing_parts(designs: list) -> list:
             got = seen[id(part)] = reps.setdefault(key(part), part)
         return got
 
-    out = []
+    contexts: dict = {}
+    blocks: dict = {}
+    context_reps, block_reps, context_of, blocks_of = [], [], [], []
     for d in designs:
-        c = copy.copy(d)
-        c.isolator = rep(d.isolator, lambda i: ("isolator", i.part, i.analogue, tuple(sorted(i.values.items())),
-                                                tuple(sorted(i.sources.items()))))
-        c.clearance_m = rep(d.clearance_m, lambda m: ("clearance", tuple(sorted(m.items()))))
-        c.damping = rep(d.damping, lambda m: ("damping", m.zeta_low, m.zeta_high, m.breakpoint_frac, m.extra_zeta,
-                                              m.constant_zeta))
-        if d.travel_scale is not None:
-            c.travel_scale = rep(d.travel_scale, lambda t: ("travel", tuple(sorted(t.items()))))
-        c.bumps = {g: rep(b, lambda b, g=g: ("group", g, id(b.material), tuple(b.points), b.engage_frac, b.sheets,
-                                             b.sheet_thickness_m, b.area_m2, b.stiffness_n_m, b.zeta))
-                   for g, b in d.bumps.items()}
-        out.append(c)
-    return out
+        iso = rep(d.isolator, lambda i: ("isolator", i.part, i.analogue, tuple(sorted(i.values.items())),
+                                         tuple(sorted(i.sources.items()))))
+        clear = rep(d.clearance_m, lambda m: ("clearance", tuple(sorted(m.items()))))
+        damping = rep(d.damping, lambda m: ("damping", m.zeta_low, m.zeta_high, m.breakpoint_frac, m.extra_zeta,
+                                            m.constant_zeta))
+        scale = None if d.travel_scale is None else rep(d.travel_scale, lambda t: ("travel", tuple(sorted(t.items()))))
+        key = (id(iso), d.assembly, tuple(d.iso_points), d.mass_kg, tuple(d.size_m), id(scale), id(clear), id(damping))
+        c = contexts.get(key)
+        if c is None:
+            c = contexts[key] = len(context_reps)
+            r = copy.copy(d)
+            r.isolator, r.clearance_m, r.damping, r.travel_scale, r.bumps = iso, clear, damping, scale, {}
+            context_reps.append(r)
+        context_of.append(c)
+        mine = []
+        for g, b in d.bumps.items():
+            b = rep(b, lambda b, g=g: ("group", g, id(b.material), tuple(b.points), b.engage_frac, b.sheets,
+                                       b.sheet_thickness_m, b.area_m2, b.stiffness_n_m, b.zeta))
+            j = blocks.get((c, g, id(b)))
+            if j is None:
+                j = blocks[(c, g, id(b))] = len(block_reps)
+                r = copy.copy(context_reps[c])
+                r.bumps = {g: b}
+                block_reps.append(r)
+            mine.append(j)
+        blocks_of.append(mine)
+    compiled = compile_designs(context_reps + block_reps, stiffness_set)
+    return context_of, blocks_of, compiled[:len(context_reps)], compiled[len(context_reps):]
 
 
 def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
@@ -185,37 +204,67 @@ def linear_system(designs, stiffness_set: str = "vibration") -> LinearSystem:
     designs = [designs] if isinstance(designs, Design) else list(designs)
     if not designs:
         raise BatsuspError("linear_system: no designs")
-    arrays = compile_designs(_sharing_parts(designs), stiffness_set)  # once per part equal by value
-    group_index = {g: i for i, g in enumerate(GROUPS)}
-    face_group = {f: g for g, faces in geometry.GROUP_FACES.items() for f in faces}
-    p = max(a.iso_pos_m.shape[0] for a in arrays)
-    b = max(a.bumps.shape[0] for a in arrays)
-    iso_pos = _padded([a.iso_pos_m for a in arrays], p, 0.0, (3,))
-    mask = _padded([np.ones(a.iso_pos_m.shape[0]) for a in arrays], p, 0.0) > 0
-    iso = np.array([a.isolators for a in arrays], dtype=kernel.ISOLATOR)
-    body = np.array([a.body for a in arrays], dtype=kernel.BODY)
+    context_of, blocks_of, contexts, blocks = _compiled_parts(designs, stiffness_set)
+    iso_pos, mask = (a[context_of] for a in _stacked([a.iso_pos_m for a in contexts], [[c] for c in range(len(contexts))],
+                                                     0.0, float, (3,)))
+    iso = np.array([a.isolators for a in contexts], dtype=kernel.ISOLATOR)
+    body = np.array([a.body for a in contexts], dtype=kernel.BODY)
     per_mode = {q: np.column_stack([iso[f"{q}_{m}_{unit}"] for m in kernel.ISO_MODES])
-                for q, unit in (("k", "n_m"), ("c_low", "n_s_m"), ("travel", "m"))}  # (n, 4) per quantity
+                for q, unit in (("k", "n_m"), ("c_low", "n_s_m"), ("travel", "m"))}  # (contexts, 4) per quantity
     inertia = np.column_stack([body["jx_kg_m2"], body["jy_kg_m2"], body["jz_kg_m2"]])
-    # M, K, C depend on the body and isolator records and points alone: assembled once per
-    # distinct triple (designs that share those parts share the objects, compile_designs)
-    first: dict = {}
-    which = np.array([first.setdefault((id(a.body), id(a.isolators), id(a.iso_pos_m)), i) for i, a in enumerate(arrays)])
-    u = np.unique(which)
-    mass, stiff, damp = (m[np.searchsorted(u, which)] for m in analysis.linear_matrices_batch(
-        [designs[i].mass_kg for i in u], inertia[u], iso_pos[u], per_mode["k"][u, :3], per_mode["c_low"][u, :3], mask[u]))
+    # M, K, C depend on the body and isolator records and points alone: once per context
+    first = [context_of.index(c) for c in range(len(contexts))]
+    mass, stiff, damp = (m[context_of] for m in analysis.linear_matrices_batch(
+        [a.body["mass_kg"] for a in contexts], inertia, iso_pos[first], per_mode["k"][:, :3],
+        per_mode["c_low"][:, :3], mask[first]))
+    bumps, present = _stacked([a.bumps for a in blocks], blocks_of, None, kernel.BUMP)
+    bumps["engage_m"][~present] = np.inf
+    group, _ = _stacked([np.full(len(a.bumps), _GROUP_INDEX[g], dtype=np.int64) for a in blocks for g in a.group_rows],
+                        blocks_of, -1, np.int64)
     return LinearSystem(
         mass, stiff, damp, iso_pos, mask,
-        np.stack([geometry.corners(d.size_m) for d in designs]),
-        per_mode["travel"],
-        body["d_static_m"].copy(),
-        body["breakpoint_frac"].copy(),
-        np.array([[d.clearance_m[w] for w, _ in _WALLS] for d in designs]),
-        _padded([a.bump_pos_m for a in arrays], b, 0.0, (3,)),
-        _padded([a.bumps["axis"] for a in arrays], b, 0).astype(np.int64),
-        _padded([a.bumps["engage_m"] for a in arrays], b, np.inf),
-        _padded([[group_index[face_group[f]] for f, _ in a.bump_labels] for a in arrays], b, -1).astype(np.int64),
+        _per_part([d.size_m for d in designs], lambda size: geometry.corners(size), tuple),
+        per_mode["travel"][context_of],
+        body["d_static_m"][context_of],
+        body["breakpoint_frac"][context_of],
+        _per_part([d.clearance_m for d in designs], lambda cl: np.array([cl[w] for w, _ in _WALLS]), id),
+        np.stack([bumps["x_m"], bumps["y_m"], bumps["z_m"]], axis=-1),
+        bumps["axis"].astype(np.int64),
+        bumps["engage_m"].astype(float),
+        group,
         np.array([0 if d.axis_mode(0) == "shear" else 1 for d in designs], dtype=np.int64))
+
+
+def _stacked(blocks: list, blocks_of: list, fill, dtype, tail=()):
+    """(n, most, *tail) array of ``dtype`` whose row i is the concatenation of ``blocks[j]``
+    (each (k_j, *tail)) for j in ``blocks_of[i]``, padded with ``fill`` (None: zeros), and the
+    (n, most) mask of real entries: the blocks' bytes in one copy, then scattered."""
+    raw = [np.ascontiguousarray(b, dtype=dtype).view(np.uint8).reshape(-1) for b in blocks]
+    sizes = [len(b) for b in blocks]
+    counts = np.array([sum(map(sizes.__getitem__, mine)) for mine in blocks_of], dtype=np.int64)
+    most = int(counts.max(initial=0))
+    shape = (len(blocks_of), most, *tail)
+    out = np.zeros(shape, dtype=dtype) if fill is None else np.full(shape, fill, dtype=dtype)
+    mask = np.arange(most) < counts[:, None]
+    if most:  # entry by entry as bytes (a structured dtype's assignment goes field by field)
+        entry = out.view(np.uint8).reshape(len(blocks_of), most, -1)
+        entry[mask] = np.concatenate([raw[j] for mine in blocks_of for j in mine]).reshape(-1, entry.shape[2])
+    return out, mask
+
+
+_GROUP_INDEX = {g: i for i, g in enumerate(GROUPS)}
+
+
+def _per_part(parts: list, make, key) -> np.ndarray:
+    """``np.stack([make(p) for p in parts])`` with ``make`` called once per ``key(p)``."""
+    memo: dict = {}
+    index = []
+    for p in parts:
+        k = key(p)
+        if k not in memo:
+            memo[k] = (len(memo), make(p))
+        index.append(memo[k][0])
+    return np.stack([m for _, m in memo.values()])[index]
 
 
 def as_system(designs_or_matrices) -> LinearSystem:
@@ -324,13 +373,21 @@ def distinct_systems(system: LinearSystem):
     Returns
     -------
     first : ndarray of int
-        The index of one design per distinct (M, K, C).
+        The index of the first design with each distinct (M, K, C), in the order they first appear.
     inverse : ndarray of int
         Per design, which of ``first`` it shares.
     """
-    key = np.concatenate([a.reshape(len(system), -1) for a in matrices(system)], axis=1)
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    return first, inverse.reshape(-1)
+    # the rows' bytes (+ 0.0: −0 and 0 alike) as dict keys: np.unique(axis=0) sorts the rows as
+    # structured records, ~5× the time for a chunk's 256 designs
+    key = np.concatenate([a.reshape(len(system), -1) for a in matrices(system)], axis=1) + 0.0
+    seen: dict = {}
+    first, inverse = [], []
+    for i, row in enumerate(key):
+        j = seen.setdefault(row.tobytes(), len(first))
+        if j == len(first):
+            first.append(i)
+        inverse.append(j)
+    return np.array(first, dtype=np.int64), np.array(inverse, dtype=np.int64)
 
 
 def matrices(system: LinearSystem):

@@ -167,6 +167,16 @@ def static_rules(design) -> list[tuple[str, str]]:
     >>> [rule for rule, _ in static_rules(design_from_config(load_config("stacked_E")))]
     ['bump stop stack + engage gap > clearance', 'bump stop stack + engage gap > clearance']
     """
+    out = context_rules(design)
+    for g in design.bumps:
+        out += group_rules(design, g)
+    return out
+
+
+def context_rules(design) -> list[tuple[str, str]]:
+    """The rules of :func:`static_rules` that do not depend on the stops: the static load range
+    (Eq 7-2) and the isolator geometry (Eq 7-1 / 7-3). They read the isolator part, the battery
+    mass, the isolator count, the assembly, the isolator bay and the x clearance."""
     out = []
     if not load_ok(design.isolator, design.mass_kg, design.n_iso):
         per = weight_n(design.mass_kg) / design.n_iso
@@ -176,23 +186,31 @@ def static_rules(design) -> list[tuple[str, str]]:
     status, text = _geometry_rule(design.assembly, design.isolator, design.isolator_bay_m, design.clearance_m["x"])
     if status == "fail":
         out.append((RULE_GEOMETRY, text))
-    for g, b in design.bumps.items():
-        if not 0.0 < b.engage_frac <= 1.0:
-            out.append((_RULE_ENGAGE, f"bump stop {g}: engage_frac {b.engage_frac:g} outside (0, 1] "
-                                     "(a fraction of the rated isolator travel)"))
-        if not b.is_linear:
-            face = geometry.GROUP_FACES[g][0]
-            amax = geometry.max_area_per_point_m2(face, design.size_m)
-            if b.area_m2 > amax * (1 + 1e-9):
-                out.append((_RULE_AREA, f"bump stop {g}: {b.area_m2 / IN2_M2:g} in² per point exceeds the {face} face's "
-                                       f"{amax / IN2_M2:.2f} in² over {geometry.face_point_count(face)} points (Eq 5-34)"))
-        gap = design.engage_m(g)
-        depth = gap + (0.0 if b.is_linear else b.stack_thickness_m)
-        wall = design.clearance_m[g]
-        if depth > wall * (1 + 1e-12):
-            what = "engage gap" if b.is_linear else f"stack {b.stack_thickness_m / IN_M:.3f} in + engage gap"
-            out.append((_RULE_STACK, f"bump stop {g}: {what} {gap / IN_M:.3f} in = {depth / IN_M:.3f} in > "
-                                    f"clearance {wall / IN_M:.3f} in"))
+    return out
+
+
+def group_rules(design, g: str) -> list[tuple[str, str]]:
+    """The rules of :func:`static_rules` for stop group ``g``: its engage fraction, its area per
+    point (Eq 5-34) and its stack with the engage gap inside the wall. They read the group, the
+    battery box, the group's wall clearance and the catalogue travel (isolator part and assembly)."""
+    out = []
+    b = design.bumps[g]
+    if not 0.0 < b.engage_frac <= 1.0:
+        out.append((_RULE_ENGAGE, f"bump stop {g}: engage_frac {b.engage_frac:g} outside (0, 1] "
+                                 "(a fraction of the rated isolator travel)"))
+    if not b.is_linear:
+        face = geometry.GROUP_FACES[g][0]
+        amax = geometry.max_area_per_point_m2(face, design.size_m)
+        if b.area_m2 > amax * (1 + 1e-9):
+            out.append((_RULE_AREA, f"bump stop {g}: {b.area_m2 / IN2_M2:g} in² per point exceeds the {face} face's "
+                                   f"{amax / IN2_M2:.2f} in² over {geometry.face_point_count(face)} points (Eq 5-34)"))
+    gap = design.engage_m(g)
+    depth = gap + (0.0 if b.is_linear else b.stack_thickness_m)
+    wall = design.clearance_m[g]
+    if depth > wall * (1 + 1e-12):
+        what = "engage gap" if b.is_linear else f"stack {b.stack_thickness_m / IN_M:.3f} in + engage gap"
+        out.append((_RULE_STACK, f"bump stop {g}: {what} {gap / IN_M:.3f} in = {depth / IN_M:.3f} in > "
+                                f"clearance {wall / IN_M:.3f} in"))
     return out
 
 

@@ -273,7 +273,8 @@ def _frequency_rows(designs: list[Design], sets: list[str], inp: TrayInput, cols
     columns.update(collision=pick(cols["collision"]), bottom_out=pick(cols["bottom_out"]), diverged=[False] * n,
                    feasible=pick(cols["feasible"]), reasons=["; ".join(cols["reasons"][i]) for i in which],
                    silicone_area_in2=[silicone_area_in2(designs[i]) for i in which],
-                   uses_estimates=[designs[i].uses_estimates(sets[i]) for i in which], method=["frequency"] * n,
+                   uses_estimates=_uses_estimates([designs[i] for i in which], [sets[i] for i in which]),
+                   method=["frequency"] * n,
                    linear_valid=pick(cols["linear_valid"]))
     columns.update(zip(_GRMS_KEYS, per_axis(cols["response_grms_g"])))
     columns.update(zip(_EXPECTED_KEYS, per_axis(cols["expected_peak_accel_g"])))
@@ -289,6 +290,20 @@ def _frequency_rows(designs: list[Design], sets: list[str], inp: TrayInput, cols
         row.update(tail)
         rows[i] = row
     return rows
+
+
+def _uses_estimates(designs: list[Design], sets: list[str]) -> list[bool]:
+    """``Design.uses_estimates`` of each design under its stiffness set, once per isolator and
+    stop materials (what it reads)."""
+    memo: dict = {}
+    out = []
+    for d, s in zip(designs, sets):
+        key = (id(d.isolator), d.assembly, s, tuple(id(b.material) for b in d.bumps.values()))
+        got = memo.get(key)
+        if got is None:
+            got = memo[key] = d.uses_estimates(s)
+        out.append(got)
+    return out
 
 
 def _peak_input(inp, peak_input_g):
