@@ -12,13 +12,27 @@ the page). Measured in one process, compile excluded (every function runs once f
 3. the sweep's frequency path end to end: :func:`batsusp.analysis.frequency.verdicts` (a GB 38031
    random input to every design's verdict) and the sweep rows of ``method: frequency``;
 4. the baseline: ``simulate`` (the RK4 kernel) on one design of that space under a 60-s random
-   record at 2 kHz, and the ratio per design.
+   record at 2 kHz, and the ratio per design;
+5. the sweep rows end to end against the package as it was before issue 18 item 5 built them
+   from columns (``--baseline REF``, default :data:`BASELINE_REF`; ``none`` skips it): REF's
+   ``src/batsusp`` (``git archive``) is imported in this process as a second package,
+   ``batsusp_baseline``, and both build every row of the space in the sweep's chunks, in
+   turns, best of three each; the rows are compared value by value. The 1-minute load average
+   is recorded before and after (the machine is shared).
 """
 
 from __future__ import annotations
 
+import argparse
+import importlib
+import importlib.util
 import json
+import math
+import os
+import subprocess
 import sys
+import tarfile
+import tempfile
 import time
 from pathlib import Path
 
@@ -44,6 +58,9 @@ LINES_HZ = np.geomspace(5.0, 500.0, 300)
 #: a plain breakpoint PSD (g²/Hz) on all three axes; throughput does not depend on the levels
 BP_HZ, BP_G2_HZ = [5.0, 20.0, 200.0, 500.0], [0.005, 0.02, 0.02, 0.002]
 START, END = "<!-- frequency:start -->", "<!-- frequency:end -->"
+#: the commit whose frequency rows are the baseline: main before issue 18 item 5's columns
+BASELINE_REF = "2f3fa15"
+CHUNK = 256  # the sweep's default chunk
 
 
 def best_of(fn, repeats=3) -> float:
@@ -55,7 +72,77 @@ def best_of(fn, repeats=3) -> float:
     return min(times)
 
 
+def _baseline_package(ref: str, tmp: Path):
+    """``src/batsusp`` of commit ``ref`` imported as the package ``batsusp_baseline``."""
+    archive = tmp / "baseline.tar"
+    subprocess.run(["git", "-C", str(ROOT), "archive", "-o", str(archive), ref, "src/batsusp"], check=True)
+    with tarfile.open(archive) as tar:
+        tar.extractall(tmp, filter="data")
+    init = tmp / "src" / "batsusp" / "__init__.py"
+    spec = importlib.util.spec_from_file_location("batsusp_baseline", init, submodule_search_locations=[str(init.parent)])
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["batsusp_baseline"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def _chunked_rows(package: str):
+    """A function building every row of the stacked space under the GB 38031 random z input with
+    ``package``'s sweep, chunk by chunk as a sweep does (``Space.designs``, ``evaluate_designs``)."""
+    sweep = importlib.import_module(f"{package}.sweep")
+    records = importlib.import_module(f"{package}.inputs.records")
+    plan = sweep.plan_sweep("stacked")
+    std = records.load_input({"standard": "gb38031-2025-random", "axis": "z", "length_s": 2.0, "method": "frequency"},
+                             mass_kg=plan.space.design(0).mass_kg)
+
+    def run(n=len(plan.space)):
+        rows = []
+        for start in range(0, n, CHUNK):
+            rows += sweep.evaluate_designs(plan.space.designs(start, min(start + CHUNK, n)), [std], step_check=False)
+        return rows
+
+    run(CHUNK)  # compile or load the numba caches
+    return run
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return np.array_equal(a, b, equal_nan=True)
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, float):
+        return a == b or (math.isnan(a) and math.isnan(b))
+    if isinstance(a, list):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    return a == b
+
+
+def against_baseline(ref: str) -> dict:
+    """Rows end to end (1 thread), this tree against commit ``ref``, in one process, in turns."""
+    numba.set_num_threads(1)
+    with tempfile.TemporaryDirectory() as tmp:
+        _baseline_package(ref, Path(tmp))
+        runs = {"baseline": _chunked_rows("batsusp_baseline"), "new": _chunked_rows("batsusp")}
+        old, new = runs["baseline"](), runs["new"]()
+        differing = sum(list(a) != list(b) or not all(_same(a[k], b[k]) for k in a) for a, b in zip(old, new))
+        load = [os.getloadavg()[0]]
+        best = {k: math.inf for k in runs}
+        for _ in range(3):
+            for k, run in runs.items():
+                t0 = time.perf_counter()
+                run()
+                best[k] = min(best[k], time.perf_counter() - t0)
+        load.append(os.getloadavg()[0])
+    numba.set_num_threads(2)
+    return {"ref": ref, "rows": len(new), "rows_differing": int(differing) + abs(len(old) - len(new)),
+            "baseline_s": best["baseline"], "new_s": best["new"], "load_1min": load}
+
+
 def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--baseline", default=BASELINE_REF,
+                        help=f"git commit of the baseline rows (default {BASELINE_REF}; 'none': skip)")
+    args = parser.parse_args()
     plan = plan_sweep("stacked")  # the shipped config, by name
     t0 = time.perf_counter()
     designs = [plan.space.design(i) for i in range(len(plan.space))]
@@ -107,6 +194,8 @@ def main():
     res["rows_chunked_s"] = best_of(chunks, 2)
     res["rows_one_by_one_1t_s"] = best_of(lambda: evaluate_designs(sub, [std], step_check=False), 2)
     numba.set_num_threads(2)
+    if args.baseline != "none":
+        res["against_baseline"] = against_baseline(args.baseline)
     # baseline: the time-domain kernel on one design, 60-s record
     inp = random_from_psd(BP_HZ, BP_G2_HZ, length_s=60.0, sample_rate_hz=2000.0, axis="xyz", seed=1)
     simulate(designs[0], inp)
@@ -153,6 +242,15 @@ def section_text(res) -> str:
             f"| **sweep rows end to end**: every design of the space in the sweep's chunks of 256 "
             f"(`Space.designs`, `evaluate_designs`), 1 thread | {res['rows_chunked_s']:.3f} | **{chunked:,.0f}** "
             f"({chunked / one:.1f}× one by one) |"]
+    if "against_baseline" in res:
+        ab = res["against_baseline"]
+        lines += [
+            f"| the same rows before they were built from columns (commit `{ab['ref']}`, same process, in turns) | "
+            f"{ab['baseline_s']:.3f} | {ab['rows'] / ab['baseline_s']:,.0f} |",
+            f"| **the same rows now** (this tree, in turns with the line above) | {ab['new_s']:.3f} | "
+            f"**{ab['rows'] / ab['new_s']:,.0f}** ({ab['baseline_s'] / ab['new_s']:.1f}×; "
+            f"{ab['rows_differing']} of {ab['rows']} rows differ; 1-min load "
+            f"{ab['load_1min'][0]:.1f} → {ab['load_1min'][1]:.1f} on {os.cpu_count()} cores) |"]
     for th, r in res["all_distinct"].items():
         lines.append(f"| every design a distinct system: `random_response`, {th} thread(s) | {r['random_s']:.3f} | "
                      f"{rate(r['random_s']):,.0f} |")
@@ -173,7 +271,11 @@ def section_text(res) -> str:
         "the peak factor). Target ≥ 5000 designs/s on 2 cores: "
         + ("met" if rate(res["random_s"]) >= 5000 else "**not met**") + " for the stacked space; "
         + ("met" if rate(res["all_distinct"][2]["random_s"]) >= 5000 else "**not met**")
-        + " with every design a distinct system.", END]
+        + " with every design a distinct system"
+        + ("" if "rows_chunked_s" not in res else
+           "; the sweep's rows end to end on one thread (a sweep runs a chunk per core): "
+           + ("met" if n / res["rows_chunked_s"] >= 5000 else "**not met**")
+           + f" ({n / res['rows_chunked_s']:,.0f} designs/s)") + ".", END]
     return "\n".join(lines)
 
 

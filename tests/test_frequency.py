@@ -14,6 +14,7 @@ import pytest
 from batsusp.analysis import frequency, linear, random_vibration, signals as analysis, sine as sine_domain
 from batsusp.analysis.simulation import simulate
 from batsusp.core.units import G_M_S2
+from batsusp.model.design import compile_design
 from batsusp.inputs.records import psd_noise, random_from_psd, sine
 
 from conftest import make_design
@@ -232,6 +233,7 @@ def test_linear_system_shares_parts_by_value_and_equals_each_design_alone():
     plan = plan_sweep(TESTS / "data" / "sweep_small.yaml")
     designs = [plan.space.design(i) for i in range(len(plan.space))]
     designs[1] = dataclasses.replace(designs[1], damping=dataclasses.replace(designs[1].damping, zeta_low=0.07))
+    designs += [_design(), make_design("stacked_E.yaml"), make_design("single.yaml")]  # no stops; other groups and counts
     batch = linear.linear_system(designs)
     assert len(np.unique(batch.stiffness.reshape(len(designs), -1), axis=0)) > 1
     assert len(np.unique(batch.damping.reshape(len(designs), -1), axis=0)) > 2
@@ -242,6 +244,17 @@ def test_linear_system_shares_parts_by_value_and_equals_each_design_alone():
             if mine.ndim:  # padded to the batch's longest: the design's own rows first
                 mine = mine[:ref.shape[0]]
             assert np.array_equal(mine, ref), (i, f)
+        # and the design's own compiled arrays (what the kernel integrates), padding included
+        arr, k, p = compile_design(d, "vibration"), len(compile_design(d, "vibration").bumps), len(d.iso_positions_m())
+        assert np.array_equal(batch.bump_pos_m[i, :k], arr.bump_pos_m) and not batch.bump_pos_m[i, k:].any()
+        assert np.array_equal(batch.bump_axis[i, :k], arr.bumps["axis"]) and not batch.bump_axis[i, k:].any()
+        assert np.array_equal(batch.bump_engage_m[i, :k], arr.bumps["engage_m"])
+        assert np.isinf(batch.bump_engage_m[i, k:]).all() and (batch.bump_group[i, k:] == -1).all()
+        groups = [linear.GROUPS.index(g) for g, rows in arr.group_rows.items() for _ in rows]
+        assert batch.bump_group[i, :k].tolist() == groups
+        assert np.array_equal(batch.iso_pos_m[i, :p], arr.iso_pos_m) and batch.iso_mask[i].sum() == p
+        assert batch.d_static_m[i] == arr.body["d_static_m"] and batch.breakpoint_frac[i] == arr.body["breakpoint_frac"]
+        assert batch.travel_m[i].tolist() == [arr.isolators[f"travel_{m}_m"] for m in ("x", "y", "comp", "tension")]
 
 
 def test_docstring_examples():

@@ -167,8 +167,22 @@ def _rows(points_m, axis=None, mask=None):
     return t
 
 
-def _point_moments(rows, q0, q2):
-    """σ² and m₂ of c·q for rows c (n, p, k, 6) (:func:`_rows`) from Q₀, Q₂ (n, 6, 6): (n, p, k) each."""
+def _point_moments(rows, q0, q2, system_of=None):
+    """σ² and m₂ of c·q for rows c (n, p, k, 6) (:func:`_rows`) from Q₀, Q₂: (n, p, k) each.
+
+    ``system_of`` None: Q₀, Q₂ are (n, 6, 6), one per design. Else they are one per distinct
+    system, ``system_of`` (n,) each design's (:func:`batsusp.analysis.linear.distinct_systems`),
+    and the forms are evaluated once per distinct (system, rows): designs that share their
+    system and their points (most of a sweep's chunk) share the numbers.
+    """
+    if system_of is not None:
+        seen: dict = {}
+        which = [seen.setdefault((u, r.tobytes()), len(seen)) for u, r in zip(system_of.tolist(), rows)]
+        first = np.empty(len(seen), dtype=np.int64)
+        for i, j in enumerate(which):
+            first[j] = i  # any design of the pair: their rows and system are equal
+        var, m2 = _point_moments(rows[first], q0[system_of[first]], q2[system_of[first]])
+        return var[which], m2[which]
     flat = rows.reshape(rows.shape[0], -1, 6)
     return tuple(((flat @ q) * flat).sum(axis=2).reshape(rows.shape[:-1]) for q in (q0, q2))
 
@@ -253,7 +267,6 @@ def random_response(designs_or_matrices, freq_hz, input_psd_g2_hz, duration_s: f
                     psd_u, q0, q2)
     m0 = (psd_u.transpose(0, 2, 1) @ w0)[inverse]
     m2 = (psd_u.transpose(0, 2, 1) @ (w0 * f**2))[inverse]
-    q0, q2 = q0[inverse], q2[inverse]
     out = {"freq_hz": f, "response_psd_g2_hz": psd_u[inverse]}
     sigma, nu0, peak = _expected_peaks(m0, m2, duration_s)
     in_grms = np.sqrt(s_in.T @ w0)
@@ -266,7 +279,7 @@ def random_response(designs_or_matrices, freq_hz, input_psd_g2_hz, duration_s: f
         out[f"expected_peak_accel_{ax}_g"] = peak[:, a]
     if not system.has_geometry:
         return out
-    iso_sigma, _, iso_peak = _expected_peaks(*_point_moments(_rows(system.iso_pos_m, mask=system.iso_mask), q0, q2),
+    iso_sigma, _, iso_peak = _expected_peaks(*_point_moments(_rows(system.iso_pos_m, mask=system.iso_mask), q0, q2, inverse),
                                              duration_s)
     iso_rms = iso_sigma.max(axis=1, initial=0.0)  # (n, 3) largest RMS per axis (padding is zero)
     sh = system.shear_axis == 0
@@ -274,8 +287,8 @@ def random_response(designs_or_matrices, freq_hz, input_psd_g2_hz, duration_s: f
            "comp": iso_rms[:, 2], "tension": iso_rms[:, 2]}  # the same deflections' RMS, no static offset
     for mode, v in rms.items():
         out[f"iso_{mode}_rms_m"] = v
-    _, _, corner_peak = _expected_peaks(*_point_moments(_rows(system.corner_pos_m), q0, q2), duration_s)
-    _, _, bump_peak = _expected_peaks(*_point_moments(_rows(system.bump_pos_m, axis=system.bump_axis), q0, q2),
+    _, _, corner_peak = _expected_peaks(*_point_moments(_rows(system.corner_pos_m), q0, q2, inverse), duration_s)
+    _, _, bump_peak = _expected_peaks(*_point_moments(_rows(system.bump_pos_m, axis=system.bump_axis), q0, q2, inverse),
                                       duration_s)
     out.update(limits(system, "expected_peak", iso_peak.max(axis=1, initial=0.0), corner_peak.max(axis=1),
                        bump_peak[:, :, 0]))

@@ -292,6 +292,22 @@ def _frequency_rows(designs: list[Design], sets: list[str], inp: TrayInput, cols
     return rows
 
 
+#: the spectra of the last inputs the frequency method read: (input, spectrum) by id(input) (the
+#: entry holds the input, so its id is not reused while it is here)
+_SPECTRA: dict = {}
+
+
+def _spectrum(inp: TrayInput):
+    """:func:`batsusp.analysis.frequency.input_spectrum` of ``inp``, once per input object: a
+    sweep's chunks share its inputs, and a standard's spectrum costs milliseconds to resolve."""
+    got = _SPECTRA.get(id(inp))
+    if got is None or got[0] is not inp:
+        if len(_SPECTRA) >= 8:
+            _SPECTRA.clear()
+        got = _SPECTRA[id(inp)] = (inp, input_spectrum(inp))
+    return got[1]
+
+
 def _uses_estimates(designs: list[Design], sets: list[str]) -> list[bool]:
     """``Design.uses_estimates`` of each design under its stiffness set, once per isolator and
     stop materials (what it reads)."""
@@ -419,7 +435,7 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
             one_set = len(set(sets)) == 1
             if linear_sys is None and one_set:  # one linearisation serves every vibration input
                 linear_sys = linear_system(designs, sets[0])
-            spec = input_spectrum(inp)
+            spec = _spectrum(inp)
             system = linear_sys if one_set else None
             if shared:  # the verdicts as arrays, the rows from columns
                 cols = verdict_columns(designs, inp, spec, system=system)
