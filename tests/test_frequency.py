@@ -14,8 +14,8 @@ import pytest
 from batsusp.analysis import frequency, linear, random_vibration, signals as analysis, sine as sine_domain
 from batsusp.analysis.simulation import simulate
 from batsusp.core.units import G_M_S2
-from batsusp.model.design import compile_design
 from batsusp.inputs.records import psd_noise, random_from_psd, sine
+from batsusp.model.design import compile_design
 
 from conftest import make_design
 

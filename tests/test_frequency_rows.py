@@ -16,13 +16,13 @@ import dataclasses
 import numpy as np
 import pytest
 import yaml
+from test_rows_chunked import _same
 
 from batsusp.analysis import frequency
 from batsusp.inputs.records import load_input
 from batsusp.sweep import evaluate_designs, plan_sweep
 
 from conftest import config_dict, make_design
-from test_rows_chunked import _same
 
 REQUIREMENTS = {"max_accel_g": {"z": 10}, "min_isolation_db": {"at_hz": 20, "z": 3},
                 "max_response_grms": {"z": 0.3}, "max_silicone_area_in2": 230}

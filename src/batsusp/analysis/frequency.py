@@ -10,9 +10,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import BatsuspError
+from ..core.units import IN_M
 from ..inputs.tray import psd_at
 from ..model.design import stiffness_set_for
-from ..core.units import IN_M
 from ..model.geometry import GROUPS
 from .linear import AXES, LinearSystem, linear_system
 from .random_vibration import peak_factor, random_response, trapezoid_weights
@@ -343,8 +343,14 @@ def verdict_columns(designs, inp, spectrum: Spectrum | None = None, isolation_hz
     >>> cols["feasible"].tolist(), cols["reasons"][0] == verdicts([e], inp)[0]["verdict"]["reasons"]
     ([False, False], True)
     """
-    from ..model.feasibility import (bottom_out_reason, collision_reason, context_rules, group_rules,
-                                     non_finite_reason, strain_reason)
+    from ..model.feasibility import (
+        bottom_out_reason,
+        collision_reason,
+        context_rules,
+        group_rules,
+        non_finite_reason,
+        strain_reason,
+    )
     from ..model.requirements import Response, evaluate, silicone_area_in2
 
     designs = list(designs)

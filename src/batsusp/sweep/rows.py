@@ -8,9 +8,12 @@ feasible rows that touched a stop at a finer step (:func:`check_steps`).
 
 A chunk's designs share most of their parts (:meth:`batsusp.model.space.Space.designs`), so by
 default the parameter columns and ids, the compiled arrays and the step plans are computed
-once per shared part, and the rows of an input from its kernel metrics read as columns
-(:func:`_metric_rows`); ``shared=False`` takes the per-design path (:func:`metric_row` and
-friends), which ``tests/test_rows_chunked.py`` holds equal in every column.
+once per shared part, the rows of an input from its kernel metrics read as columns
+(:func:`_metric_rows`), and the frequency method's rows from its verdicts judged as arrays
+(:func:`batsusp.analysis.frequency.verdict_columns`, :func:`_frequency_rows`); ``shared=False``
+takes the per-design path (:func:`metric_row`, :func:`batsusp.analysis.frequency.verdicts` and
+friends), which ``tests/test_rows_chunked.py`` and ``tests/test_frequency_rows.py`` hold equal
+in every column.
 """
 
 from __future__ import annotations
