@@ -379,35 +379,35 @@ def verdict_columns(designs, inp, spectrum: Spectrum | None = None, isolation_hz
     reasons, meets, margins = [], [], []
     order = {True: ("shear", "roll", "comp", "tension"), False: ("roll", "shear", "comp", "tension")}
     wall_names = [w for w, *_ in _VERDICT_WALLS]
-    # the static rules once per part they read (feasibility.context_rules, group_rules): a
-    # chunk's designs share their parts (Space.designs)
+    # the static rules once per part they read (feasibility.context_rules, group_rules: the
+    # isolator, mass, count, assembly, bay, clearances and box; each stop group): a chunk's
+    # designs share their parts (Space.designs)
     memo: dict = {}
-    limits: dict = {}  # id(stop group) -> its rated strain (None: a linear stop)
+    frac_rows, wall_rows, bottom_rows, collide_rows = fracs.tolist(), walls.tolist(), bottom.tolist(), collide.tolist()
+    shear_first = sh.tolist()
     for i, d in enumerate(designs):
-        key = ("context", id(d.isolator), d.mass_kg, len(d.iso_points), d.assembly, d.isolator_bay_m, d.clearance_m["x"])
-        why = memo.get(key)
+        context = (id(d.isolator), d.mass_kg, len(d.iso_points), d.assembly, d.isolator_bay_m, id(d.clearance_m),
+                   d.size_m)
+        why = memo.get(context)
         if why is None:
-            why = memo[key] = [text for _, text in context_rules(d)]
+            why = memo[context] = [text for _, text in context_rules(d)]
         why = list(why)
         for g, b in d.bumps.items():
-            key = ("group", g, id(b), id(d.isolator), d.assembly, tuple(d.size_m), d.clearance_m[g])
-            got = memo.get(key)
-            if got is None:
-                got = memo[key] = [text for _, text in group_rules(d, g)]
-            why += got
+            got = memo.get((context, g, id(b)))
+            if got is None:  # the group's static reasons, and its rated strain (None: a linear stop)
+                got = memo[(context, g, id(b))] = ([text for _, text in group_rules(d, g)],
+                                                   None if b.is_linear else b.material.max_strain_frac)
+            why += got[0]
         if nonfinite[i]:
-            names = order[bool(sh[i])]
+            names = order[shear_first[i]]
             why.append(non_finite_reason([f"max_iso_{names[k]}_frac" for k in np.flatnonzero(unfinite[i])]
                                          + [f"min_clearance_{wall_names[k]}_in" for k in np.flatnonzero(unfinite_walls[i])]))
         if flagged[i]:
-            names = order[bool(sh[i])]
-            f, w = fracs[i].tolist(), walls[i].tolist()
-            why += [bottom_out_reason(names[k], f[k]) for k, hit in enumerate(bottom[i].tolist()) if hit]
-            why += [collision_reason(wall_names[k], w[k]) for k, hit in enumerate(collide[i].tolist()) if hit]
-        for g, b in d.bumps.items():
-            limit = limits.get(id(b), limits)
-            if limit is limits:
-                limit = limits[id(b)] = None if b.is_linear else b.material.max_strain_frac
+            names, f, w = order[shear_first[i]], frac_rows[i], wall_rows[i]
+            why += [bottom_out_reason(names[k], f[k]) for k, hit in enumerate(bottom_rows[i]) if hit]
+            why += [collision_reason(wall_names[k], w[k]) for k, hit in enumerate(collide_rows[i]) if hit]
+        for g in d.bumps:
+            limit = memo[(context, g, id(d.bumps[g]))][1]
             if limit is not None:
                 strain[g][i] = 0.0  # the stops stay unengaged
                 if 0.0 > limit:
