@@ -138,30 +138,39 @@ def _compiled_parts(designs: list, stiffness_set: str):
     blocks: dict = {}
     context_reps, block_reps, context_of, blocks_of = [], [], [], []
     for d in designs:
-        iso = rep(d.isolator, lambda i: ("isolator", i.part, i.analogue, tuple(sorted(i.values.items())),
-                                         tuple(sorted(i.sources.items()))))
-        clear = rep(d.clearance_m, lambda m: ("clearance", tuple(sorted(m.items()))))
-        damping = rep(d.damping, lambda m: ("damping", m.zeta_low, m.zeta_high, m.breakpoint_frac, m.extra_zeta,
-                                            m.constant_zeta))
-        scale = None if d.travel_scale is None else rep(d.travel_scale, lambda t: ("travel", tuple(sorted(t.items()))))
-        key = (id(iso), d.assembly, tuple(d.iso_points), d.mass_kg, tuple(d.size_m), id(scale), id(clear), id(damping))
-        c = contexts.get(key)
+        scalars = (d.assembly, tuple(d.iso_points), d.mass_kg, tuple(d.size_m))
+        own = (id(d.isolator), id(d.travel_scale), id(d.clearance_m), id(d.damping), *scalars)
+        c = contexts.get(own)  # the design's own objects seen before (a chunk's designs share them)
         if c is None:
-            c = contexts[key] = len(context_reps)
-            r = copy.copy(d)
-            r.isolator, r.clearance_m, r.damping, r.travel_scale, r.bumps = iso, clear, damping, scale, {}
-            context_reps.append(r)
+            iso = rep(d.isolator, lambda i: ("isolator", i.part, i.analogue, tuple(sorted(i.values.items())),
+                                             tuple(sorted(i.sources.items()))))
+            clear = rep(d.clearance_m, lambda m: ("clearance", tuple(sorted(m.items()))))
+            damping = rep(d.damping, lambda m: ("damping", m.zeta_low, m.zeta_high, m.breakpoint_frac, m.extra_zeta,
+                                                m.constant_zeta))
+            scale = (None if d.travel_scale is None
+                     else rep(d.travel_scale, lambda t: ("travel", tuple(sorted(t.items())))))
+            key = ("value", id(iso), id(scale), id(clear), id(damping), *scalars)
+            c = contexts.get(key)
+            if c is None:
+                c = contexts[key] = len(context_reps)
+                r = copy.copy(d)
+                r.isolator, r.clearance_m, r.damping, r.travel_scale, r.bumps = iso, clear, damping, scale, {}
+                context_reps.append(r)
+            contexts[own] = c
         context_of.append(c)
         mine = []
         for g, b in d.bumps.items():
-            b = rep(b, lambda b, g=g: ("group", g, id(b.material), tuple(b.points), b.engage_frac, b.sheets,
-                                       b.sheet_thickness_m, b.area_m2, b.stiffness_n_m, b.zeta))
             j = blocks.get((c, g, id(b)))
             if j is None:
-                j = blocks[(c, g, id(b))] = len(block_reps)
-                r = copy.copy(context_reps[c])
-                r.bumps = {g: b}
-                block_reps.append(r)
+                shared = rep(b, lambda b, g=g: ("group", g, id(b.material), tuple(b.points), b.engage_frac, b.sheets,
+                                                b.sheet_thickness_m, b.area_m2, b.stiffness_n_m, b.zeta))
+                j = blocks.get((c, g, id(shared)))
+                if j is None:
+                    j = blocks[(c, g, id(shared))] = len(block_reps)
+                    r = copy.copy(context_reps[c])
+                    r.bumps = {g: shared}
+                    block_reps.append(r)
+                blocks[(c, g, id(b))] = j
             mine.append(j)
         blocks_of.append(mine)
     compiled = compile_designs(context_reps + block_reps, stiffness_set)
