@@ -19,6 +19,7 @@ in every column.
 from __future__ import annotations
 
 import dataclasses
+import weakref
 
 import numpy as np
 
@@ -295,8 +296,8 @@ def _frequency_rows(designs: list[Design], sets: list[str], inp: TrayInput, cols
     return rows
 
 
-#: the spectra of the last inputs the frequency method read: (input, spectrum) by id(input) (the
-#: entry holds the input, so its id is not reused while it is here)
+#: the spectra of the last inputs the frequency method read: (weak reference to the input,
+#: spectrum) by id(input); an id reused by a later object fails the reference's check
 _SPECTRA: dict = {}
 
 
@@ -304,10 +305,10 @@ def _spectrum(inp: TrayInput):
     """:func:`batsusp.analysis.frequency.input_spectrum` of ``inp``, once per input object: a
     sweep's chunks share its inputs, and a standard's spectrum costs milliseconds to resolve."""
     got = _SPECTRA.get(id(inp))
-    if got is None or got[0] is not inp:
+    if got is None or got[0]() is not inp:
         if len(_SPECTRA) >= 8:
             _SPECTRA.clear()
-        got = _SPECTRA[id(inp)] = (inp, input_spectrum(inp))
+        got = _SPECTRA[id(inp)] = (weakref.ref(inp), input_spectrum(inp))
     return got[1]
 
 
