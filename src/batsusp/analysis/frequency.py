@@ -373,7 +373,6 @@ def verdict_columns(designs, inp, spectrum: Spectrum | None = None, isolation_hz
     bottom, collide = fracs >= 1.0, walls <= 0.0
     unfinite, unfinite_walls = ~np.isfinite(fracs), ~np.isfinite(walls)
     nonfinite = (unfinite.any(axis=1) | unfinite_walls.any(axis=1)).tolist()
-    flagged = (bottom.any(axis=1) | collide.any(axis=1)).tolist()
     strain = {g: np.full(n, np.nan) for g in GROUPS}
     random, valid = spectrum.kind == "random", ans["valid"].tolist()
     reasons, meets, margins = [], [], []
@@ -382,9 +381,17 @@ def verdict_columns(designs, inp, spectrum: Spectrum | None = None, isolation_hz
     # the static rules once per part they read (feasibility.context_rules, group_rules: the
     # isolator, mass, count, assembly, bay, clearances and box; each stop group): a chunk's
     # designs share their parts (Space.designs)
-    memo: dict = {}
-    frac_rows, wall_rows, bottom_rows, collide_rows = fracs.tolist(), walls.tolist(), bottom.tolist(), collide.tolist()
+    # the dynamic reasons, column by column into each design's list (bottom-out per mode in the
+    # verdict's order, then collision per wall): the texts of feasibility.verdict
+    dynamic: list = [[] for _ in range(n)]
     shear_first = sh.tolist()
+    for k in range(4):
+        for i in np.flatnonzero(bottom[:, k]).tolist():
+            dynamic[i].append(bottom_out_reason(order[shear_first[i]][k], float(fracs[i, k])))
+    for k, wall in enumerate(wall_names):
+        for i in np.flatnonzero(collide[:, k]).tolist():
+            dynamic[i].append(collision_reason(wall, float(walls[i, k])))
+    memo: dict = {}
     for i, d in enumerate(designs):
         context = (id(d.isolator), d.mass_kg, len(d.iso_points), d.assembly, d.isolator_bay_m, id(d.clearance_m),
                    d.size_m)
@@ -392,26 +399,24 @@ def verdict_columns(designs, inp, spectrum: Spectrum | None = None, isolation_hz
         if why is None:
             why = memo[context] = [text for _, text in context_rules(d)]
         why = list(why)
+        silicone = []
         for g, b in d.bumps.items():
             got = memo.get((context, g, id(b)))
             if got is None:  # the group's static reasons, and its rated strain (None: a linear stop)
                 got = memo[(context, g, id(b))] = ([text for _, text in group_rules(d, g)],
                                                    None if b.is_linear else b.material.max_strain_frac)
             why += got[0]
+            if got[1] is not None:
+                silicone.append((g, got[1]))
         if nonfinite[i]:
             names = order[shear_first[i]]
             why.append(non_finite_reason([f"max_iso_{names[k]}_frac" for k in np.flatnonzero(unfinite[i])]
                                          + [f"min_clearance_{wall_names[k]}_in" for k in np.flatnonzero(unfinite_walls[i])]))
-        if flagged[i]:
-            names, f, w = order[shear_first[i]], frac_rows[i], wall_rows[i]
-            why += [bottom_out_reason(names[k], f[k]) for k, hit in enumerate(bottom_rows[i]) if hit]
-            why += [collision_reason(wall_names[k], w[k]) for k, hit in enumerate(collide_rows[i]) if hit]
-        for g in d.bumps:
-            limit = memo[(context, g, id(d.bumps[g]))][1]
-            if limit is not None:
-                strain[g][i] = 0.0  # the stops stay unengaged
-                if 0.0 > limit:
-                    why.append(strain_reason(g, 0.0, limit))
+        why += dynamic[i]
+        for g, limit in silicone:
+            strain[g][i] = 0.0  # the stops stay unengaged
+            if 0.0 > limit:
+                why.append(strain_reason(g, 0.0, limit))
         if d.requirements is not None:
             response = Response("vibration", random=random, peak_accel_g=ans["peak"][i], isolation_db=ans["req_db"][i],
                                 response_grms_g=ans["grms"][i])
