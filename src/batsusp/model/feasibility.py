@@ -167,6 +167,16 @@ def static_rules(design) -> list[tuple[str, str]]:
     >>> [rule for rule, _ in static_rules(design_from_config(load_config("stacked_E")))]
     ['bump stop stack + engage gap > clearance', 'bump stop stack + engage gap > clearance']
     """
+    out = context_rules(design)
+    for g in design.bumps:
+        out += group_rules(design, g)
+    return out
+
+
+def context_rules(design) -> list[tuple[str, str]]:
+    """The rules of :func:`static_rules` that do not depend on the stops: the static load range
+    (Eq 7-2) and the isolator geometry (Eq 7-1 / 7-3). They read the isolator part, the battery
+    mass, the isolator count, the assembly, the isolator bay and the x clearance."""
     out = []
     if not load_ok(design.isolator, design.mass_kg, design.n_iso):
         per = weight_n(design.mass_kg) / design.n_iso
@@ -176,23 +186,31 @@ def static_rules(design) -> list[tuple[str, str]]:
     status, text = _geometry_rule(design.assembly, design.isolator, design.isolator_bay_m, design.clearance_m["x"])
     if status == "fail":
         out.append((RULE_GEOMETRY, text))
-    for g, b in design.bumps.items():
-        if not 0.0 < b.engage_frac <= 1.0:
-            out.append((_RULE_ENGAGE, f"bump stop {g}: engage_frac {b.engage_frac:g} outside (0, 1] "
-                                     "(a fraction of the rated isolator travel)"))
-        if not b.is_linear:
-            face = geometry.GROUP_FACES[g][0]
-            amax = geometry.max_area_per_point_m2(face, design.size_m)
-            if b.area_m2 > amax * (1 + 1e-9):
-                out.append((_RULE_AREA, f"bump stop {g}: {b.area_m2 / IN2_M2:g} in² per point exceeds the {face} face's "
-                                       f"{amax / IN2_M2:.2f} in² over {geometry.face_point_count(face)} points (Eq 5-34)"))
-        gap = design.engage_m(g)
-        depth = gap + (0.0 if b.is_linear else b.stack_thickness_m)
-        wall = design.clearance_m[g]
-        if depth > wall * (1 + 1e-12):
-            what = "engage gap" if b.is_linear else f"stack {b.stack_thickness_m / IN_M:.3f} in + engage gap"
-            out.append((_RULE_STACK, f"bump stop {g}: {what} {gap / IN_M:.3f} in = {depth / IN_M:.3f} in > "
-                                    f"clearance {wall / IN_M:.3f} in"))
+    return out
+
+
+def group_rules(design, g: str) -> list[tuple[str, str]]:
+    """The rules of :func:`static_rules` for stop group ``g``: its engage fraction, its area per
+    point (Eq 5-34) and its stack with the engage gap inside the wall. They read the group, the
+    battery box, the group's wall clearance and the catalogue travel (isolator part and assembly)."""
+    out = []
+    b = design.bumps[g]
+    if not 0.0 < b.engage_frac <= 1.0:
+        out.append((_RULE_ENGAGE, f"bump stop {g}: engage_frac {b.engage_frac:g} outside (0, 1] "
+                                 "(a fraction of the rated isolator travel)"))
+    if not b.is_linear:
+        face = geometry.GROUP_FACES[g][0]
+        amax = geometry.max_area_per_point_m2(face, design.size_m)
+        if b.area_m2 > amax * (1 + 1e-9):
+            out.append((_RULE_AREA, f"bump stop {g}: {b.area_m2 / IN2_M2:g} in² per point exceeds the {face} face's "
+                                   f"{amax / IN2_M2:.2f} in² over {geometry.face_point_count(face)} points (Eq 5-34)"))
+    gap = design.engage_m(g)
+    depth = gap + (0.0 if b.is_linear else b.stack_thickness_m)
+    wall = design.clearance_m[g]
+    if depth > wall * (1 + 1e-12):
+        what = "engage gap" if b.is_linear else f"stack {b.stack_thickness_m / IN_M:.3f} in + engage gap"
+        out.append((_RULE_STACK, f"bump stop {g}: {what} {gap / IN_M:.3f} in = {depth / IN_M:.3f} in > "
+                                f"clearance {wall / IN_M:.3f} in"))
     return out
 
 
@@ -292,7 +310,7 @@ def verdict(design, iso_extremes, corner_extremes, strain_by_group: dict, *, div
                   **{f"max_bump_strain_{k}": v for k, v in strain_by_group.items() if v is not None}}
         bad = [k for k, v in values.items() if not np.isfinite(v)]
         if bad:
-            reasons.append(f"non-finite metric: {', '.join(bad)}")
+            reasons.append(non_finite_reason(bad))
         reasons += _dynamic_reasons(out)
         collision = any(m <= 0 for m in by_wall.values())
         bottom_out = any(f >= 1.0 for f in modes.values())
@@ -315,12 +333,34 @@ def _dynamic_reasons(summary: dict) -> list[str]:
     reasons = []
     for mode, frac in summary["max_iso_frac"].items():
         if frac >= 1.0:
-            reasons.append(f"isolator bottom-out in {mode}: {100 * frac:.0f} % of rated travel")
+            reasons.append(bottom_out_reason(mode, frac))
     for wall, margin in summary["min_clearance_in_by_wall"].items():
         if margin <= 0.0:
-            reasons.append(f"collision with the {wall} wall: {-margin:.3f} in past the clearance")
+            reasons.append(collision_reason(wall, margin))
     for group, strain in summary["max_bump_strain"].items():
         limit = summary["bump_strain_limit"].get(group)
         if limit is not None and strain is not None and strain > limit:
-            reasons.append(f"bump stop {group} compressed to {100 * strain:.0f} % > rated {100 * limit:.0f} %")
+            reasons.append(strain_reason(group, strain, limit))
     return reasons
+
+
+# the texts of :func:`verdict`'s reasons (also :func:`batsusp.analysis.frequency.verdict_columns`'s)
+
+def non_finite_reason(keys) -> str:
+    """The reason naming the metric columns ``keys`` that are not finite."""
+    return f"non-finite metric: {', '.join(keys)}"
+
+
+def bottom_out_reason(mode: str, frac: float) -> str:
+    """The reason of isolator mode ``mode`` at ``frac`` (≥ 1) of its rated travel."""
+    return f"isolator bottom-out in {mode}: {100 * frac:.0f} % of rated travel"
+
+
+def collision_reason(wall: str, margin_in: float) -> str:
+    """The reason of a corner ``-margin_in`` (in) past ``wall``'s clearance."""
+    return f"collision with the {wall} wall: {-margin_in:.3f} in past the clearance"
+
+
+def strain_reason(group: str, strain: float, limit: float) -> str:
+    """The reason of stop group ``group`` compressed to ``strain`` over its rated ``limit`` (fractions)."""
+    return f"bump stop {group} compressed to {100 * strain:.0f} % > rated {100 * limit:.0f} %"
