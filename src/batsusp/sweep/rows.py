@@ -476,12 +476,14 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, window
     A record of :data:`batsusp.model.steps.STRETCH_MIN_RECORD_S` or more is checked on the
     stretches around its largest responses (:func:`_check_stretches`, ``windows``: per row
     index the run's ``(arrays, win_met, win_pen_m, win_state)``), a shorter one whole. The
-    check always runs on the record, also for ``exposure: full`` (docs/long_tests.md)."""
+    check always runs on the record, also for ``exposure: full`` (docs/long_tests.md). With
+    ``reuse_vibration`` the finer runs are shared as the vibration runs are
+    (:func:`_finer_runs`: exact), under every input."""
     todo = [i for i, r in enumerate(rows) if r["feasible"] and r["stop_touched"]]
     if not todo:
         return
     if windows is not None and inp.duration_s >= STRETCH_MIN_RECORD_S and all(i in windows for i in todo):
-        _check_stretches(designs, rows, inp, todo, windows)
+        _check_stretches(designs, rows, inp, todo, windows, reuse_vibration)
         return
     finer = [dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"]) for i in todo]
     base = rows
@@ -489,14 +491,60 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, window
         inp = dataclasses.replace(inp, meta={**inp.meta, "exposure": "extrapolate"})
         base = dict(zip(todo, evaluate_designs([designs[i] for i in todo], [inp], reuse_vibration, step_check=False,
                                                shared=shared)))
-    checks = evaluate_designs(finer, [inp], reuse_vibration, step_check=False, shared=shared)
+    checks = _finer_rows(finer, [rows[i] for i in todo], inp, reuse_vibration, shared)
     for i, fine in zip(todo, checks):
         diff, why = step_check_reason(designs[i], record_view(base[i]), record_view(fine), rows[i]["substeps"],
                                       fine["feasible"] or not base[i]["feasible"], fine["reasons"])
-        rows[i]["step_check_diff"] = diff
-        if why is not None:
-            rows[i]["feasible"] = False
-            rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], why]))
+        _step_verdict(rows[i], diff, why)
+
+
+def _step_verdict(row: dict, diff: float, why: str | None) -> None:
+    """Write the step check's outcome into ``row``: its ``step_check_diff``, and when ``why``
+    is not None the row is not feasible, ``why`` among its reasons."""
+    row["step_check_diff"] = diff
+    if why is not None:
+        row["feasible"] = False
+        row["reasons"] = "; ".join(filter(None, [row["reasons"], why]))
+
+
+def _finer_runs(finer, arrays, inp, reuse: bool, touched: list, window: int = 0) -> list:
+    """The kernel runs of the step check's ``finer`` designs (compiled as ``arrays``, each
+    starting from its ``initial_state``) under ``inp``, per design as :func:`_time_results`
+    gives them, shared as :func:`batsusp.sweep.vibration.vibration_results` shares the vibration runs:
+    designs that differ only in stop groups a run's probes prove untouched (at every RK4
+    stage), with equal substeps and initial state, share one run, exactly. ``touched[i]``: the
+    groups design i's own run touched (its shared run starts with them). Without ``reuse``
+    every design runs alone with all its stops (the reference the shared runs are held to)."""
+    params, _ = designs_params(finer)
+    keys = []
+    for d, p in zip(finer, params):
+        iso, groups = _param_keys(p)
+        x0 = None if d.initial_state is None else np.asarray(d.initial_state, dtype=float).tobytes()
+        keys.append(((iso, x0), groups))
+    return vibration_results(finer, [a.stiffness_set for a in arrays], inp, [d.substeps for d in finer], reuse, keys,
+                             arrays, window, active=touched, stats=inp.kind == "vibration")
+
+
+def _touched_groups(design: Design, row: dict) -> set:
+    """The stop groups a row's run may have touched: a silicone group with strain, every linear
+    group (its row has no strain); a start for :func:`_finer_runs`, where a superset is exact too."""
+    return {g for g, b in design.bumps.items() if b.is_linear or row[f"max_bump_strain_{g}"] > 0}
+
+
+def _finer_rows(finer, coarse_rows, inp, reuse: bool, shared: bool) -> list[dict]:
+    """The rows of the step check's ``finer`` designs under ``inp``, equal to
+    ``evaluate_designs(finer, [inp], step_check=False)``'s in every column the check reads
+    (the runs shared by :func:`_finer_runs`; ``coarse_rows`` the rows being checked)."""
+    sets = [stiffness_set_for(d, inp.kind) for d in finer]
+    compiled, modes = {}, {}
+    _compile(finer, list(enumerate(sets)), compiled, modes, shared)
+    arrays = [compiled[(i, s)] for i, s in enumerate(sets)]
+    steps = [plan_steps(d, a, inp.dt_s, mode=modes[(i, s)]) for i, (d, a, s) in enumerate(zip(finer, arrays, sets))]
+    res = _finer_runs(finer, arrays, inp, reuse, [_touched_groups(d, r) for d, r in zip(finer, coarse_rows)],
+                      _window_of(inp, False))
+    return _metric_rows(finer, arrays, inp, np.array([r[1] for r in res], dtype=kernel.METRICS),
+                        np.array([r[2] for r in res]), [r[3] for r in res], [r[4] for r in res], None, steps,
+                        [r[6] for r in res], [r.get("linear_valid") for r in coarse_rows], [r[7] for r in res])
 
 
 def _stretch_extremes(cols: dict, mask) -> tuple:
@@ -508,13 +556,14 @@ def _stretch_extremes(cols: dict, mask) -> tuple:
     return cols["iso"][mask].max(axis=0), corners, strain, cols["peak"][mask].max(axis=0)
 
 
-def _check_stretches(designs, rows, inp, todo, windows) -> None:
+def _check_stretches(designs, rows, inp, todo, windows, reuse: bool = True) -> None:
     """The step check of a long record (:func:`check_steps`), in place: per row, the stretches
     around each metric's largest value (:func:`batsusp.model.steps.check_stretches` of the run's
     per-window maxima) rerun at STEP_CHECK_FACTOR × its substeps, each from the run's own state
     at the stretch's start (the kernel's ``win_state``); the run's extremes over the same
     windows are its per-window maxima, so nothing else reruns. Rows whose stretches are the
-    same (the input's largest events drive most designs alike) share one kernel call."""
+    same (the input's largest events drive most designs alike) share one kernel call, and rows
+    whose runs were one shared vibration run share one rerun (:func:`_finer_runs`)."""
     n, window = inp.n, window_samples(inp.sample_rate_hz)
     coarse, groups = {}, {}
     for i in todo:
@@ -535,22 +584,14 @@ def _check_stretches(designs, rows, inp, todo, windows) -> None:
                                      initial_state=designs[i].initial_state if a == 0 else windows[i][3][a - 1].copy())
                  for i in members]
         arrays = [windows[i][0] for i in members]
-        batch = make_batch(finer, [arr.stiffness_set for arr in arrays], arrays=arrays,
-                           substeps=[d.substeps for d in finer])
-        r = run_batch(batch, seg)
-        cols = _kernel_columns(r.metrics, r.srs_peak_g)
+        runs = _finer_runs(finer, arrays, seg, reuse, [_touched_groups(designs[i], rows[i]) for i in members])
+        cols = _kernel_columns(np.array([r[1] for r in runs], dtype=kernel.METRICS), np.array([r[2] for r in runs]))
         for k, i in enumerate(members):
-            thick, rows_of = arrays[k].bumps["thickness_m"], arrays[k].group_rows
-            pen = r.pen_max_m[k, : batch.n_bump[k]]
+            thick, rows_of, pen = arrays[k].bumps["thickness_m"], arrays[k].group_rows, runs[k][3]
             strain = {g: None if grp.is_linear else float((pen[rows_of[g]] / thick[rows_of[g]]).max())
                       for g, grp in designs[i].bumps.items()}
             here = (cols["iso_extremes"][k], cols["corner_extremes"][k], strain, cols["peak_g"][k],
                     bool(cols["diverged_at"][k] >= 0))
             fine[i] = here if i not in fine else fold_extremes(fine[i], here)
     for i in todo:
-        diff, why = stretch_check_reason(designs[i], coarse[i], fine[i], rows[i]["substeps"])
-        rows[i]["step_check_diff"] = diff
-        if why is not None:
-            rows[i]["feasible"] = False
-            rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], why]))
-
+        _step_verdict(rows[i], *stretch_check_reason(designs[i], coarse[i], fine[i], rows[i]["substeps"]))

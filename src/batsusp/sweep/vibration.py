@@ -24,7 +24,8 @@ ISOLATION_HZ = 35.0
 VIB_BATCH = 16
 
 
-def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: int = 0):
+def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: int = 0, active=None,
+                      stats: bool = True):
     """Vibration metrics with as few 60-s runs as the physics allows (exact).
 
     Bump stops exert no force until engaged, so a design's run equals a run with only the stop
@@ -34,7 +35,10 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     engaging adds it and runs again with its new peers. Without ``reuse`` every design is
     simulated with all its stops. ``full[i]`` is design i's compiled arrays, ``substeps[i]`` its
     RK4 steps per sample (runs are shared only at equal substeps, so sharing stays exact).
-    ``window`` > 0 keeps the metrics per window of that many samples.
+    ``window`` > 0 keeps the metrics per window of that many samples. ``active[i]``: the stop
+    groups design i's shared run starts with (default none; a group its run is known to touch
+    saves a round; any set is exact, the probes add what it misses). ``stats`` False leaves
+    ``isolation_35hz_db`` and ``stats`` None (the step check's reruns of a shock or a stretch).
 
     Returns per design ``(arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats,
     windows)``, ``stats`` the record's :func:`batsusp.analysis.frequency.record_statistics` (the
@@ -44,14 +48,17 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     """
     n = len(designs)
     results = [None] * n
-    f_in, p_in = _input_psd(inp)
+    f_in, p_in = _input_psd(inp) if stats else (None, None)
     iso_hz = sorted({d.requirements.isolation_hz for d in designs
                      if d.requirements is not None and d.requirements.needs_isolation})
     spectrum = input_spectrum(inp)
     duration_s = inp.duration_s if spectrum is None else spectrum.duration_s
     sine = spectrum is not None and spectrum.kind == "sine"
     excited = np.abs(inp.accel_m_s2).max(axis=0) > 0
-    active = [set() if reuse else set(d.bumps) for d in designs]
+    if not reuse:
+        active = [set(d.bumps) for d in designs]
+    else:
+        active = [set() if active is None else set(active[i]) & set(d.bumps) for i, d in enumerate(designs)]
     pending = list(range(n))
     while pending:
         groups: dict = {}
@@ -85,12 +92,14 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                 maps.append(member_map)
             batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes,
                                substeps=[substeps[members[0]] for members in part])
-            r = run_batch(batch, inp, keep_history=True, window=window)
+            r = run_batch(batch, inp, keep_history=stats, window=window)
             for k, members in enumerate(part):
-                with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
-                    iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
-                                                                     input_psd=(f_in, p_in)).db, np.nan)
-                stats = _record_stats(r.hist_g[k], inp, (f_in, p_in), iso_hz, duration_s, sine)
+                iso_db = st = None
+                if stats:
+                    with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
+                        iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
+                                                                         input_psd=(f_in, p_in)).db, np.nan)
+                    st = _record_stats(r.hist_g[k], inp, (f_in, p_in), iso_hz, duration_s, sine)
                 labels = batch.arrays[k].bump_labels
                 rep_pen = dict(zip(labels, r.pen_max_m[k, : batch.n_bump[k]]))
                 rep_col = {label: j for j, label in enumerate(labels)}
@@ -110,7 +119,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                             if label in rep_col:
                                 wp[:, j] = r.win_pen_m[k, :, rep_col[label]]
                         win = (r.win_met[k], wp, r.win_state[k])
-                    results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, stats, win)
+                    results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, st, win)
         pending = still
     return results
 
