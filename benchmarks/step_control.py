@@ -17,6 +17,13 @@ average before it (a shared machine: read the ratios).
 
     python benchmarks/step_control.py      # prints the table, writes benchmarks/step_control.json
     python benchmarks/step_control.py --sweep --base /tmp/base --rounds 2   # adds "sweep" to it
+    python benchmarks/step_control.py --chunks --rounds 2   # adds "chunks" to it
+
+``--chunks`` measures the check's own cost in one process, in short alternating pieces (what a
+loaded machine needs): four of the sweep's chunks (256 consecutive designs, chunks 0, 6, 12 and
+18) under the three inputs on one thread, each without the check, with it, and with it but its
+finer runs not shared (every checked row rerun alone with all its stops: the check before
+issue 18, emulated in this code).
 """
 
 from __future__ import annotations
@@ -25,6 +32,7 @@ import dataclasses
 import json
 import os
 import re
+import resource
 import subprocess
 import sys
 import tempfile
@@ -77,7 +85,7 @@ def main():
                         "max_substeps": int(max(r["substeps"] for r in rows))}
             print(f"{key:<34}{dt:7.1f} s {len(base) / dt:7.0f} designs/s  feasible under all inputs {n_all:5d}  "
                   f"checked {checked:5d}  refused {refused:4d}", flush=True)
-    _write({k: v for k, v in json.loads(_JSON.read_text()).items() if k == "sweep"} | out)
+    _write({k: v for k, v in json.loads(_JSON.read_text()).items() if k in ("sweep", "chunks")} | out)
 
 
 _JSON = Path(__file__).parent / "step_control.json"
@@ -88,22 +96,27 @@ def _write(out: dict) -> None:
     _JSON.write_text(json.dumps(out, indent=1) + "\n")
 
 
-def _sweep_seconds(src: Path, config: Path, out_dir: Path) -> float:
+def _sweep_seconds(src: Path, config: Path, out_dir: Path) -> tuple[float, float]:
     """One ``batsusp sweep`` of ``config`` with the package at ``src`` in a fresh process: the
-    time it prints (its kernels compiled or loaded before the clock)."""
+    time it prints (its kernels compiled or loaded before the clock) and the CPU seconds the
+    process used (all of it, loading the kernels too: on a shared machine the work done, which
+    the other jobs' load changes far less than the wall time)."""
     env = {**os.environ, "PYTHONPATH": str(src)}
     cmd = [sys.executable, "-c", "from batsusp.cli import main; main()", "sweep", str(config), "--out", str(out_dir),
            "--overwrite"]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     text = subprocess.run(cmd, env=env, cwd=_REPO, capture_output=True, text=True, check=True).stdout
-    return float(re.search(r"rows to .* in ([0-9.]+) s", text).group(1))
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    return float(re.search(r"rows to .* in ([0-9.]+) s", text).group(1)), cpu
 
 
 def sweep_table(base: Path | None, rounds: int) -> dict:
     """``batsusp sweep configs/stacked.yaml`` with and without the step check, this code and
-    ``base``'s, alternating: per code the seconds of each run, their load averages and the
-    ratio of the check's runs to the others (the sum over rounds)."""
+    ``base``'s, alternating: per code the seconds of each run (wall and CPU), their load
+    averages and the ratios of the check's runs to the others (sums over the rounds)."""
     codes = {"this": _REPO / "src"} | ({"base": Path(base) / "src"} if base else {})
-    runs: dict = {name: {"on": [], "off": [], "load_1min": []} for name in codes}
+    runs: dict = {name: {"on": [], "off": [], "cpu_on": [], "cpu_off": [], "load_1min": []} for name in codes}
     with tempfile.TemporaryDirectory() as tmp:
         off = Path(tmp) / "stacked_no_check.yaml"
         off.write_text((_REPO / "configs" / "stacked.yaml").read_text() + "\nstep_check: false\n")
@@ -111,18 +124,59 @@ def sweep_table(base: Path | None, rounds: int) -> dict:
             for name, src in codes.items():
                 for check, config in (("on", _REPO / "configs" / "stacked.yaml"), ("off", off)):
                     load = os.getloadavg()[0]
-                    sec = _sweep_seconds(src, config, Path(tmp) / "out")
+                    sec, cpu = _sweep_seconds(src, config, Path(tmp) / "out")
                     runs[name][check].append(sec)
+                    runs[name][f"cpu_{check}"].append(cpu)
                     runs[name]["load_1min"].append(load)
-                    print(f"round {r + 1} {name:<5} step check {check:<3} {sec:7.1f} s  (load {load:.2f})", flush=True)
+                    print(f"round {r + 1} {name:<5} step check {check:<3} {sec:7.1f} s, CPU {cpu:7.1f} s  "
+                          f"(load {load:.2f})", flush=True)
     for name, v in runs.items():
-        v["ratio"] = sum(v["on"]) / sum(v["off"])
-        print(f"{name:<5} with/without the step check: {v['ratio']:.2f}× "
-              f"({' / '.join(f'{x:.1f}' for x in v['on'])} s against {' / '.join(f'{x:.1f}' for x in v['off'])} s)")
+        v["ratio"], v["cpu_ratio"] = sum(v["on"]) / sum(v["off"]), sum(v["cpu_on"]) / sum(v["cpu_off"])
+        print(f"{name:<5} with/without the step check: {v['ratio']:.2f}× wall "
+              f"({' / '.join(f'{x:.1f}' for x in v['on'])} s against {' / '.join(f'{x:.1f}' for x in v['off'])} s), "
+              f"{v['cpu_ratio']:.2f}× CPU ({' / '.join(f'{x:.1f}' for x in v['cpu_on'])} s against "
+              f"{' / '.join(f'{x:.1f}' for x in v['cpu_off'])} s)")
     cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
                 if line.startswith("model name")), os.uname().machine)
     return {"machine": cpu, "cpus": os.cpu_count(), "date": time.strftime("%Y-%m-%d"),
             "base": str(base) if base else None, "runs": runs}
+
+
+def chunk_table(rounds: int) -> dict:
+    """The sweep's chunk work (:func:`batsusp.sweep.evaluate_designs`, one thread) on four chunks
+    of stacked.yaml, alternating: no check, the check, the check with its runs unshared."""
+    from batsusp.sweep import rows as sweep_rows
+
+    numba.set_num_threads(1)
+    plan = plan_sweep("stacked")
+    chunks = [plan.space.designs(*plan.chunk_range(c)) for c in (0, 6, 12, 18)]
+    shared_runs = sweep_rows._finer_runs
+
+    def alone(finer, arrays, inp, reuse, touched, window=0, stats=True):
+        return shared_runs(finer, arrays, inp, False, touched, window, stats)
+
+    evaluate_designs(chunks[0][:2], plan.inputs)  # compile or load the kernels
+    modes = ("off", "on", "on, unshared")
+    seconds = {m: [] for m in modes}
+    loads = []
+    for r in range(rounds):
+        for c, designs in enumerate(chunks):
+            for mode in modes:
+                sweep_rows._finer_runs = alone if mode == "on, unshared" else shared_runs
+                loads.append(os.getloadavg()[0])
+                t0 = time.perf_counter()
+                evaluate_designs(designs, plan.inputs, step_check=mode != "off")
+                seconds[mode].append(time.perf_counter() - t0)
+                print(f"round {r + 1} chunk {c} check {mode:<13}{seconds[mode][-1]:7.1f} s (load {loads[-1]:.2f})",
+                      flush=True)
+    sweep_rows._finer_runs = shared_runs
+    total = {m: sum(v) for m, v in seconds.items()}
+    out = {"seconds": seconds, "load_1min": loads, "ratio_on": total["on"] / total["off"],
+           "ratio_unshared": total["on, unshared"] / total["off"],
+           "check_cost_shared_over_unshared": (total["on"] - total["off"]) / (total["on, unshared"] - total["off"])}
+    print(f"with the check / without: {out['ratio_on']:.2f}× (unshared: {out['ratio_unshared']:.2f}×); "
+          f"the check's own cost, shared / unshared: {out['check_cost_shared_over_unshared']:.2f}")
+    return out
 
 
 if __name__ == "__main__":
@@ -130,10 +184,13 @@ if __name__ == "__main__":
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sweep", action="store_true", help="time batsusp sweep with and without the check")
+    parser.add_argument("--chunks", action="store_true", help="time the check's cost on four chunks, in one process")
     parser.add_argument("--base", default=None, help="a checkout of the code to compare with (--sweep)")
     parser.add_argument("--rounds", type=int, default=2, help="alternating rounds (--sweep)")
     args = parser.parse_args()
     if args.sweep:
         _write({**json.loads(_JSON.read_text()), "sweep": sweep_table(args.base, args.rounds)})
+    elif args.chunks:
+        _write({**json.loads(_JSON.read_text()), "chunks": chunk_table(args.rounds)})
     else:
         main()

@@ -507,13 +507,14 @@ def _step_verdict(row: dict, diff: float, why: str | None) -> None:
         row["reasons"] = "; ".join(filter(None, [row["reasons"], why]))
 
 
-def _finer_runs(finer, arrays, inp, reuse: bool, touched: list, window: int = 0) -> list:
+def _finer_runs(finer, arrays, inp, reuse: bool, touched: list, window: int = 0, stats: bool = True) -> list:
     """The kernel runs of the step check's ``finer`` designs (compiled as ``arrays``, each
     starting from its ``initial_state``) under ``inp``, per design as :func:`_time_results`
     gives them, shared as :func:`batsusp.sweep.vibration.vibration_results` shares the vibration runs:
     designs that differ only in stop groups a run's probes prove untouched (at every RK4
     stage), with equal substeps and initial state, share one run, exactly. ``touched[i]``: the
-    groups design i's own run touched (its shared run starts with them). Without ``reuse``
+    groups design i's own run touched (its shared run starts with them); ``stats``: a vibration
+    run's record statistics too (a row's verdict reads them, a stretch's does not). Without ``reuse``
     every design runs alone with all its stops (the reference the shared runs are held to)."""
     params, _ = designs_params(finer)
     keys = []
@@ -522,7 +523,7 @@ def _finer_runs(finer, arrays, inp, reuse: bool, touched: list, window: int = 0)
         x0 = None if d.initial_state is None else np.asarray(d.initial_state, dtype=float).tobytes()
         keys.append(((iso, x0), groups))
     return vibration_results(finer, [a.stiffness_set for a in arrays], inp, [d.substeps for d in finer], reuse, keys,
-                             arrays, window, active=touched, stats=inp.kind == "vibration")
+                             arrays, window, active=touched, stats=stats and inp.kind == "vibration")
 
 
 def _touched_groups(design: Design, row: dict) -> set:
@@ -584,7 +585,8 @@ def _check_stretches(designs, rows, inp, todo, windows, reuse: bool = True) -> N
                                      initial_state=designs[i].initial_state if a == 0 else windows[i][3][a - 1].copy())
                  for i in members]
         arrays = [windows[i][0] for i in members]
-        runs = _finer_runs(finer, arrays, seg, reuse, [_touched_groups(designs[i], rows[i]) for i in members])
+        runs = _finer_runs(finer, arrays, seg, reuse, [_touched_groups(designs[i], rows[i]) for i in members],
+                           stats=False)
         cols = _kernel_columns(np.array([r[1] for r in runs], dtype=kernel.METRICS), np.array([r[2] for r in runs]))
         for k, i in enumerate(members):
             thick, rows_of, pen = arrays[k].bumps["thickness_m"], arrays[k].group_rows, runs[k][3]
