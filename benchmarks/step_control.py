@@ -150,10 +150,12 @@ def chunk_table(rounds: int) -> dict:
     numba.set_num_threads(1)
     plan = plan_sweep("stacked")
     chunks = [plan.space.designs(*plan.chunk_range(c)) for c in (0, 6, 12, 18)]
-    shared_runs = sweep_rows._finer_runs
+    shared_runs = sweep_rows.vibration_results
 
-    def alone(finer, arrays, inp, reuse, touched, window=0, stats=True):
-        return shared_runs(finer, arrays, inp, False, touched, window, stats)
+    def alone(*args, **kwargs):  # the check's calls (they pass ``active``), every design alone with all its stops
+        if "active" in kwargs:
+            args = args[:4] + (False,) + args[5:]
+        return shared_runs(*args, **kwargs)
 
     evaluate_designs(chunks[0][:2], plan.inputs)  # compile or load the kernels
     modes = ("off", "on", "on, unshared")
@@ -162,14 +164,14 @@ def chunk_table(rounds: int) -> dict:
     for r in range(rounds):
         for c, designs in enumerate(chunks):
             for mode in modes:
-                sweep_rows._finer_runs = alone if mode == "on, unshared" else shared_runs
+                sweep_rows.vibration_results = alone if mode == "on, unshared" else shared_runs
                 loads.append(os.getloadavg()[0])
                 t0 = time.perf_counter()
                 evaluate_designs(designs, plan.inputs, step_check=mode != "off")
                 seconds[mode].append(time.perf_counter() - t0)
                 print(f"round {r + 1} chunk {c} check {mode:<13}{seconds[mode][-1]:7.1f} s (load {loads[-1]:.2f})",
                       flush=True)
-    sweep_rows._finer_runs = shared_runs
+    sweep_rows.vibration_results = shared_runs
     total = {m: sum(v) for m, v in seconds.items()}
     out = {"seconds": seconds, "load_1min": loads, "ratio_on": total["on"] / total["off"],
            "ratio_unshared": total["on, unshared"] / total["off"],
