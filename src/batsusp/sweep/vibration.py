@@ -24,7 +24,8 @@ ISOLATION_HZ = 35.0
 VIB_BATCH = 16
 
 
-def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: int = 0):
+def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: int = 0, active=None,
+                      stats: bool = True):
     """Vibration metrics with as few 60-s runs as the physics allows (exact).
 
     Bump stops exert no force until engaged, so a design's run equals a run with only the stop
@@ -34,7 +35,10 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     engaging adds it and runs again with its new peers. Without ``reuse`` every design is
     simulated with all its stops. ``full[i]`` is design i's compiled arrays, ``substeps[i]`` its
     RK4 steps per sample (runs are shared only at equal substeps, so sharing stays exact).
-    ``window`` > 0 keeps the metrics per window of that many samples.
+    ``window`` > 0 keeps the metrics per window of that many samples. ``active[i]``: the stop
+    groups design i's shared run starts with (default none; a group its run is known to touch
+    saves a round; any set is exact, the probes add what it misses). ``stats`` False leaves
+    ``isolation_35hz_db`` and ``stats`` None (the step check's reruns of a shock or a stretch).
 
     Returns per design ``(arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats,
     windows)``, ``stats`` the record's :func:`batsusp.analysis.frequency.record_statistics` (the
@@ -51,7 +55,10 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     duration_s = inp.duration_s if spectrum is None else spectrum.duration_s
     sine = spectrum is not None and spectrum.kind == "sine"
     excited = np.abs(inp.accel_m_s2).max(axis=0) > 0
-    active = [set() if reuse else set(d.bumps) for d in designs]
+    if not reuse:
+        active = [set(d.bumps) for d in designs]
+    else:
+        active = [set() if active is None else set(active[i]) & set(d.bumps) for i, d in enumerate(designs)]
 
     def runs_of(members) -> list:
         """The runs of ``members`` (all of one family, or all): one per (isolator design,
@@ -89,7 +96,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
             maps.append(member_map)
         batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes,
                            substeps=[substeps[members[0]] for members in part])
-        r = run_batch(batch, inp, keep_history=True, window=window)
+        r = run_batch(batch, inp, keep_history=stats, window=window)
         for k, members in enumerate(part):
             iso_db = st = None  # computed for the first member the run settles (none: not at all)
             labels = batch.arrays[k].bump_labels
@@ -102,7 +109,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                     active[m] |= newly
                     still.append(m)
                     continue
-                if st is None:
+                if stats and st is None:
                     with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
                         iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
                                                                          input_psd=input_psd()).db, np.nan)
