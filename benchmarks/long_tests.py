@@ -66,29 +66,48 @@ def pairs(exposure_s: float | None):
     return [(a, b, c, exposure_s or d) for a, b, c, d in out]
 
 
-def main(exposure_s: float | None = None, which=None) -> dict:
+def _stored_full(pair: str, exposure_s: float) -> dict | None:
+    """The full-length runs of ``pair`` stored in results_long_tests.json: {metric: [per seed]}
+    and their verdicts, so that a rerun of the default records does not repeat 12-h runs."""
+    path = ROOT / "benchmarks" / "results_long_tests.json"
+    for p in (json.loads(path.read_text()).get("pairs", []) if path.exists() else []):
+        if p["pair"] == pair and p["exposure_s"] == exposure_s:
+            return {"feasible": p["feasible_full"], "full_s": p["full_s"],
+                    **{m: v["full"] for m, v in p["metrics"].items()}}
+    return None
+
+
+def main(exposure_s: float | None = None, which=None, reuse_full: bool = False) -> dict:
+    """The default-record rows (seeds 0, 1, 2) of each pair against its full-length runs (seeds
+    100, 101, 102; with ``reuse_full`` those stored in the json when there)."""
     seeds = (0, 1, 2)
     results = []
     for k, (label, design, spec, exposure_s) in enumerate(pairs(exposure_s)):
         if which is not None and k not in which:
             continue
+        name = f"{label} / {spec['standard']} {spec['axis']}"
         t0 = time.perf_counter()
         short = [evaluate_designs([design], [_input(spec, exposure_s, s)], step_check=False)[0] for s in seeds]
         t_short = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        full = [evaluate_designs([design], [_input(spec, exposure_s, 100 + s, full=True)], step_check=False)[0]
-                for s in seeds]
-        t_full = time.perf_counter() - t0
-        entry = {"pair": f"{label} / {spec['standard']} {spec['axis']}", "exposure_s": exposure_s,
-                 "record_s": short[0]["record_s"], "short_s": t_short, "full_s": t_full, "metrics": {},
-                 "feasible_default": [bool(r["feasible"]) for r in short],
-                 "feasible_full": [bool(r["feasible"]) for r in full],
-                 "bases": sorted({r["duration_basis"] for r in short + full})}
+        stored = _stored_full(name, exposure_s) if reuse_full else None
+        if stored is None:
+            t0 = time.perf_counter()
+            rows = [evaluate_designs([design], [_input(spec, exposure_s, 100 + s, full=True)], step_check=False)[0]
+                    for s in seeds]
+            stored = {"feasible": [bool(r["feasible"]) for r in rows], "full_s": time.perf_counter() - t0,
+                      **{m: [float(r[m]) for r in rows] for m in METRICS}}
+        entry = {"pair": name, "exposure_s": exposure_s,
+                 "record_s": [float(r["record_s"]) for r in short], "short_s": t_short, "full_s": stored["full_s"],
+                 "metrics": {}, "feasible_default": [bool(r["feasible"]) for r in short],
+                 "feasible_full": stored["feasible"],
+                 "bases": sorted({r["duration_basis"] for r in short} | {"full"})}
         for m in METRICS:
-            ref = float(np.mean([r[m] for r in full]))
+            if m not in stored:
+                continue
+            ref = float(np.mean(stored[m]))
             if not np.isfinite(ref) or ref == 0:
                 continue
-            entry["metrics"][m] = {"full_mean": ref, "full": [float(r[m]) for r in full],
+            entry["metrics"][m] = {"full_mean": ref, "full": stored[m],
                                    "record": [float(r[f"{m}_record"]) for r in short],
                                    "expected": [float(r[m]) for r in short],
                                    "upper95": [float(r[f"{m}_upper95"]) for r in short],
@@ -116,6 +135,129 @@ def _save(new: dict) -> dict:
         out[key] = value
     path.write_text(json.dumps(out, indent=2))
     return out
+
+
+# --------------------------------------------------------------------------- the record-length study
+
+#: the window columns of :func:`batsusp.analysis.extremes.exposure_verdict` each metric is read from
+#: (iso 0-3, corner 4-9 with the minima negated, peaks 10-12, silicone strains 13-14: top, bottom)
+_COLUMN = {"max_iso_comp_frac": 2, "max_iso_tension_frac": 3, "min_clearance_bottom_in": 8,
+           "min_clearance_top_in": 9, "peak_accel_z_g": 12, "max_bump_strain_top": 13, "max_bump_strain_bottom": 14}
+STUDY_LENGTHS_S = (60, 120, 300, 600, 1200, 3600)
+STUDY_SEEDS = 16  # seeds 0-7 choose the estimator (tuning), 8-15 report it (held out), and the reverse
+
+
+def _stream_windows(design, inp, length_s: float) -> np.ndarray:
+    """The per-window maxima (n_win, m) of one design over ``length_s`` of ``inp``'s random
+    standard, streamed (the generator of ``exposure: full``): the kernel's per-window outputs
+    copied out block by block, so a record of an hour needs no history; the columns
+    :func:`batsusp.analysis.extremes.exposure_verdict` fits."""
+    from batsusp.analysis.extremes import window_samples
+    from batsusp.inputs.standards import exposure_blocks
+    from batsusp.model import kernel
+    from batsusp.model.design import compile_design, stiffness_set_for
+    from batsusp.model.steps import plan_steps, stiffest_mode
+    from batsusp.sweep.batch import make_batch, srs_setup
+
+    s = stiffness_set_for(design, inp.kind)
+    arr = compile_design(design, s)
+    batch = make_batch([design], [s], arrays=[arr],
+                       substeps=[plan_steps(design, arr, inp.dt_s, mode=stiffest_mode(design, arr)).substeps])
+    fs, window = inp.sample_rate_hz, window_samples(inp.sample_rate_hz)
+    inp.meta["full_duration_per_axis_s"] = length_s
+    _, coef, n_pad = srs_setup(fs)
+    d, out, met, pen = batch.designs, None, [], []
+    blocks = iter(exposure_blocks(inp))
+    prev, first = next(blocks), True
+    for blk in [*blocks, None]:
+        u = np.ascontiguousarray(prev if blk is None else np.vstack([prev, blk[:1]]))
+        fresh = kernel.Outputs.empty(1, coef.shape[1], d.bumps.shape[1], d.probes.shape[1], 0, -(-u.shape[0] // window) + 1)
+        before = 0
+        if out is not None:  # carry the state, keep the window arrays fresh
+            fresh = out._replace(win_met=fresh.win_met, win_pen_m=fresh.win_pen_m, win_state=fresh.win_state)
+            before = int(out.carry[0]["windows_closed"])
+        kernel.sweep_batch(u, 1.0 / fs, coef, n_pad, d, fresh, window, first, blk is None)
+        n = int(fresh.carry[0]["windows_closed"]) - before
+        met.append(fresh.win_met[0, :n].copy())
+        pen.append(fresh.win_pen_m[0, :n, : batch.n_bump[0]].copy())
+        out, prev, first = fresh, blk, False
+    met, pen = np.concatenate(met), np.concatenate(pen)
+    fields = [f"iso_{m}_m" for m in kernel.ISO_MODES] + [f"corner_{ax}_{end}_m" for ax in "xyz" for end in ("max", "min")]
+    cols = np.column_stack([met[f] for f in fields + ["peak_x_g", "peak_y_g", "peak_z_g"]])
+    cols[:, 4:10] *= np.array([1, -1, 1, -1, 1, -1])  # larger is worse: the corners' minima negated
+    thick = arr.bumps["thickness_m"]
+    strain = [(pen[:, arr.group_rows[g]] / thick[arr.group_rows[g]]).max(axis=1)[:, None]
+              for g, b in design.bumps.items() if not b.is_linear]
+    return np.hstack([cols, *strain])
+
+
+def _as_metric(design, metric: str, v: float) -> float:
+    """A window column's value as the row's metric (a travel over the rated travel, a corner
+    deflection as the wall's margin in inches)."""
+    from batsusp.core.units import IN_M
+
+    if metric in ("max_iso_comp_frac", "max_iso_tension_frac"):
+        return v / design.travel_m()[2 if metric == "max_iso_comp_frac" else 3]
+    if metric.startswith("min_clearance_"):
+        return (design.clearance_m[metric.split("_")[2]] - v) / IN_M
+    return v
+
+
+def study(cache: Path, ks=(2, None)) -> dict:
+    """Scatter and bias of the extrapolation against the record length (docs/long_tests.md,
+    "Record length"). Per pair, :data:`STUDY_SEEDS` streamed records (1200 s for a 40-min test,
+    3600 s for a 12-h one; the windows cached as ``cache/w_<pair>_<seed>_<s>.npy``), each cut to
+    the first L s for L in :data:`STUDY_LENGTHS_S` and extrapolated to the standard's exposure,
+    against the full-length mean: the stored full runs (seeds 100-102) and, for a 40-min test,
+    the 40-min maxima of the other half's seeds paired (two independent 20-min records). Each half
+    is scored against a reference the other half makes, so no record is judged by itself.
+    ``ks``: the ACER orders compared (None: the library's, ACER_K)."""
+    from batsusp.analysis import extremes
+
+    cache.mkdir(parents=True, exist_ok=True)
+    out = {}
+    for k, (label, design, spec, exposure_s) in enumerate(pairs(None)):
+        name = f"{label} / {spec['standard']} {spec['axis']}"
+        rec_s = 1200 if exposure_s <= 2400 else 3600
+        stored = _stored_full(name, exposure_s)
+        w = []
+        for seed in range(STUDY_SEEDS):
+            f = cache / f"w_{k}_{seed}_{rec_s}.npy"
+            if not f.exists():
+                np.save(f, _stream_windows(design, _input(spec, rec_s, seed, full=True), rec_s))
+            w.append(np.load(f))
+        halves = {"tune": range(0, STUDY_SEEDS // 2), "held_out": range(STUDY_SEEDS // 2, STUDY_SEEDS)}
+        entry = {}
+        for m, c in _COLUMN.items():
+            if m not in stored:
+                continue
+            entry[m] = {}
+            for half, seeds in halves.items():
+                other = [s for s in range(STUDY_SEEDS) if s not in seeds]
+                ref = list(stored[m])
+                if rec_s * 2 == exposure_s:
+                    ref += [_as_metric(design, m, max(w[a][:, c].max(), w[b][:, c].max())) for a, b in zip(other[0::2], other[1::2])]
+                ref = float(np.mean(ref))
+                for order in ks:
+                    key = f"{half}_k{order or extremes.ACER_K}"
+                    entry[m][key] = {}
+                    for L in STUDY_LENGTHS_S:
+                        if L > rec_s:
+                            continue
+                        n = int(round(L / extremes.WINDOW_S))
+                        est = [extremes.exposure_maxima(w[s][:n, c:c + 1], exposure_s, order=order or extremes.ACER_K)
+                               for s in seeds]
+                        est = [(e["expected"][0], e["upper95"][0]) for e in est]
+                        err = np.array([_as_metric(design, m, e) / ref - 1 for e, _ in est])
+                        cover = np.mean([_as_metric(design, m, b) >= ref if not m.startswith("min_") else
+                                         _as_metric(design, m, b) <= ref for _, b in est])
+                        entry[m][key][str(L)] = {"bias": float(err.mean()), "sd": float(err.std(ddof=1)),
+                                                 "max_abs": float(np.abs(err).max()),
+                                                 "within3": int((np.abs(err) <= 0.03).sum()), "n": int(err.size),
+                                                 "bound_covers": float(cover), "reference": ref}
+        out[name] = entry
+        print(name, flush=True)
+    return _save({"study": out})
 
 
 _MEMORY_CHILD = """
@@ -187,14 +329,42 @@ def table() -> str:
     return "\n".join(lines) + f"\n\nMachine: {data['machine']}.\n"
 
 
+def study_table(order: int = 3, before: int = 2) -> str:
+    """The record-length tables of docs/long_tests.md from the json's ``study`` (:func:`study`):
+    per pair and metric the held-out seeds' error against the full-length mean, bias ± one
+    standard deviation [largest |error|], at each record length; then per metric and length the
+    held-out cases within ±3 %, ACER of order ``before`` against ``order``."""
+    data = json.loads((ROOT / "benchmarks" / "results_long_tests.json").read_text())["study"]
+    lengths = [str(L) for L in STUDY_LENGTHS_S]
+    lines = ["| pair | metric | " + " | ".join(f"{L} s" for L in lengths) + " |", "|---|---|" + "---|" * len(lengths)]
+    for pair, entry in data.items():
+        for m, v in entry.items():
+            cells = [f"{100 * x['bias']:+.1f} ± {100 * x['sd']:.1f} [{100 * x['max_abs']:.0f}]" if (x := v[f"held_out_k{order}"].get(L))
+                     else "" for L in lengths]
+            lines.append(f"| {pair} | {_SHORT.get(m, m)} | " + " | ".join(cells) + " |")
+    lines += ["", "| metric | ACER order | " + " | ".join(f"{L} s" for L in lengths) + " |", "|---|---|" + "---|" * len(lengths)]
+    for m in _COLUMN:
+        for k in (before, order):
+            cells = []
+            for L in lengths:
+                xs = [e[m][f"held_out_k{k}"][L] for e in data.values() if m in e and L in e[m][f"held_out_k{k}"]]
+                cells.append(f"{sum(x['within3'] for x in xs)} / {sum(x['n'] for x in xs)}" if xs else "")
+            lines.append(f"| {_SHORT.get(m, m)} | k = {k} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 if __name__ == "__main__":
     args = sys.argv[1:]
     if "--table" in args:
         print(table())
+    elif "--study-table" in args:
+        print(study_table())
+    elif "--study" in args:
+        study(Path(args[args.index("--study") + 1]) if len(args) > args.index("--study") + 1 else ROOT / "benchmarks" / ".study")
     elif "--memory" in args:
         memory(tuple(float(x) for x in args[args.index("--memory") + 1].split(",")) if len(args) > args.index("--memory") + 1
                else (60.0, 600.0, 3600.0))
     else:
         t = float(args[args.index("--exposure-s") + 1]) if "--exposure-s" in args else None
         which = {int(x) for x in args[args.index("--pairs") + 1].split(",")} if "--pairs" in args else None
-        main(t, which)
+        main(t, which, reuse_full="--reuse-full" in args)

@@ -9,12 +9,15 @@ import pytest
 
 from batsusp import design_from_config, evaluate_designs, load_config, load_input, simulate, summarize
 from batsusp.analysis.extremes import (
+    AUTO_RECORD_MAX_S,
     DURATION_BASES,
     MIN_WINDOWS,
     UNRESOLVED,
+    WINDOW_S,
     exposure_maxima,
     exposure_of,
     exposure_verdict,
+    longer_input,
     window_maxima,
     window_samples,
 )
@@ -64,6 +67,21 @@ def test_the_95_percent_bound_covers_the_full_length_maximum_in_about_95_percent
     _, full, expected, upper = sdof
     assert (upper > expected).all()
     assert 0.85 <= (full <= upper).mean() <= 1.0
+
+
+def test_independent_windows_are_not_read_low():
+    # windows that forget each other (a stiff design's response, shorter than a window): the
+    # conditioning on the windows before must not remove genuine exceedances. The exact expected
+    # maximum of N independent standard normals against the mean of 40 extrapolations from 2000
+    # (measured: order 1 −0.1 %, 2 −1.9 %, 3 −3.8 %, 5 −10 %; one extrapolation scatters by 8 %)
+    from scipy.stats import norm
+
+    n = 1e5
+    x = np.linspace(0.0, 10.0, 20001)
+    exact = float(np.trapezoid(1.0 - norm.cdf(x) ** n, x))
+    est = [exposure_maxima(np.random.default_rng(s).standard_normal((2000, 1)), n * WINDOW_S)["expected"][0]
+           for s in range(40)]
+    assert abs(np.mean(est) / exact - 1) < 0.05
 
 
 def test_a_metric_the_record_leaves_still_is_its_record_value_and_a_short_record_has_no_bound():
@@ -134,10 +152,16 @@ def test_the_kernels_window_maxima_are_the_histories_and_leave_the_run_unchanged
     assert wm["contact_samples"].sum() == windowed.metrics[0]["contact_samples"]
 
 
-def test_the_cwv_case_is_not_feasible_over_the_full_test(standards_design):
+def test_the_cwv_case_is_not_feasible_over_the_full_test(standards_design, monkeypatch):
     # issue 17: 10 × M6-140-10 under CWV z keeps 95 % of its travel over the default 60-s
     # record and bottoms out over the standard's 40 minutes (102 % in three full-length runs)
+    from batsusp.sweep import rows as rows_module
+
     inp = load_input({**_CWV_Z, "method": "auto"}, mass_kg=724)
+    [longer] = evaluate_designs([standards_design], [inp], step_check=False)  # unresolved records rerun longer
+    assert longer["duration_basis"] == "extrapolated" and longer["record_s"] in (60.0, 240.0, 960.0)
+    assert not longer["feasible"] and longer["max_iso_comp_frac_upper95"] >= 1.0
+    monkeypatch.setattr(rows_module, "longer_input", lambda inp: None)  # the 60-s record's own row, as simulate's
     [row] = evaluate_designs([standards_design], [inp], step_check=False)
     assert row["method"] == "time" and row["duration_basis"] == "extrapolated"
     assert row["exposure_s"] == 2400.0 and row["record_s"] == 60.0
@@ -161,10 +185,53 @@ def test_every_row_says_what_its_verdict_rests_on(standards_design):
     assert exposure_of(load_input({"type": "random", "freq_hz": [5, 500], "psd_g2_hz": [0.01, 0.01]})).basis == "record"
 
 
-def test_a_record_too_short_for_the_fit_is_unresolved(standards_design):
+def test_a_record_too_short_for_the_fit_is_rerun_longer_never_feasible(standards_design):
     inp = load_input({**_CWV_Z, "method": "time", "length_s": 10}, mass_kg=724)  # 200 windows < MIN_WINDOWS
+    assert longer_input(inp).duration_s == 40.0
     [row] = evaluate_designs([standards_design], [inp], step_check=False)
-    assert not row["feasible"] and UNRESOLVED in row["reasons"]
+    # unresolved on 10 s, so rerun on 40 s (800 windows) and on: this design bottoms out over 40 min
+    assert row["record_s"] >= 40.0 and not row["feasible"] and UNRESOLVED not in row["reasons"]
+
+
+def test_the_record_of_an_unresolved_row_grows_by_four_up_to_the_cap():
+    cwv = load_input({**_CWV_Z, "seed": 3, "scale": 1.5}, mass_kg=724)
+    ladder = [cwv]
+    while (nxt := longer_input(ladder[-1])) is not None:
+        ladder.append(nxt)
+    assert [i.duration_s for i in ladder] == [60.0, 240.0, AUTO_RECORD_MAX_S]
+    assert all(exposure_of(i).basis == "extrapolated" and exposure_of(i).exposure_s == 2400.0 for i in ladder)
+    assert all(i.name == cwv.name and i.meta["options"]["seed"] == 3 and i.meta["scale"] == 1.5 for i in ladder)
+    assert np.std(ladder[1].accel_m_s2[:, 2]) == pytest.approx(np.std(cwv.accel_m_s2[:, 2]), rel=0.02)  # the same level
+    short = load_input({**_CWV_Z, "length_s": 50})
+    short.meta["full_duration_per_axis_s"] = 600.0
+    assert longer_input(short).duration_s == 200.0 and longer_input(longer_input(short)) is None  # half the test
+    assert longer_input(load_input({"standard": "un38.3-t4", "axis": "z"}, mass_kg=724)) is None
+
+
+def test_an_unresolved_row_is_rerun_on_the_longer_record(standards_design, monkeypatch):
+    # 12 × M6-140-10 under CWV z: unresolved from 60 s (its bound crosses the rated travel), so
+    # rerun on 240 s: the row is, column for column, the row of the 240-s record
+    import yaml
+
+    from batsusp.core.paths import configs_dir
+    from batsusp.model.config import parse_config
+    from batsusp.model.geometry import layout_points
+    from batsusp.sweep import rows as rows_module
+
+    data = yaml.safe_load((configs_dir() / "stacked_standards.yaml").read_text())
+    data.pop("sweep"), data.pop("requirements")
+    data["isolator"]["points"] = layout_points(data["assembly"], 12)
+    design = design_from_config(parse_config(data))
+    cwv = load_input({**_CWV_Z, "method": "time", "seed": 1}, mass_kg=724)
+    [auto] = evaluate_designs([design], [cwv], step_check=False)
+    monkeypatch.setattr(rows_module, "longer_input", lambda inp: None)  # the record alone, as before the ladder
+    [record] = evaluate_designs([design], [cwv], step_check=False)
+    [longer] = evaluate_designs([design], [longer_input(cwv)], step_check=False)
+    assert record["record_s"] == 60.0 and UNRESOLVED in record["reasons"] and not record["feasible"]
+    assert auto["record_s"] > 60.0 and auto["duration_basis"] == "extrapolated"
+    if auto["record_s"] == 240.0:
+        for key, value in longer.items():
+            assert auto[key] == value or (isinstance(value, float) and np.isnan(value) and np.isnan(auto[key])), key
 
 
 # --------------------------------------------------------------------------- exposure: full (streamed)

@@ -42,8 +42,13 @@ from numpy.lib.stride_tricks import sliding_window_view
 #: the length of the windows whose maxima the fit reads (s): half a period at 10 Hz, the
 #: isolators' modes lie above; short enough for a minute to give 1200 windows
 WINDOW_S = 0.05
-#: ACER's conditioning: a window counts at η when it exceeds η and the one before did not
-ACER_K = 2
+#: ACER's conditioning order k: a window counts at η when it exceeds η and the k − 1 = 2 windows
+#: before it (0.1 s) did not. Chosen on the validation pairs' tuning seeds (docs/long_tests.md,
+#: "The tail model"): k = 2 counts the second crest of one burst of a lightly damped isolator mode
+#: as a new exceedance and over-reads the far tail of the 12-h GB 38031 travels and strains; k = 5
+#: removes more of that but under-reads independent windows by 10 % (a stiff design whose
+#: response forgets itself within a window; k = 3: 4 %, k = 2: 2 %; tests/test_long_tests.py)
+ACER_K = 3
 #: the fewest windows a record must give (20 s at WINDOW_S) for the exposure to be extrapolated
 MIN_WINDOWS = 400
 #: the fewest window maxima the fitted tail must hold (above its lowest level)
@@ -142,9 +147,9 @@ def _max_distribution(p, n_windows: float, lo: float, hi: float):
     return grid, np.exp(-n_windows * _rate(p, grid))
 
 
-def _extrapolate(w, exposure_windows: float) -> tuple[float, float]:
+def _extrapolate(w, exposure_windows: float, k: int = ACER_K) -> tuple[float, float]:
     """Expected maximum and upper bound over ``exposure_windows`` windows of one metric whose
-    window maxima over the record are ``w`` (ACER, module docstring).
+    window maxima over the record are ``w`` (ACER of order ``k``, module docstring).
 
     Returns ``(expected, upper)``; both are the record's maximum for a metric the record does
     not vary (an axis it leaves still), and ``(nan, inf)`` when the record is too short or its
@@ -160,7 +165,7 @@ def _extrapolate(w, exposure_windows: float) -> tuple[float, float]:
     levels = np.linspace(np.quantile(w, _TAIL_QUANTILE), ranked[-3], _N_LEVELS)
     if levels[-1] <= levels[0] or (w > levels[0]).sum() < MIN_TAIL_WINDOWS:
         return float("nan"), float("inf")
-    count, m = _acer_counts(w, levels)
+    count, m = _acer_counts(w, levels, k)
     ok = count > 0
     levels, count = levels[ok], count[ok].astype(float)
     if levels.size < 4:
@@ -169,7 +174,7 @@ def _extrapolate(w, exposure_windows: float) -> tuple[float, float]:
     shapes = _shapes(levels)
     central = _fit(shapes, np.log(eps), count)
     parts = np.array_split(w, ACER_SUBRECORDS)
-    sub = np.array([_acer_counts(s, levels)[0] / (s.size - ACER_K + 1) for s in parts])
+    sub = np.array([_acer_counts(s, levels, k)[0] / (s.size - k + 1) for s in parts])
     upper_eps = eps + _T_975_9 * sub.std(axis=0, ddof=1) / np.sqrt(ACER_SUBRECORDS)
     span = top - levels[0]
     hi = top + 50.0 * span
@@ -183,7 +188,7 @@ def _extrapolate(w, exposure_windows: float) -> tuple[float, float]:
     return expected, bound
 
 
-def exposure_maxima(window_max, exposure_s: float, window_s: float = WINDOW_S) -> dict:
+def exposure_maxima(window_max, exposure_s: float, window_s: float = WINDOW_S, order: int = ACER_K) -> dict:
     """Each metric's record maximum, expected maximum and upper bound over ``exposure_s``.
 
     Parameters
@@ -196,6 +201,8 @@ def exposure_maxima(window_max, exposure_s: float, window_s: float = WINDOW_S) -
         The duration judged (s): the standard's full test on this axis.
     window_s : float
         The windows' length (s).
+    order : int
+        ACER's conditioning order k (:data:`ACER_K`; benchmarks/long_tests.py compares others).
 
     Returns
     -------
@@ -217,7 +224,7 @@ def exposure_maxima(window_max, exposure_s: float, window_s: float = WINDOW_S) -
     wm = np.asarray(window_max, dtype=float)
     wm = wm.reshape(wm.shape[0], -1)
     n_exp = exposure_s / window_s
-    pairs = [_extrapolate(wm[:, j], n_exp) for j in range(wm.shape[1])]
+    pairs = [_extrapolate(wm[:, j], n_exp, order) for j in range(wm.shape[1])]
     return {"record": wm.max(axis=0) if wm.shape[0] else np.full(wm.shape[1], np.nan),
             "expected": np.array([p[0] for p in pairs]), "upper95": np.array([p[1] for p in pairs])}
 
@@ -352,3 +359,36 @@ def exposure_of(inp) -> Exposure:
         return Exposure(record_s, record_s, "full")
     window = window_samples(inp.sample_rate_hz)
     return Exposure(full_s, record_s, "extrapolated", kind == "sine_dwell", window, window / inp.sample_rate_hz)
+
+
+#: a row the record leaves unresolved is rerun on a record this many times longer, rung by rung
+RECORD_GROWTH = 4.0
+#: the longest record the lengthening runs (s): 60 s × 4², 5-10 s of one core per design for the CWV
+#: and a GB 38031 axis, where the study of docs/long_tests.md puts the extrapolation's scatter
+#: at 1-3 % (one standard deviation) on the travels
+AUTO_RECORD_MAX_S = 960.0
+
+
+def longer_input(inp):
+    """The next record for a row that ``inp``'s record leaves unresolved over the full test
+    (:data:`UNRESOLVED`), or None when there is none.
+
+    The record grows by :data:`RECORD_GROWTH` (the same seed, a longer realisation:
+    :func:`batsusp.inputs.standards.with_length`) while it stays within :data:`AUTO_RECORD_MAX_S`
+    and within half the test; the row stays extrapolated, so its bound still carries the randomness
+    of the test itself (a design whose 40-min maximum exceeds a limit in one test out of ten is not
+    feasible at 95 %, whatever one full-length run of it gives). Past the last rung the row stays
+    unresolved, and ``exposure: full`` or a longer ``length_s`` is the user's choice.
+
+    >>> from batsusp.inputs.standards import standard_input
+    >>> cwv = standard_input({"standard": "mil-std-810h-514.8-cwv", "axis": "z"})
+    >>> longer_input(cwv).duration_s, longer_input(longer_input(cwv)).duration_s
+    (240.0, 960.0)
+    """
+    from ..inputs.standards import with_length
+
+    exp = exposure_of(inp)
+    nxt = exp.record_s * RECORD_GROWTH
+    if exp.basis != "extrapolated" or nxt > min(AUTO_RECORD_MAX_S, exp.exposure_s / 2) * (1 + 1e-9):
+        return None
+    return with_length(inp, nxt)

@@ -859,6 +859,29 @@ def standard_input(spec: Mapping, mass_kg: float | None = None, sample_rate_hz: 
                      description=f"{name} ({prof.label}{mass_txt}) on {axis}: {how}", meta=meta)
 
 
+def with_length(inp, length_s: float):
+    """The input ``inp`` (made by :func:`standard_input`, then scaled, with its ``method`` and
+    ``exposure``) on a record of ``length_s`` instead: the same standard, options, seed, sample
+    rate, scale and name, a longer realisation of the same spectrum (a random record) or more
+    cycles (a sine dwell). What a row the record leaves unresolved is rerun on
+    (:func:`batsusp.analysis.extremes.longer_input`).
+
+    >>> inp = standard_input({"standard": "mil-std-810h-514.8-cwv", "axis": "z"})
+    >>> longer = with_length(inp, 120.0)
+    >>> longer.name == inp.name, longer.duration_s, longer.meta["options"]["length_s"]
+    (True, 120.0, 120.0)
+    """
+    meta = inp.meta
+    opts = {k: v for k, v in meta["options"].items() if v is not None}
+    out = standard_input({"standard": meta["standard"], **opts, "length_s": float(length_s)},
+                         mass_kg=meta.get("mass_kg"), sample_rate_hz=inp.sample_rate_hz)
+    scale = float(meta.get("scale", 1.0))
+    extra = {k: v for k, v in meta.items() if k not in out.meta}  # scale, method, exposure
+    extra["full_duration_per_axis_s"] = meta.get("full_duration_per_axis_s")  # the same test judged
+    return type(out)(inp.name, out.accel_m_s2 * scale, out.sample_rate_hz, out.kind, out.provenance,
+                     out.description + (f" × {scale:g}" if scale != 1.0 else ""), {**out.meta, **extra})
+
+
 def exposure_blocks(inp, block: int = 2**18):
     """The full test per axis of a random standard's input ``inp`` (made by
     :func:`standard_input`), block by block: (n, 3) tray accelerations (m/s²) of at most

@@ -20,7 +20,7 @@ import dataclasses
 import numpy as np
 
 from ..analysis import signals as analysis
-from ..analysis.extremes import exposure_of, exposure_verdict, window_samples
+from ..analysis.extremes import UNRESOLVED, exposure_of, exposure_verdict, longer_input, window_samples
 from ..analysis.frequency import input_spectrum, linear_system, verdicts
 from ..core.units import IN_M
 from ..inputs.records import DEFAULT_METHOD, TrayInput, has_spectrum
@@ -397,8 +397,21 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
         if step_check:
             check_steps(designs, these, inp, reuse_vibration, shared,
                         {i: (results[i][0], *results[i][7]) for i in timed if results[i][7] is not None})
+        _lengthen_unresolved(designs, these, inp, reuse_vibration, step_check, shared)
         rows += these
     return rows
+
+
+def _lengthen_unresolved(designs, rows, inp, reuse_vibration, step_check, shared) -> None:
+    """Rerun, in place, the ``rows`` whose record leaves them unresolved over the full test
+    (:data:`batsusp.analysis.extremes.UNRESOLVED`) on the next longer record
+    (:func:`batsusp.analysis.extremes.longer_input`), which reruns its own unresolved rows in turn."""
+    todo = [i for i, r in enumerate(rows) if r["duration_basis"] == "extrapolated" and UNRESOLVED in r["reasons"]]
+    longer = longer_input(inp) if todo else None
+    if longer is not None:
+        for i, row in zip(todo, evaluate_designs([designs[i] for i in todo], [longer], reuse_vibration, step_check,
+                                                 shared)):
+            rows[i] = row
 
 
 def _window_of(inp, step_check: bool) -> int:
