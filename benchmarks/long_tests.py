@@ -307,7 +307,7 @@ _SHORT = {"max_iso_comp_frac": "comp", "max_iso_tension_frac": "tension", "min_c
 def table() -> str:
     """The Markdown table of docs/long_tests.md from benchmarks/results_long_tests.json."""
     data = json.loads((ROOT / "benchmarks" / "results_long_tests.json").read_text())
-    lines = ["| pair | exposure | metric | full-length mean | default record (3 seeds) | extrapolated (3 seeds) | "
+    lines = ["| pair | exposure | metric | full-length mean | record's own maximum (3 seeds) | extrapolated (3 seeds) | "
              "error of the extrapolation | 95 % bound |", "|---|---|---|---|---|---|---|---|"]
     for p in data.get("pairs", []):
         for m, v in p["metrics"].items():
@@ -315,11 +315,12 @@ def table() -> str:
             lines.append(f"| {p['pair']} | {p['exposure_s'] / 60:g} min | {_SHORT.get(m, m)} | {v['full_mean']:.3g} | "
                          f"{f3(v['record'])} | {f3(v['expected'])} | "
                          f"{' / '.join(f'{100 * e:+.1f} %' for e in v['error'])} | {f3(v['upper95'])} |")
-    lines += ["", "| pair | exposure | feasible, default record (seeds 0, 1, 2) | feasible, full length (seeds 100, 101, 102) "
-              "| contradicted |", "|---|---|---|---|---|"]
+    lines += ["", "| pair | exposure | record used, s (seeds 0, 1, 2) | feasible, default input (seeds 0, 1, 2) "
+              "| feasible, full length (seeds 100, 101, 102) | contradicted |", "|---|---|---|---|---|---|"]
     for p in data.get("pairs", []):
-        lines.append(f"| {p['pair']} | {p['exposure_s'] / 60:g} min | {p['feasible_default']} | {p['feasible_full']} | "
-                     f"{p['contradicted']} |")
+        rec = p["record_s"] if isinstance(p["record_s"], list) else [p["record_s"]] * 3
+        lines.append(f"| {p['pair']} | {p['exposure_s'] / 60:g} min | {' / '.join(f'{r:g}' for r in rec)} | "
+                     f"{p['feasible_default']} | {p['feasible_full']} | {p['contradicted']} |")
     if data.get("memory"):
         lines += ["", "| streamed whole test (GB 38031 z, exposure: full) | peak RSS | before the run | run time |",
                   "|---|---|---|---|"]

@@ -24,7 +24,8 @@ maximum over the full exposure* and a 95 % upper bound on it, estimated here fro
 The minimum record for the fit is :data:`MIN_WINDOWS` windows with at least
 :data:`MIN_TAIL_WINDOWS` window maxima in the fitted tail (above the 70th percentile of the
 window maxima, whose levels are fitted): a shorter record, or a metric whose tail the record
-does not sample, has no bound (``inf``), and the verdict calls it unresolved.
+does not sample, has no bound (``inf``), and the verdict calls it unresolved; the sweep then
+reruns the row on a longer record (:func:`longer_input`).
 
 References
 ----------
