@@ -8,20 +8,24 @@ feasible rows that touched a stop at a finer step (:func:`check_steps`).
 
 A chunk's designs share most of their parts (:meth:`batsusp.model.space.Space.designs`), so by
 default the parameter columns and ids, the compiled arrays and the step plans are computed
-once per shared part, and the rows of an input from its kernel metrics read as columns
-(:func:`_metric_rows`); ``shared=False`` takes the per-design path (:func:`metric_row` and
-friends), which ``tests/test_rows_chunked.py`` holds equal in every column.
+once per shared part, the rows of an input from its kernel metrics read as columns
+(:func:`_metric_rows`), and the frequency method's rows from its verdicts judged as arrays
+(:func:`batsusp.analysis.frequency.verdict_columns`, :func:`_frequency_rows`); ``shared=False``
+takes the per-design path (:func:`metric_row`, :func:`batsusp.analysis.frequency.verdicts` and
+friends), which ``tests/test_rows_chunked.py`` and ``tests/test_frequency_rows.py`` hold equal
+in every column.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import weakref
 
 import numpy as np
 
 from ..analysis import signals as analysis
 from ..analysis.extremes import UNRESOLVED, exposure_of, exposure_verdict, longer_input, window_samples
-from ..analysis.frequency import input_spectrum, linear_system, verdicts
+from ..analysis.frequency import input_spectrum, linear_system, verdict_columns, verdicts
 from ..core.units import IN_M
 from ..inputs.records import DEFAULT_METHOD, TrayInput, has_spectrum
 from ..inputs.standards import exposure_blocks
@@ -213,7 +217,7 @@ def _exposure_columns(row, exposure_s, record_s, basis, v_record, v_upper, peaks
 
 
 def _frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: dict, n_srs: int,
-                   peak_input_g=None) -> dict:
+                   peak_input_g=None, exposure_s=None) -> dict:
     """A row of the frequency method (:func:`batsusp.analysis.frequency.verdicts`), with the columns of
     :func:`metric_row`: the peaks are the expected peaks over the full test (random) or the
     largest steady-state amplitudes (sine), the SRS lists NaN (no record), no stop touched."""
@@ -233,9 +237,93 @@ def _frequency_row(design: Design, stiffness_set: str, inp: TrayInput, result: d
     row.update(zip(_ISOLATION_KEYS, np.asarray(result["isolation_db"], dtype=float).tolist()))
     row = _verdict_columns(row, design, design.uses_estimates(stiffness_set), v, "frequency", result["linear_valid"],
                            result["response_grms_g"], result["expected_peak_accel_g"])
-    spectrum = input_spectrum(inp)
-    _exposure_columns(row, spectrum.duration_s, np.nan, "frequency", None, None, None, None, None, None)
+    exposure_s = input_spectrum(inp).duration_s if exposure_s is None else exposure_s
+    _exposure_columns(row, exposure_s, np.nan, "frequency", None, None, None, None, None, None)
     return row
+
+
+def _frequency_rows(designs: list[Design], sets: list[str], inp: TrayInput, cols: dict, which, n_srs: int,
+                    peak_input_g, exposure_s: float) -> dict:
+    """The rows :func:`_frequency_row` gives designs ``which`` (indices), built from the verdicts as
+    columns (:func:`batsusp.analysis.frequency.verdict_columns`): index → row, the same keys in
+    the same order and the same values (``tests/test_frequency_rows.py``). Columns constant
+    over the designs are made once; the SRS lists (NaN) are one read-only array shared by the rows."""
+    which = list(which)
+    if not which:
+        return {}
+    n = len(which)
+    nan_srs = np.full(n_srs, np.nan)
+    nan_srs.flags.writeable = False
+
+    def pick(a):
+        return np.asarray(a)[which].tolist()
+
+    def per_axis(a):
+        return list(np.asarray(a, dtype=float)[which].T.tolist())
+
+    const = [None] * n
+    peak_in = _peak_input(inp, peak_input_g)
+    columns = {"input": [inp.name] * n, "input_kind": [inp.kind] * n, "stiffness_set": [sets[i] for i in which],
+               "d_static_in": [designs[i].d_static_m / IN_M for i in which], "substeps": const, "omega_h": const}
+    columns.update(zip(_AX_KEYS["peak_accel"], per_axis(cols["peak_accel_g"])))
+    columns.update((k, [v] * n) for k, v in zip(_AX_KEYS["peak_input"], peak_in))
+    columns.update((k, [np.nan] * n) for k in _AX_KEYS["srs_max"])
+    columns.update((k, [nan_srs] * n) for k in _AX_KEYS["srs"])
+    columns.update((key, pick(cols["max_bump_strain"][g])) for g, key in _STRAIN_KEYS)
+    columns.update(bump_contact_frac=[0.0] * n, stop_touched=[False] * n)
+    columns.update(zip(_ISOLATION_KEYS, per_axis(cols["isolation_db"])))
+    columns.update((key, pick(cols["max_iso_frac"][m])) for key, m in zip(_ISO_KEYS, ("shear", "roll", "comp", "tension")))
+    columns.update((key, pick(cols["min_clearance_in"][g])) for g, key in _CLEAR_KEYS)
+    columns.update(collision=pick(cols["collision"]), bottom_out=pick(cols["bottom_out"]), diverged=[False] * n,
+                   feasible=pick(cols["feasible"]), reasons=["; ".join(cols["reasons"][i]) for i in which],
+                   silicone_area_in2=[silicone_area_in2(designs[i]) for i in which],
+                   uses_estimates=_uses_estimates([designs[i] for i in which], [sets[i] for i in which]),
+                   method=["frequency"] * n,
+                   linear_valid=pick(cols["linear_valid"]))
+    columns.update(zip(_GRMS_KEYS, per_axis(cols["response_grms_g"])))
+    columns.update(zip(_EXPECTED_KEYS, per_axis(cols["expected_peak_accel_g"])))
+    tail: dict = {}
+    _exposure_columns(tail, exposure_s, np.nan, "frequency", None, None, None, None, None, None)
+    keys = list(columns)
+    rows = {}
+    for i, values in zip(which, zip(*columns.values())):
+        row = dict(zip(keys, values))
+        if designs[i].requirements is not None:
+            row["meets_requirements"] = cols["meets_requirements"][i]
+            row.update(cols["requirement_margins"][i])
+        row.update(tail)
+        rows[i] = row
+    return rows
+
+
+#: the spectra of the last inputs the frequency method read: (weak reference to the input,
+#: spectrum) by id(input); an id reused by a later object fails the reference's check
+_SPECTRA: dict = {}
+
+
+def _spectrum(inp: TrayInput):
+    """:func:`batsusp.analysis.frequency.input_spectrum` of ``inp``, once per input object: a
+    sweep's chunks share its inputs, and a standard's spectrum costs milliseconds to resolve."""
+    got = _SPECTRA.get(id(inp))
+    if got is None or got[0]() is not inp:
+        if len(_SPECTRA) >= 8:
+            _SPECTRA.clear()
+        got = _SPECTRA[id(inp)] = (weakref.ref(inp), input_spectrum(inp))
+    return got[1]
+
+
+def _uses_estimates(designs: list[Design], sets: list[str]) -> list[bool]:
+    """``Design.uses_estimates`` of each design under its stiffness set, once per isolator and
+    stop materials (what it reads)."""
+    memo: dict = {}
+    out = []
+    for d, s in zip(designs, sets):
+        key = (id(d.isolator), d.assembly, s, tuple(id(b.material) for b in d.bumps.values()))
+        got = memo.get(key)
+        if got is None:
+            got = memo[key] = d.uses_estimates(s)
+        out.append(got)
+    return out
 
 
 def _peak_input(inp, peak_input_g):
@@ -351,10 +439,20 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
             one_set = len(set(sets)) == 1
             if linear_sys is None and one_set:  # one linearisation serves every vibration input
                 linear_sys = linear_system(designs, sets[0])
-            for i, res in enumerate(verdicts(designs, inp, system=linear_sys if one_set else None)):
-                linear[i] = res["linear_valid"]
-                if method == "frequency" or res["linear_valid"]:
-                    freq_rows[i] = _frequency_row(designs[i], sets[i], inp, res, _SRS_FREQS_HZ.size, peak_in)
+            spec = _spectrum(inp)
+            system = linear_sys if one_set else None
+            if shared:  # the verdicts as arrays, the rows from columns
+                cols = verdict_columns(designs, inp, spec, system=system)
+                linear = cols["linear_valid"].tolist()
+                freq_rows = _frequency_rows(designs, sets, inp, cols, (i for i in range(len(designs))
+                                                                        if method == "frequency" or linear[i]),
+                                            _SRS_FREQS_HZ.size, peak_in, spec.duration_s)
+            else:
+                for i, res in enumerate(verdicts(designs, inp, spec, system=system)):
+                    linear[i] = res["linear_valid"]
+                    if method == "frequency" or res["linear_valid"]:
+                        freq_rows[i] = _frequency_row(designs[i], sets[i], inp, res, _SRS_FREQS_HZ.size, peak_in,
+                                                      spec.duration_s)
         timed = [i for i in range(len(designs)) if i not in freq_rows]  # auto: the designs the linear answer fails
         _compile(designs, [(i, sets[i]) for i in timed if (i, sets[i]) not in compiled], compiled, modes, shared)
         arrays, steps = {}, {}
@@ -489,12 +587,14 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, window
     A record of :data:`batsusp.model.steps.STRETCH_MIN_RECORD_S` or more is checked on the
     stretches around its largest responses (:func:`_check_stretches`, ``windows``: per row
     index the run's ``(arrays, win_met, win_pen_m, win_state)``), a shorter one whole. The
-    check always runs on the record, also for ``exposure: full`` (docs/long_tests.md)."""
+    check always runs on the record, also for ``exposure: full`` (docs/long_tests.md). With
+    ``reuse_vibration`` the finer runs are shared as the vibration runs are
+    (:func:`_finer_runs`: exact), under every input."""
     todo = [i for i, r in enumerate(rows) if r["feasible"] and r["stop_touched"]]
     if not todo:
         return
     if windows is not None and inp.duration_s >= STRETCH_MIN_RECORD_S and all(i in windows for i in todo):
-        _check_stretches(designs, rows, inp, todo, windows)
+        _check_stretches(designs, rows, inp, todo, windows, reuse_vibration)
         return
     finer = [dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"]) for i in todo]
     base = rows
@@ -502,14 +602,61 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, window
         inp = dataclasses.replace(inp, meta={**inp.meta, "exposure": "extrapolate"})
         base = dict(zip(todo, evaluate_designs([designs[i] for i in todo], [inp], reuse_vibration, step_check=False,
                                                shared=shared)))
-    checks = evaluate_designs(finer, [inp], reuse_vibration, step_check=False, shared=shared)
+    checks = _finer_rows(finer, [rows[i] for i in todo], inp, reuse_vibration, shared)
     for i, fine in zip(todo, checks):
         diff, why = step_check_reason(designs[i], record_view(base[i]), record_view(fine), rows[i]["substeps"],
                                       fine["feasible"] or not base[i]["feasible"], fine["reasons"])
-        rows[i]["step_check_diff"] = diff
-        if why is not None:
-            rows[i]["feasible"] = False
-            rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], why]))
+        _step_verdict(rows[i], diff, why)
+
+
+def _step_verdict(row: dict, diff: float, why: str | None) -> None:
+    """Write the step check's outcome into ``row``: its ``step_check_diff``, and when ``why``
+    is not None the row is not feasible, ``why`` among its reasons."""
+    row["step_check_diff"] = diff
+    if why is not None:
+        row["feasible"] = False
+        row["reasons"] = "; ".join(filter(None, [row["reasons"], why]))
+
+
+def _finer_runs(finer, arrays, inp, reuse: bool, touched: list, window: int = 0, stats: bool = True) -> list:
+    """The kernel runs of the step check's ``finer`` designs (compiled as ``arrays``, each
+    starting from its ``initial_state``) under ``inp``, per design as :func:`_time_results`
+    gives them, shared as :func:`batsusp.sweep.vibration.vibration_results` shares the vibration runs:
+    designs that differ only in stop groups a run's probes prove untouched (at every RK4
+    stage), with equal substeps and initial state, share one run, exactly. ``touched[i]``: the
+    groups design i's own run touched (its shared run starts with them); ``stats``: a vibration
+    run's record statistics too (a row's verdict reads them, a stretch's does not). Without ``reuse``
+    every design runs alone with all its stops (the reference the shared runs are held to)."""
+    params, _ = designs_params(finer)
+    keys = []
+    for d, p in zip(finer, params):
+        iso, groups = _param_keys(p)
+        x0 = None if d.initial_state is None else np.asarray(d.initial_state, dtype=float).tobytes()
+        keys.append(((iso, x0), groups))
+    return vibration_results(finer, [a.stiffness_set for a in arrays], inp, [d.substeps for d in finer], reuse, keys,
+                             arrays, window, active=touched, stats=stats and inp.kind == "vibration")
+
+
+def _touched_groups(design: Design, row: dict) -> set:
+    """The stop groups a row's run may have touched: a silicone group with strain, every linear
+    group (its row has no strain); a start for :func:`_finer_runs`, where a superset is exact too."""
+    return {g for g, b in design.bumps.items() if b.is_linear or row[f"max_bump_strain_{g}"] > 0}
+
+
+def _finer_rows(finer, coarse_rows, inp, reuse: bool, shared: bool) -> list[dict]:
+    """The rows of the step check's ``finer`` designs under ``inp``, equal to
+    ``evaluate_designs(finer, [inp], step_check=False)``'s in every column the check reads
+    (the runs shared by :func:`_finer_runs`; ``coarse_rows`` the rows being checked)."""
+    sets = [stiffness_set_for(d, inp.kind) for d in finer]
+    compiled, modes = {}, {}
+    _compile(finer, list(enumerate(sets)), compiled, modes, shared)
+    arrays = [compiled[(i, s)] for i, s in enumerate(sets)]
+    steps = [plan_steps(d, a, inp.dt_s, mode=modes[(i, s)]) for i, (d, a, s) in enumerate(zip(finer, arrays, sets))]
+    res = _finer_runs(finer, arrays, inp, reuse, [_touched_groups(d, r) for d, r in zip(finer, coarse_rows)],
+                      _window_of(inp, False))
+    return _metric_rows(finer, arrays, inp, np.array([r[1] for r in res], dtype=kernel.METRICS),
+                        np.array([r[2] for r in res]), [r[3] for r in res], [r[4] for r in res], None, steps,
+                        [r[6] for r in res], [r.get("linear_valid") for r in coarse_rows], [r[7] for r in res])
 
 
 def _stretch_extremes(cols: dict, mask) -> tuple:
@@ -521,13 +668,14 @@ def _stretch_extremes(cols: dict, mask) -> tuple:
     return cols["iso"][mask].max(axis=0), corners, strain, cols["peak"][mask].max(axis=0)
 
 
-def _check_stretches(designs, rows, inp, todo, windows) -> None:
+def _check_stretches(designs, rows, inp, todo, windows, reuse: bool = True) -> None:
     """The step check of a long record (:func:`check_steps`), in place: per row, the stretches
     around each metric's largest value (:func:`batsusp.model.steps.check_stretches` of the run's
     per-window maxima) rerun at STEP_CHECK_FACTOR × its substeps, each from the run's own state
     at the stretch's start (the kernel's ``win_state``); the run's extremes over the same
     windows are its per-window maxima, so nothing else reruns. Rows whose stretches are the
-    same (the input's largest events drive most designs alike) share one kernel call."""
+    same (the input's largest events drive most designs alike) share one kernel call, and rows
+    whose runs were one shared vibration run share one rerun (:func:`_finer_runs`)."""
     n, window = inp.n, window_samples(inp.sample_rate_hz)
     coarse, groups = {}, {}
     for i in todo:
@@ -548,22 +696,15 @@ def _check_stretches(designs, rows, inp, todo, windows) -> None:
                                      initial_state=designs[i].initial_state if a == 0 else windows[i][3][a - 1].copy())
                  for i in members]
         arrays = [windows[i][0] for i in members]
-        batch = make_batch(finer, [arr.stiffness_set for arr in arrays], arrays=arrays,
-                           substeps=[d.substeps for d in finer])
-        r = run_batch(batch, seg)
-        cols = _kernel_columns(r.metrics, r.srs_peak_g)
+        runs = _finer_runs(finer, arrays, seg, reuse, [_touched_groups(designs[i], rows[i]) for i in members],
+                           stats=False)
+        cols = _kernel_columns(np.array([r[1] for r in runs], dtype=kernel.METRICS), np.array([r[2] for r in runs]))
         for k, i in enumerate(members):
-            thick, rows_of = arrays[k].bumps["thickness_m"], arrays[k].group_rows
-            pen = r.pen_max_m[k, : batch.n_bump[k]]
+            thick, rows_of, pen = arrays[k].bumps["thickness_m"], arrays[k].group_rows, runs[k][3]
             strain = {g: None if grp.is_linear else float((pen[rows_of[g]] / thick[rows_of[g]]).max())
                       for g, grp in designs[i].bumps.items()}
             here = (cols["iso_extremes"][k], cols["corner_extremes"][k], strain, cols["peak_g"][k],
                     bool(cols["diverged_at"][k] >= 0))
             fine[i] = here if i not in fine else fold_extremes(fine[i], here)
     for i in todo:
-        diff, why = stretch_check_reason(designs[i], coarse[i], fine[i], rows[i]["substeps"])
-        rows[i]["step_check_diff"] = diff
-        if why is not None:
-            rows[i]["feasible"] = False
-            rows[i]["reasons"] = "; ".join(filter(None, [rows[i]["reasons"], why]))
-
+        _step_verdict(rows[i], *stretch_check_reason(designs[i], coarse[i], fine[i], rows[i]["substeps"]))
