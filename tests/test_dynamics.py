@@ -267,3 +267,16 @@ def test_sine_steady_state_is_periodic():
     x = res.states[:, 0]
     period = 100  # samples
     assert np.abs(x[-period:] - x[-2 * period:-period]).max() < 1e-4 * np.abs(x[-period:]).max()
+
+
+def test_design_values_hold_every_record_field_in_order():
+    """The kernel's integration loop reads a design's constants from value tuples built by hand
+    from its records (kernel._values): every field, by name, in the records' order."""
+    from numba import njit
+
+    arrays = compile_design(asymmetric_stacked(), "shock")
+    sums, _ = kernel.design_aux(arrays.body, arrays.iso_pos_m, arrays.bumps)
+    values = njit(lambda b, i, s: kernel._values(b, i, s))(arrays.body, arrays.isolators, sums[0])
+    for record, vals in zip((arrays.body, arrays.isolators, sums[0]), values):
+        assert vals._fields == record.dtype.names
+        assert tuple(vals) == tuple(record[f] for f in record.dtype.names)

@@ -30,6 +30,7 @@ State ``x = [Dx, Dy, Dz, φ, θ, ψ, Ḋx, Ḋy, Ḋz, p, q, r]`` (docs/model.md
 from __future__ import annotations
 
 import os
+from collections import namedtuple
 from typing import NamedTuple
 
 import numpy as np
@@ -106,6 +107,31 @@ _ISO_SUMS = _record(["n", "sx", "sy", "sz", "sxx", "sxy", "sxz", "syy", "syz", "
 #: axis and sign), its smallest engage distance and the box around its points
 _FACE = _record([("start", "i8"), ("stop", "i8"), ("axis", "i8"), "sigma", "engage_m",
                 "centre_x_m", "centre_y_m", "centre_z_m", "half_x_m", "half_y_m", "half_z_m"])
+
+
+#: the same fields as :data:`BODY`, :data:`ISOLATOR` and :data:`_ISO_SUMS`, as values: the
+#: integration loop reads a design's constants from these, which the compiler keeps in
+#: registers, where a record field must be re-read from memory after every store the loop makes
+#: to any array (it cannot prove the store leaves the record alone)
+_BodyValues = namedtuple("_BodyValues", BODY.names)
+_IsolatorValues = namedtuple("_IsolatorValues", ISOLATOR.names)
+_SumsValues = namedtuple("_SumsValues", _ISO_SUMS.names)
+
+
+@njit(cache=True, inline="always")
+def _values(body, iso, sums):
+    """A design's :data:`BODY`, :data:`ISOLATOR` and :data:`_ISO_SUMS` records as the value
+    tuples above (fields listed by hand: numba builds a namedtuple only from its arguments)."""
+    b = _BodyValues(body.mass_kg, body.jx_kg_m2, body.jy_kg_m2, body.jz_kg_m2, body.d_static_m,
+                   body.breakpoint_frac, body.diverge_m, body.half_x_m, body.half_y_m, body.half_z_m)
+    i = _IsolatorValues(iso.k_x_n_m, iso.k_y_n_m, iso.k_comp_n_m, iso.k_tension_n_m, iso.c_low_x_n_s_m,
+                       iso.c_low_y_n_s_m, iso.c_low_comp_n_s_m, iso.c_low_tension_n_s_m, iso.c_high_x_n_s_m,
+                       iso.c_high_y_n_s_m, iso.c_high_comp_n_s_m, iso.c_high_tension_n_s_m, iso.travel_x_m,
+                       iso.travel_y_m, iso.travel_comp_m, iso.travel_tension_m)
+    s = _SumsValues(sums.n, sums.sx, sums.sy, sums.sz, sums.sxx, sums.sxy, sums.sxz, sums.syy, sums.syz,
+                    sums.szz, sums.centre_x_m, sums.centre_y_m, sums.centre_z_m, sums.half_x_m, sums.half_y_m,
+                    sums.half_z_m, sums.inv_m, sums.inv_jx, sums.inv_jy, sums.inv_jz)
+    return b, i, s
 
 
 class Designs(NamedTuple):
@@ -320,19 +346,26 @@ def isolator_bounds(x, rot, body, sums):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def _rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdot, force):
-    """ẋ of the 6-DOF model at state ``x`` and tray acceleration ``u`` (m/s², tray axes).
+def _rhs_core(x, u0, u1, u2, body, iso, iso_pos, bumps, sums, faces, travel, pen_max):
+    """ẋ of the 6-DOF model at state ``x`` (a 12-tuple, or an array) and tray acceleration
+    ``(u0, u1, u2)`` (m/s², tray axes).
 
     ``body`` (:data:`BODY`) and ``iso`` (:data:`ISOLATOR`) are records, ``iso_pos`` (n_iso, 3)
     the isolator points, ``bumps`` the :data:`BUMP` elements; ``sums`` and ``faces`` are what
-    :func:`design_aux` derived from them. Writes ``xdot`` (12,) and ``force`` (3,): the total
-    suspension force on the battery in tray axes, so that ``force / m`` is the battery's
-    absolute acceleration (Eq 5-48).
+    :func:`design_aux` derived from them. Returns ``(xdot, force, travel, touching)``: ẋ as a
+    12-tuple, the total suspension force on the battery in tray axes as a 3-tuple (so that
+    ``force / m`` is the battery's absolute acceleration, Eq 5-48), the travel maxima below and
+    whether any stop is touching.
+
+    Why tuples and not arrays: a tuple is a set of values the compiler keeps in registers, while
+    a store into a scratch array may alias every other array the loop reads (the state, the
+    SRS filters, the metrics), so each stage re-read its state from memory; with tuples the RK4
+    loop is ~1.6× faster (benchmarks/README.md).
 
     ``travel`` holds running maxima of the isolators' ``(|δx|, |δy|, s, −s)`` (the sweep's travel
-    metrics), returned raised to this state's, followed by whether any stop is touching;
-    ``pen_max`` (n_bump) running maxima of the stops' penetrations, raised in place. Pass
-    :data:`_NO_TRAVEL` and a zero-length ``pen_max`` where they are not wanted (RK4's stages).
+    metrics), returned raised to this state's; ``pen_max`` (n_bump) running maxima of the stops'
+    penetrations, raised in place. Pass :data:`_NO_TRAVEL` and a zero-length ``pen_max`` where
+    they are not wanted (RK4's stages).
 
     Every isolator force is linear in its point r_i in the common regime (low damping,
     compression): g_i = g0 + M·r_i with g0 = −K·D − C·Ḋ and M = −K·(R − I) − C·Ṙ (Eq 5-13..5-29).
@@ -470,30 +503,27 @@ def _rhs_core(x, u, body, iso, iso_pos, bumps, sums, faces, travel, pen_max, xdo
     ty = (wxz * r00 - wxx * r02) + (wyz * r10 - wyx * r12) + (wzz * r20 - wzx * r22)
     tz = (wxx * r01 - wxy * r00) + (wyx * r11 - wyy * r10) + (wzx * r21 - wzy * r20)
     jx, jy, jz = body.jx_kg_m2, body.jy_kg_m2, body.jz_kg_m2
-    xdot[0] = x[6]
-    xdot[1] = x[7]
-    xdot[2] = x[8]
-    xdot[3] = dphi
-    xdot[4] = dth
-    xdot[5] = dpsi
     inv_m = sums.inv_m
-    xdot[6] = fx * inv_m - u[0]  # Eq 5-43 without the printed extra m
-    xdot[7] = fy * inv_m - u[1]
-    xdot[8] = fz * inv_m - u[2]
-    xdot[9] = ((jy - jz) * q * r + tx) * sums.inv_jx  # Eq 5-44..5-46
-    xdot[10] = ((jz - jx) * p * r + ty) * sums.inv_jy
-    xdot[11] = ((jx - jy) * p * q + tz) * sums.inv_jz
-    force[0] = fx
-    force[1] = fy
-    force[2] = fz
-    return max_dx, max_dy, max_s, max_tens, touching
+    xdot = (x[6], x[7], x[8], dphi, dth, dpsi,
+            fx * inv_m - u0,  # Eq 5-43 without the printed extra m
+            fy * inv_m - u1,
+            fz * inv_m - u2,
+            ((jy - jz) * q * r + tx) * sums.inv_jx,  # Eq 5-44..5-46
+            ((jz - jx) * p * r + ty) * sums.inv_jy,
+            ((jx - jy) * p * q + tz) * sums.inv_jz)
+    return xdot, (fx, fy, fz), (max_dx, max_dy, max_s, max_tens), touching
 
 
 @njit(cache=True, fastmath=FAST)
 def rhs(x, u, body, iso, iso_pos, bumps, xdot, force):
-    """:func:`_rhs_core` for one call (notebooks, tests), deriving its sums and faces here."""
+    """:func:`_rhs_core` for one call (notebooks, tests), deriving its sums and faces here:
+    writes ẋ into ``xdot`` (12,) and the suspension force into ``force`` (3,)."""
     sums, faces = design_aux(body, iso_pos, bumps)
-    _rhs_core(x, u, body, iso, iso_pos, bumps, sums[0], faces, _NO_TRAVEL, np.zeros(0), xdot, force)
+    xd, fo, _, _ = _rhs_core(x, u[0], u[1], u[2], body, iso, iso_pos, bumps, sums[0], faces, _NO_TRAVEL, np.zeros(0))
+    for i in range(12):
+        xdot[i] = xd[i]
+    for i in range(3):
+        force[i] = fo[i]
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
@@ -513,52 +543,63 @@ def _update_probes(x, probes, probe_max):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def _rk4_step(x, u, k, h, substeps, body, iso, iso_pos, bumps, sums, faces,
-             k1, k2, k3, k4, tmp, um, fscratch, no_pen, probes, probe_max):
-    """Advance ``x`` in place over one input sample interval with ``substeps`` RK4 steps; returns
-    whether any stage's state touched a stop (contacts shorter than a sample show up only here).
-
-    The design is as in :func:`_rhs_core`; ``k1``..``k4``, ``tmp`` (12,), ``um``, ``fscratch``
-    (3,) are scratch, ``no_pen`` a zero-length array; ``probes`` (:data:`PROBE`) are watched
-    at every stage, their maxima raised in ``probe_max``.
-
-    On entry ``k1`` must hold ``rhs(x, u[k])`` (the caller needs that force for its outputs).
-    The input is linearly interpolated between the samples ``u[k]`` and ``u[k + 1]``
-    (docs/model.md §6); indexed in place, since a row view per step would cost reference counting.
-    """
-    hs = h / substeps
-    touched = False
-    for s in range(substeps):
-        # one loop over the four stages, so the right-hand side is compiled once here, not four times
-        for stage in range(4):
-            if stage == 0:
-                k_in, k_out, c, at = k1, k1, 0.0, 0.0  # the step's start: tmp = x
-            elif stage == 1:
-                k_in, k_out, c, at = k1, k2, 0.5, 0.5
-            elif stage == 2:
-                k_in, k_out, c, at = k2, k3, 0.5, 0.5
-            else:
-                k_in, k_out, c, at = k3, k4, 1.0, 1.0
-            for i in range(12):
-                tmp[i] = x[i] + c * hs * k_in[i]
-            _update_probes(tmp, probes, probe_max)
-            if stage > 0 or s > 0:  # on entry k1 is given
-                a = (s + at) / substeps
-                for i in range(3):
-                    um[i] = u[k, i] + a * (u[k + 1, i] - u[k, i])
-                touched |= _rhs_core(tmp, um, body, iso, iso_pos, bumps, sums, faces, _NO_TRAVEL, no_pen,
-                                    k_out, fscratch)[4]
-        for i in range(12):
-            x[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return touched
+def _axpy(x, c, k):
+    """``x + c·k`` for 12-tuples (states and their derivatives)."""
+    return (x[0] + c * k[0], x[1] + c * k[1], x[2] + c * k[2], x[3] + c * k[3], x[4] + c * k[4],
+            x[5] + c * k[5], x[6] + c * k[6], x[7] + c * k[7], x[8] + c * k[8], x[9] + c * k[9],
+            x[10] + c * k[10], x[11] + c * k[11])
 
 
 @njit(cache=True, inline="always")
-def _rk4_scratch():
-    """k1..k4, the stage state, the interpolated input, two force vectors and a zero-length
-    array (the ``pen_max`` of right-hand sides that track no penetrations)."""
-    return (np.empty(12), np.empty(12), np.empty(12), np.empty(12), np.empty(12), np.empty(3), np.empty(3),
-            np.empty(3), np.empty(0))
+def _as_state(a):
+    """The first 12 entries of array ``a`` as a state tuple."""
+    return (a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11])
+
+
+@njit(cache=True, inline="always")
+def _store(x, out):
+    """Write tuple ``x`` into array ``out`` (its first len(x) entries)."""
+    for i in range(len(x)):
+        out[i] = x[i]
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _rk4_step(x, k1, u, k, h, substeps, body, iso, iso_pos, bumps, sums, faces, no_pen, probes, probe_max):
+    """Advance state ``x`` (a 12-tuple) over one input sample interval with ``substeps`` RK4
+    steps; returns ``(x, touched)``: the new state and whether any stage's state touched a stop
+    (contacts shorter than a sample show up only here).
+
+    The design is as in :func:`_rhs_core`; ``k1`` must be ``rhs(x, u[k])`` (the caller needs
+    that force for its outputs); ``no_pen`` is a zero-length array; ``probes``
+    (:data:`PROBE`) are watched at every stage, their maxima raised in ``probe_max``.
+    The input is linearly interpolated between the samples ``u[k]`` and ``u[k + 1]``
+    (docs/model.md §6).
+    """
+    hs = h / substeps
+    touched = False
+    ua0, ua1, ua2 = u[k, 0], u[k, 1], u[k, 2]
+    du0, du1, du2 = u[k + 1, 0] - ua0, u[k + 1, 1] - ua1, u[k + 1, 2] - ua2
+    for s in range(substeps):
+        if s > 0:
+            a = s / substeps
+            k1, _, _, t = _rhs_core(x, ua0 + a * du0, ua1 + a * du1, ua2 + a * du2, body, iso, iso_pos, bumps,
+                                    sums, faces, _NO_TRAVEL, no_pen)
+            touched |= t
+        _update_probes(x, probes, probe_max)
+        k_in = k1
+        acc = k1  # k1 + 2·k2 + 2·k3 + k4, summed in that order
+        # one loop over the three later stages, so the right-hand side is compiled once here
+        for stage in range(1, 4):
+            c = 0.5 if stage < 3 else 1.0
+            tmp = _axpy(x, c * hs, k_in)
+            _update_probes(tmp, probes, probe_max)
+            a = (s + c) / substeps
+            k_in, _, _, t = _rhs_core(tmp, ua0 + a * du0, ua1 + a * du1, ua2 + a * du2, body, iso, iso_pos, bumps,
+                                      sums, faces, _NO_TRAVEL, no_pen)
+            touched |= t
+            acc = _axpy(acc, 2.0 if stage < 3 else 1.0, k_in)
+        x = _axpy(x, hs / 6.0, acc)
+    return x, touched
 
 
 @njit(cache=True, fastmath=FAST)
@@ -572,31 +613,35 @@ def integrate(x0, u, dt, substeps, body, iso, iso_pos, bumps, states, forces):
     Row k holds the state at sample k and the suspension force there. ``x0`` is the state at
     sample 0; call again with the last state to continue (blocks for a progress bar).
 
-    Returns ``(x, n_ok, touched)``: the last state, the number of rows filled and whether a
-    stop was touched at any state RK4 evaluated (between samples too, as the sweep's
+    Returns ``(x, n_ok, touched)``: the last state (an array), the number of rows filled and
+    whether a stop was touched at any state RK4 evaluated (between samples too, as the sweep's
     ``stop_touched``). ``n_ok < n`` means the state diverged (:func:`_state_ok`) at sample
     ``n_ok``; rows from there on are left untouched.
     """
     n = u.shape[0]
-    x = x0.copy()
-    k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
+    x = _as_state(x0)
+    x_out = np.empty(12)
+    no_pen = np.zeros(0)
     no_probes = np.zeros(0, PROBE)
     sums_arr, faces = design_aux(body, iso_pos, bumps)
-    sums = sums_arr[0]
+    body, iso, sums = _values(body, iso, sums_arr[0])
     bound = body.diverge_m
     touched = False
     for k in range(n):
         if not _state_ok(x, bound):
-            return x, k, touched
-        for i in range(3):
-            um[i] = u[k, i]
-        touched |= _rhs_core(x, um, body, iso, iso_pos, bumps, sums, faces, _NO_TRAVEL, no_pen, k1, f)[4]
-        states[k, :] = x
-        forces[k, :] = f
+            _store(x, x_out)
+            return x_out, k, touched
+        k1, f, _, t = _rhs_core(x, u[k, 0], u[k, 1], u[k, 2], body, iso, iso_pos, bumps, sums, faces,
+                                _NO_TRAVEL, no_pen)
+        touched |= t
+        _store(x, states[k])
+        _store(f, forces[k])
         if k < n - 1:
-            touched |= _rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
-                                 k1, k2, k3, k4, tmp, um, fs, no_pen, no_probes, no_pen)
-    return x, n, touched
+            x, t = _rk4_step(x, k1, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
+                             no_pen, no_probes, no_pen)
+            touched |= t
+    _store(x, x_out)
+    return x_out, n, touched
 
 
 @njit(cache=True, fastmath=FAST)
@@ -758,9 +803,10 @@ def srs_residual(w, xb, nb, n_pad):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def _sample_metrics(x, force, travel, touching, body, sums, met, g):
+def _sample_metrics(x, force, travel, touching, body, sums, met):
     """Fold the outputs at one sample into the running metrics ``met`` (a :data:`METRICS`
-    record; the same formulas as simulate).
+    record; the same formulas as simulate); returns the body accelerations (g, body axes) as
+    a 3-tuple.
 
     ``travel`` (running maxima) and ``touching`` are what :func:`_rhs_core` returned at this
     state; it also folded in the stops' penetrations. The corners of the box are at
@@ -771,9 +817,9 @@ def _sample_metrics(x, force, travel, touching, body, sums, met, g):
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     per_g = sums.inv_m / G_M_S2
     ax, ay, az = force[0] * per_g, force[1] * per_g, force[2] * per_g
-    g[0] = r00 * ax + r10 * ay + r20 * az  # body axes, Rᵀ·F/m, in g
-    g[1] = r01 * ax + r11 * ay + r21 * az
-    g[2] = r02 * ax + r12 * ay + r22 * az
+    g = (r00 * ax + r10 * ay + r20 * az,  # body axes, Rᵀ·F/m, in g
+         r01 * ax + r11 * ay + r21 * az,
+         r02 * ax + r12 * ay + r22 * az)
     if abs(g[0]) > met.peak_x_g:  # a comparison, not max(): a NaN never becomes the peak
         met.peak_x_g = abs(g[0])
     if abs(g[1]) > met.peak_y_g:
@@ -794,6 +840,7 @@ def _sample_metrics(x, force, travel, touching, body, sums, met, g):
     met.corner_z_min_m = min(met.corner_z_min_m, x[2] - reach)
     if touching:
         met.contact_samples += 1
+    return g
 
 
 @njit(cache=True, inline="always")
@@ -871,8 +918,7 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
     after its last sample interpolates to.
     """
     n = u.shape[0] if last else u.shape[0] - 1
-    k1, k2, k3, k4, tmp, um, f, fs, no_pen = _rk4_scratch()
-    g = np.empty(3)
+    no_pen = np.zeros(0)
     if first:
         x_carry[:] = x0
         w_carry[:] = srs_work(srs_coef, 3)
@@ -886,7 +932,14 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
         probe_max[:] = -np.inf
     if carry.ended:
         return
-    x, w, xb, wpen = x_carry.copy(), w_carry.copy(), xb_carry.copy(), wpen_carry.copy()
+    x = _as_state(x_carry)
+    # the SRS arrays allocated with their shapes written here, not copied: constant shapes let
+    # the compiler unroll the three axes and vectorise the filters (a copy costs 30 %)
+    w = np.empty((SRS_STATE + 9, srs_coef.shape[1]))
+    w[:] = w_carry
+    xb = np.empty((2 + SRS_BLOCK, 3))
+    xb[:] = xb_carry
+    wpen = wpen_carry.copy()
     wm_arr = wm_carry.copy()
     wm = wm_arr[0]
     nb = carry.srs_queued
@@ -895,19 +948,17 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
     n_win = 0
     filled = carry.window_filled
     sums_arr, faces = design_aux(body, iso_pos, bumps)
-    sums = sums_arr[0]
+    body, iso, sums = _values(body, iso, sums_arr[0])
     bound = body.diverge_m
     for k in range(n):
         if not _state_ok(x, bound):
             met.diverged_at = carry.samples_done + k
             carry.ended = True
             break
-        for i in range(3):
-            um[i] = u[k, i]
-        ix, iy, icomp, itens, touching = _rhs_core(
-            x, um, body, iso, iso_pos, bumps, sums, faces,
-            (wm.iso_x_m, wm.iso_y_m, wm.iso_comp_m, wm.iso_tension_m), wpen, k1, f)
-        _sample_metrics(x, f, (ix, iy, icomp, itens), touching, body, sums, wm, g)
+        k1, f, travel, touching = _rhs_core(
+            x, u[k, 0], u[k, 1], u[k, 2], body, iso, iso_pos, bumps, sums, faces,
+            (wm.iso_x_m, wm.iso_y_m, wm.iso_comp_m, wm.iso_tension_m), wpen)
+        g = _sample_metrics(x, f, travel, touching, body, sums, wm)
         nb = srs_push(w, xb, nb, g)
         if keep:
             hist[k, 0] = g[0]
@@ -916,8 +967,9 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
         if touching:
             wm.stop_touched = True
         if k < u.shape[0] - 1:
-            if _rk4_step(x, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
-                        k1, k2, k3, k4, tmp, um, fs, no_pen, probes, probe_max):
+            x, touched = _rk4_step(x, k1, u, k, dt, substeps, body, iso, iso_pos, bumps, sums, faces,
+                                   no_pen, probes, probe_max)
+            if touched:
                 wm.stop_touched = True
         filled += 1
         if filled == span:
@@ -937,7 +989,7 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
         carry.ended = True
     for c in range(3):
         srs_peak[c, :] = w[SRS_STATE + 3 * c + 2]
-    x_carry[:] = x
+    _store(x, x_carry)
     w_carry[:] = w
     xb_carry[:] = xb
     wpen_carry[:] = wpen
@@ -952,7 +1004,7 @@ def _close_window(met, wm, pen_max, wpen, win_met, win_pen, win_state, x, n_win)
     if n_win < win_met.shape[0]:
         win_met[n_win] = wm
         win_pen[n_win, :] = wpen
-        win_state[n_win, :] = x
+        _store(x, win_state[n_win])
     _reset_metrics(wm)
     wpen[:] = 0.0
     return n_win + 1
