@@ -326,6 +326,34 @@ def _inline_section(res) -> list[str]:
     return out + [""]
 
 
+def _kernel_section() -> list[str]:
+    """The kernel's A/B against its earlier commits and its profile (``benchmarks/kernel.py``)."""
+    path = ROOT / "benchmarks" / "results_kernel.json"
+    if not path.exists():
+        return []
+    res = json.loads(path.read_text())
+    ab, prof = res["ab"], res["profile"]
+    first = ab["rows"][0]["kernel"]
+    lines = ["## The kernel against its earlier commits (`python benchmarks/kernel.py`)", "",
+             f"Machine: {res['machine']}; 1-min load {ab['load_1min']:.1f} at the end. {ab['designs']} × stacked "
+             f"Design E, severe shock ({ab['steps']} samples, RK4 substeps {ab['substeps']}), sweep metrics on; "
+             "each commit's `kernel.py` loaded beside today's in one process and run in turn, best of 5 rounds; "
+             "metrics bit-identical to today's: "
+             + ", ".join(f"{k} {'yes' if v else '**no**'}" for k, v in ab["metrics_equal_to_today"].items()) + ".", "",
+             f"| kernel | threads | clock | ns per design-step | speed-up against {first} |", "|---|---:|---|---:|---:|"]
+    for r in ab["rows"]:
+        lines.append(f"| {r['kernel']} | {r['threads']} | {r['clock']} | {r['ns_per_design_step']:.0f} "
+                     f"| {r['speedup_vs_first']:.2f}× |")
+    whole = prof["whole_ns_per_design_step"]
+    lines += ["", f"**Profile by parts** (one thread, process CPU; load {prof['load_1min']:.1f}): each part timed "
+              "alone in a compiled loop over the same trajectory; the rest is what the whole run takes beyond them.", "",
+              "| part | ns per design-step | share |", "|---|---:|---:|"]
+    for name, ns in prof["parts_ns"].items():
+        lines.append(f"| {name} | {ns:.0f} | {100 * ns / whole:.0f} % |")
+    lines += [f"| **whole run** | **{whole:.0f}** | 100 % |", ""]
+    return lines
+
+
 def write_readme(res):
     k2 = min((r for r in res["kernel"] if r["threads"] == 2), key=lambda r: r["ns_per_design_step"])
     per_design_kernel = k2["seconds"] / k2["designs"]
@@ -342,7 +370,7 @@ def write_readme(res):
         lines.append(f"| {r['designs']} | {r['threads']} | {r['ns_per_design_step']:.0f} | {r['designs_per_s']:.1f} "
                      f"| {r['seconds']:.3f} |")
     b = res["baseline"]
-    lines += ["", "## Against the baseline an engineer would write", "",
+    lines += ["", *_kernel_section(), "## Against the baseline an engineer would write", "",
               "`scipy.integrate.solve_ivp` (RK45, rtol 1e-6, max_step = the 0.5 ms sample interval so it sees "
               "the input) over a vectorised numpy right-hand side of the same model, same design and input, "
               "same process:", "",

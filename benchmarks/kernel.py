@@ -1,0 +1,212 @@
+"""The sweep kernel against earlier commits of itself, in one process, and its profile by parts.
+
+``python benchmarks/kernel.py [--baseline REV ...] [--designs N]`` writes ``results_kernel.json``
+and the kernel section of ``benchmarks/README.md`` (through ``run.py``'s page).
+
+1. **A/B**: ``src/batsusp/model/kernel.py`` as committed at each baseline revision (default: the
+   kernel the speed issue measured, 32b5bac, and the last one before this change, 2f3fa15) is
+   loaded as a module of its own next to today's, and each integrates the same batch (stacked
+   Design E with its silicone stops, severe shock, sweep metrics on) in turn, round after round;
+   the best of each is kept. Their metrics must be bit-identical. One thread is timed by process
+   CPU time (what the machine's other load does not inflate), two threads by the wall clock.
+2. **Profile by parts**: each part of one design's run timed alone in a compiled loop over the
+   same trajectory — the SRS filter bank, the right-hand side (four per RK4 step), the
+   per-sample metrics — and the rest (RK4 stage arithmetic, probes, state checks, the loop) as
+   what the whole run takes beyond them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+from numba import njit
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from batsusp import sweep  # noqa: E402
+from batsusp.core.paths import configs_dir  # noqa: E402
+from batsusp.inputs.records import load_input  # noqa: E402
+from batsusp.model import kernel as K  # noqa: E402
+from batsusp.model.config import load_config  # noqa: E402
+from batsusp.model.design import design_from_config  # noqa: E402
+from batsusp.sweep.batch import srs_setup  # noqa: E402
+
+DEFAULT_BASELINES = ("32b5bac", "2f3fa15")
+_PATHS = ("src/batsusp/model/kernel.py", "src/batsusp/kernel.py")  # after and before the folder move
+
+
+def _kernel_at(rev: str, folder: Path):
+    """The kernel module as committed at ``rev``, imported under a name of its own (it imports
+    nothing from the package, so an old copy runs beside today's)."""
+    for path in _PATHS:
+        try:
+            src = subprocess.check_output(["git", "-C", str(ROOT), "show", f"{rev}:{path}"], stderr=subprocess.DEVNULL)
+            break
+        except subprocess.CalledProcessError:
+            continue
+    else:
+        raise SystemExit(f"Error: --baseline: no kernel at revision {rev!r}")
+    file = folder / f"kernel_{rev}.py"
+    if not file.exists() or file.read_bytes() != src:
+        file.write_bytes(src)
+    spec = importlib.util.spec_from_file_location(f"kernel_{rev}", file)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = mod  # numba's cache finds its functions' module by name
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _caller(mod, d, inp, coef, n_pad, n_freq):
+    """A no-argument call of ``mod``'s batch kernel on designs ``d``, and the metrics it fills."""
+    n = d.x0.shape[0]
+    if "window" in mod._sweep_batch.py_func.__code__.co_varnames:
+        out = mod.Outputs.empty(n, n_freq, d.bumps.shape[1], d.probes.shape[1], 0, 0)
+        return (lambda: mod.sweep_batch(inp.accel_m_s2, inp.dt_s, coef, n_pad, d, out, 0)), out.metrics
+    met = np.zeros(n, mod.METRICS)
+    outs = (met, np.zeros((n, 3, n_freq)), np.zeros((n, d.bumps.shape[1])), np.zeros((n, d.probes.shape[1])),
+            np.zeros((n, 0, 3)))
+    return (lambda: mod._sweep_batch(inp.accel_m_s2, inp.dt_s, coef, n_pad, *d, *outs)), met
+
+
+def ab(baselines, n_designs: int, rounds: int = 5) -> dict:
+    design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
+    inp = load_input("severe_shock")
+    d = sweep.make_batch([design] * n_designs, ["shock"] * n_designs).designs
+    freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
+    folder = Path(tempfile.gettempdir()) / "batsusp-kernel-baselines"
+    folder.mkdir(exist_ok=True)
+    kernels = [(rev, _kernel_at(rev, folder)) for rev in baselines] + [("today", K)]
+    calls = [(name, *_caller(mod, d, inp, coef, n_pad, freqs.size)) for name, mod in kernels]
+    for _, call, _ in calls:
+        call()  # compile or load the cache
+    ref = calls[-1][2]
+    equal = {name: all(np.array_equal(met[f], ref[f]) for f in ref.dtype.names) for name, _, met in calls}
+    rows = []
+    for threads, clock in ((1, time.process_time), (2, time.perf_counter)):
+        numba.set_num_threads(threads)
+        best = {name: np.inf for name, _, _ in calls}
+        for _ in range(rounds):
+            for name, call, _ in calls:
+                t0 = clock()
+                call()
+                best[name] = min(best[name], clock() - t0)
+        for name, _, _ in calls:
+            rows.append({"kernel": name, "threads": threads, "clock": "process CPU" if threads == 1 else "wall",
+                         "seconds": best[name], "ns_per_design_step": best[name] * 1e9 / (n_designs * inp.n),
+                         "speedup_vs_first": best[calls[0][0]] / best[name]})
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    return {"designs": n_designs, "steps": inp.n, "substeps": sorted(set(d.substeps.tolist())),
+            "metrics_equal_to_today": equal, "rows": rows, "load_1min": os.getloadavg()[0]}
+
+
+# --------------------------------------------------------------------------- profile by parts
+
+@njit(cache=True, fastmath=K.FAST)
+def _srs_alone(g, coef, reps):
+    acc = 0.0
+    for _ in range(reps):
+        w = np.empty((K.SRS_STATE + 9, coef.shape[1]))
+        w[:] = K.srs_work(coef, 3)
+        xb = np.zeros((2 + K.SRS_BLOCK, 3))
+        nb = 0
+        for k in range(g.shape[0]):
+            nb = K.srs_push(w, xb, nb, (g[k, 0], g[k, 1], g[k, 2]))
+        acc += w[K.SRS_STATE + 2, 0]
+    return acc
+
+
+@njit(cache=True, fastmath=K.FAST)
+def _rhs_alone(states, u, body, iso, iso_pos, bumps, reps, per_sample):
+    sums, faces = K.design_aux(body, iso_pos, bumps)
+    b, i, s = K._values(body, iso, sums[0])
+    no_pen = np.zeros(0)
+    acc = 0.0
+    for _ in range(reps):
+        for k in range(states.shape[0]):
+            x = K._as_state(states[k])
+            for _ in range(per_sample):
+                xd, _, _, _ = K._rhs_core(x, u[k, 0], u[k, 1], u[k, 2], b, i, iso_pos, bumps, s, faces, K._NO_TRAVEL,
+                                          no_pen)
+                acc += xd[6]
+                x = K._axpy(x, 1e-300, xd)  # the next call depends on this one, as RK4's stages do
+    return acc
+
+
+@njit(cache=True, fastmath=K.FAST)
+def _metrics_alone(states, forces, body, iso, iso_pos, bumps, reps):
+    sums, faces = K.design_aux(body, iso_pos, bumps)
+    b, _, s = K._values(body, iso, sums[0])
+    met = np.zeros(1, K.METRICS)
+    acc = 0.0
+    for _ in range(reps):
+        K._reset_metrics(met[0])
+        for k in range(states.shape[0]):
+            g = K._sample_metrics(K._as_state(states[k]), (forces[k, 0], forces[k, 1], forces[k, 2]),
+                                  (0.0, 0.0, 0.0, 0.0), False, b, s, met[0])
+            acc += g[0]
+    return acc
+
+
+def profile(n_designs: int = 64, rounds: int = 5) -> dict:
+    design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
+    inp = load_input("severe_shock")
+    batch = sweep.make_batch([design] * n_designs, ["shock"] * n_designs)
+    d = batch.designs
+    freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
+    ni, nb = int(d.n_iso[0]), int(d.n_bump[0])
+    body, iso = d.body[0], d.isolators[0]
+    iso_pos, bumps = np.ascontiguousarray(d.iso_pos_m[0, :ni]), np.ascontiguousarray(d.bumps[0, :nb])
+    states, forces = np.zeros((inp.n, 12)), np.zeros((inp.n, 3))
+    K.integrate(d.x0[0], inp.accel_m_s2, inp.dt_s, int(d.substeps[0]), body, iso, iso_pos, bumps, states, forces)
+    g = np.ascontiguousarray(forces / body["mass_kg"] / K.G_M_S2)
+    rhs_per_sample = 4 * int(d.substeps[0])
+    parts = {
+        "whole run": lambda: sweep.run_batch(batch, inp),
+        "SRS filter bank": lambda: _srs_alone(g, coef, n_designs),
+        f"right-hand sides ({rhs_per_sample} per sample)":
+            lambda: _rhs_alone(states, inp.accel_m_s2, body, iso, iso_pos, bumps, n_designs, rhs_per_sample),
+        "per-sample metrics": lambda: _metrics_alone(states, forces, body, iso, iso_pos, bumps, n_designs),
+    }
+    numba.set_num_threads(1)
+    best = {}
+    for name, fn in parts.items():
+        fn()
+        best[name] = min(_cpu(fn) for _ in range(rounds)) * 1e9 / (n_designs * inp.n)
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    whole = best.pop("whole run")
+    best["the rest: RK4 stage arithmetic, input interpolation, probes, state checks, the loop"] = whole - sum(best.values())
+    return {"whole_ns_per_design_step": whole, "parts_ns": best,
+            "load_1min": os.getloadavg()[0]}
+
+
+def _cpu(fn) -> float:
+    t0 = time.process_time()
+    fn()
+    return time.process_time() - t0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--baseline", action="append", help="a git revision (repeatable); default 32b5bac and 2f3fa15")
+    ap.add_argument("--designs", type=int, default=256)
+    a = ap.parse_args()
+    from run import machine, write_readme  # noqa: PLC0415 (run.py's page carries this section)
+    res = {"machine": machine(), "ab": ab(a.baseline or DEFAULT_BASELINES, a.designs), "profile": profile()}
+    (ROOT / "benchmarks" / "results_kernel.json").write_text(json.dumps(res, indent=1))
+    write_readme(json.loads((ROOT / "benchmarks" / "results.json").read_text()))
+    print(json.dumps(res, indent=1))
+
+
+if __name__ == "__main__":
+    main()
