@@ -359,8 +359,9 @@ def _rhs_core(x, u0, u1, u2, body, iso, iso_pos, bumps, sums, faces, travel, pen
 
     Why tuples and not arrays: a tuple is a set of values the compiler keeps in registers, while
     a store into a scratch array may alias every other array the loop reads (the state, the
-    SRS filters, the metrics), so each stage re-read its state from memory; with tuples the RK4
-    loop is ~1.6× faster (benchmarks/README.md).
+    SRS filters, the metrics), so each stage re-read its state from memory. Measured on a loaded
+    machine (docs/performance.md): the tuples gained ~4 %, the design's constants as value
+    tuples (:func:`_values`) another ~10 %.
 
     ``travel`` holds running maxima of the isolators' ``(|δx|, |δy|, s, −s)`` (the sweep's travel
     metrics), returned raised to this state's; ``pen_max`` (n_bump) running maxima of the stops'
