@@ -29,10 +29,12 @@ from pathlib import Path
 
 import numba
 import numpy as np
-from numba import njit
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
+sys.path.insert(0, str(ROOT / "tests"))  # kernel_parts: the loops that time the kernel's parts alone
+
+from kernel_parts import metrics_alone, rhs_alone, srs_alone  # noqa: E402
 
 from batsusp import sweep  # noqa: E402
 from batsusp.core.paths import configs_dir  # noqa: E402
@@ -112,52 +114,6 @@ def ab(baselines, n_designs: int, rounds: int = 5) -> dict:
 
 # --------------------------------------------------------------------------- profile by parts
 
-@njit(cache=True, fastmath=K.FAST)
-def _srs_alone(g, coef, reps):
-    acc = 0.0
-    for _ in range(reps):
-        w = np.empty((K.SRS_STATE + 9, coef.shape[1]))
-        w[:] = K.srs_work(coef, 3)
-        xb = np.zeros((2 + K.SRS_BLOCK, 3))
-        nb = 0
-        for k in range(g.shape[0]):
-            nb = K.srs_push(w, xb, nb, (g[k, 0], g[k, 1], g[k, 2]))
-        acc += w[K.SRS_STATE + 2, 0]
-    return acc
-
-
-@njit(cache=True, fastmath=K.FAST)
-def _rhs_alone(states, u, body, iso, iso_pos, bumps, reps, per_sample):
-    sums, faces = K.design_aux(body, iso_pos, bumps)
-    b, i, s = K._values(body, iso, sums[0])
-    no_pen = np.zeros(0)
-    acc = 0.0
-    for _ in range(reps):
-        for k in range(states.shape[0]):
-            x = K._as_state(states[k])
-            for _ in range(per_sample):
-                xd, _, _, _ = K._rhs_core(x, u[k, 0], u[k, 1], u[k, 2], b, i, iso_pos, bumps, s, faces, K._NO_TRAVEL,
-                                          no_pen)
-                acc += xd[6]
-                x = K._axpy(x, 1e-300, xd)  # the next call depends on this one, as RK4's stages do
-    return acc
-
-
-@njit(cache=True, fastmath=K.FAST)
-def _metrics_alone(states, forces, body, iso, iso_pos, bumps, reps):
-    sums, faces = K.design_aux(body, iso_pos, bumps)
-    b, _, s = K._values(body, iso, sums[0])
-    met = np.zeros(1, K.METRICS)
-    acc = 0.0
-    for _ in range(reps):
-        K._reset_metrics(met[0])
-        for k in range(states.shape[0]):
-            g = K._sample_metrics(K._as_state(states[k]), (forces[k, 0], forces[k, 1], forces[k, 2]),
-                                  (0.0, 0.0, 0.0, 0.0), False, b, s, met[0])
-            acc += g[0]
-    return acc
-
-
 def profile(n_designs: int = 64, rounds: int = 5) -> dict:
     design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
     inp = load_input("severe_shock")
@@ -173,10 +129,10 @@ def profile(n_designs: int = 64, rounds: int = 5) -> dict:
     rhs_per_sample = 4 * int(d.substeps[0])
     parts = {
         "whole run": lambda: sweep.run_batch(batch, inp),
-        "SRS filter bank": lambda: _srs_alone(g, coef, n_designs),
+        "SRS filter bank": lambda: srs_alone(g, coef, n_designs),
         f"right-hand sides ({rhs_per_sample} per sample)":
-            lambda: _rhs_alone(states, inp.accel_m_s2, body, iso, iso_pos, bumps, n_designs, rhs_per_sample),
-        "per-sample metrics": lambda: _metrics_alone(states, forces, body, iso, iso_pos, bumps, n_designs),
+            lambda: rhs_alone(states, inp.accel_m_s2, body, iso, iso_pos, bumps, n_designs, rhs_per_sample),
+        "per-sample metrics": lambda: metrics_alone(states, forces, body, iso, iso_pos, bumps, n_designs),
     }
     numba.set_num_threads(1)
     best = {}
