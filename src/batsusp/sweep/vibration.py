@@ -132,58 +132,22 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
 
 def _schedule(first: list, run, runs_of, family: list) -> None:
     """Run ``first`` (lists of members) and what they lead to: ``run(part)`` simulates a list
-    of runs and returns the members to run again, ``runs_of(members)`` groups those into runs.
+    of runs and returns the members to run again, ``runs_of(members)`` groups those into runs;
+    in rounds, :data:`VIB_BATCH` runs a batch, each batch one kernel call over numba's threads.
 
-    Runs share only within a family (``family[i]``: design i's isolator design and substeps,
-    the head of every run's key), so each family's next runs are grouped from its members
-    left over once all its runs of the round are done: the same runs as rounds over all the
-    designs at once, whatever the order. On one thread (numba's count in this thread, set by
-    :class:`batsusp.sweep.LocalExecutor`) the runs go in rounds, :data:`VIB_BATCH` a batch;
-    on more, each run is a task of its own on a thread of its own (its kernel on one core), and
-    a family's next round starts as soon as its own runs are done: the three designs of a
-    long record run their two rounds as six tasks, not as two rounds of three on two cores
-    (docs/performance.md, "Every core busy")."""
-    import numba
-
-    threads = numba.get_num_threads()
-    if threads <= 1:
-        todo = first
-        while todo:
-            still = []
-            for start in range(0, len(todo), VIB_BATCH):
-                still += run(todo[start:start + VIB_BATCH])
-            todo = runs_of(still)
-        return
-    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
-
-    def task(members):
-        numba.set_num_threads(1)
-        return run([members])
-
-    open_runs: dict = {}  # family -> its runs in flight
-    left: dict = {}  # family -> members to run again once its runs in flight are done
-    with ThreadPoolExecutor(threads, thread_name_prefix="batsusp-vibration") as pool:
-        pending = set()
-
-        def submit(members):
-            f = family[members[0]]
-            open_runs[f] = open_runs.get(f, 0) + 1
-            fut = pool.submit(task, members)
-            fut.family = f
-            pending.add(fut)
-
-        for members in first:
-            submit(members)
-        while pending:
-            done, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in done:
-                pending.discard(fut)
-                f = fut.family
-                left.setdefault(f, []).extend(fut.result())
-                open_runs[f] -= 1
-                if open_runs[f] == 0 and left[f]:
-                    for members in runs_of(left.pop(f)):
-                        submit(members)
+    ``family[i]`` (design i's isolator design and substeps, the head of every run's key) is
+    what runs share within. Running each run as a task on a thread of its own, a family's next
+    round as soon as its own runs were done, measured 1.31–1.35× on two cores for three
+    designs, but a kernel called from a new thread pool per call aborted the process once in
+    a full test run (GNU OpenMP, numba's ``omp`` layer), so it was withdrawn
+    (docs/performance.md, "Small sweeps on several cores")."""
+    del family  # the rounds group every family's runs at once
+    todo = first
+    while todo:
+        still = []
+        for start in range(0, len(todo), VIB_BATCH):
+            still += run(todo[start:start + VIB_BATCH])
+        todo = runs_of(still)
 
 
 def _record_stats(hist_g, inp: TrayInput, input_psd, iso_hz, duration_s, sine: bool) -> dict:
