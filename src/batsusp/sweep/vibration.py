@@ -126,22 +126,20 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                 results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, st, win)
         return still
 
-    _schedule(runs_of(range(n)), run, runs_of, [(keys[i][0], substeps[i]) for i in range(n)])
+    _schedule(runs_of(range(n)), run, runs_of)
     return results
 
 
-def _schedule(first: list, run, runs_of, family: list) -> None:
+def _schedule(first: list, run, runs_of) -> None:
     """Run ``first`` (lists of members) and what they lead to: ``run(part)`` simulates a list
     of runs and returns the members to run again, ``runs_of(members)`` groups those into runs;
     in rounds, :data:`VIB_BATCH` runs a batch, each batch one kernel call over numba's threads.
 
-    ``family[i]`` (design i's isolator design and substeps, the head of every run's key) is
-    what runs share within. Running each run as a task on a thread of its own, a family's next
-    round as soon as its own runs were done, measured 1.31–1.35× on two cores for three
+    Running each run as a task on a thread of its own, an isolator design's next round as
+    soon as its own runs were done, measured 1.31–1.35× on two cores for three
     designs, but a kernel called from a new thread pool per call aborted the process once in
     a full test run (GNU OpenMP, numba's ``omp`` layer), so it was withdrawn
     (docs/performance.md, "Small sweeps on several cores")."""
-    del family  # the rounds group every family's runs at once
     todo = first
     while todo:
         still = []
