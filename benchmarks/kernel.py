@@ -12,7 +12,11 @@ and the kernel section of ``benchmarks/README.md`` (through ``run.py``'s page).
 2. **Profile by parts**: each part of one design's run timed alone in a compiled loop over the
    same trajectory — the SRS filter bank, the right-hand side (four per RK4 step), the
    per-sample metrics — and the rest (RK4 stage arithmetic, probes, state checks, the loop) as
-   what the whole run takes beyond them.
+   what the whole run takes beyond them; inside the right-hand side, the per-isolator loop and
+   the stop faces by difference (the same calls without them).
+3. **Designs in SIMD lanes**: the prototype in ``tests/kernel_lanes.py`` (right-hand side and
+   RK4 step for 8 designs per call, no stop faces) against the kernel's scalar path on the same
+   work.
 """
 
 from __future__ import annotations
@@ -34,6 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "tests"))  # kernel_parts: the loops that time the kernel's parts alone
 
+import kernel_lanes  # noqa: E402
 from kernel_parts import metrics_alone, rhs_alone, srs_alone  # noqa: E402
 
 from batsusp import sweep  # noqa: E402
@@ -134,16 +139,76 @@ def profile(n_designs: int = 64, rounds: int = 5) -> dict:
             lambda: rhs_alone(states, inp.accel_m_s2, body, iso, iso_pos, bumps, n_designs, rhs_per_sample),
         "per-sample metrics": lambda: metrics_alone(states, forces, body, iso, iso_pos, bumps, n_designs),
     }
+    # inside the right-hand side: the same calls without the per-isolator loop, without the stop
+    # faces, and without both (what is left: kinematics, the closed-form isolator sums, the bounds)
+    rhs_without = {(loop, faces): (lambda loop=loop, faces=faces: rhs_alone(
+        states, inp.accel_m_s2, body, iso, iso_pos, bumps, n_designs, rhs_per_sample, loop, faces))
+        for loop, faces in ((False, True), (True, False), (False, False))}
     numba.set_num_threads(1)
     best = {}
-    for name, fn in parts.items():
+    for name, fn in (*parts.items(), *rhs_without.items()):
         fn()
         best[name] = min(_cpu(fn) for _ in range(rounds)) * 1e9 / (n_designs * inp.n)
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     whole = best.pop("whole run")
+    inside = {key: best.pop(key) for key in rhs_without}
+    rhs_all = best[f"right-hand sides ({rhs_per_sample} per sample)"]
     best["the rest: RK4 stage arithmetic, input interpolation, probes, state checks, the loop"] = whole - sum(best.values())
-    return {"whole_ns_per_design_step": whole, "parts_ns": best,
+    rhs_parts = {"kinematics, closed-form isolator sums, bounds (no loop, no faces)": inside[False, False],
+                 "the per-isolator loop (all − without it)": rhs_all - inside[False, True],
+                 "the stop faces (all − without them)": rhs_all - inside[True, False]}
+    return {"whole_ns_per_design_step": whole, "parts_ns": best, "rhs_parts_ns": rhs_parts,
+            "iso_loop_share_of_rhs_calls": _loop_share(states, d, iso_pos, bumps),
             "load_1min": os.getloadavg()[0]}
+
+
+def _loop_share(states, d, iso_pos, bumps) -> float:
+    """The share of the trajectory's samples at which the per-isolator loop runs (the box around
+    the isolators does not prove them all in the common regime; RK4's stages, which need no
+    travel maxima, skip it exactly then)."""
+    body, iso = d.body[0], d.isolators[0]
+    sums, _ = K.design_aux(body, iso_pos, bumps)
+    brk = body["breakpoint_frac"] * np.array([K.iso_mode(iso, m)[3] for m in K.ISO_MODES])
+    runs = 0
+    for x in states:
+        lim_x, lim_y, s_lo, s_hi = K.isolator_bounds(x, K.rotation(x[3], x[4], x[5]), body, sums[0])
+        m = K.BOUND_MARGIN_M
+        runs += not ((lim_x + m < brk[0]) and (lim_y + m < brk[1]) and (s_lo - m >= 0.0) and (s_hi + m < brk[2]))
+    return runs / states.shape[0]
+
+
+# --------------------------------------------------------------------------- designs in SIMD lanes
+
+def lanes(rounds: int = 15) -> dict:
+    """The lane prototype (tests/kernel_lanes.py: right-hand side and RK4 step for 8 designs at
+    once, no stop faces) against the kernel's scalar right-hand side and RK4 step on the same
+    8 designs, one after the other, one thread, process CPU; their final states compared."""
+    design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
+    inp = load_input("severe_shock")
+    d = sweep.make_batch([design], ["shock"]).designs
+    ni, nb = int(d.n_iso[0]), int(d.n_bump[0])
+    body, iso = d.body[0], d.isolators[0]
+    iso_pos, bumps = np.ascontiguousarray(d.iso_pos_m[0, :ni]), np.ascontiguousarray(d.bumps[0, :nb])
+    w0, p, n_iso = kernel_lanes.lane_arrays(body, iso, iso_pos, bumps, d.x0[0])
+    n_l, sub = kernel_lanes.L, int(d.substeps[0])
+    x_lanes, x_scalar = np.zeros((n_l, 12)), np.zeros((n_l, 12))
+    calls = {"scalar (kernel._rhs_core + _rk4_step, per design)": lambda: kernel_lanes.run_scalar(
+                 d.x0[0], inp.accel_m_s2, inp.dt_s, sub, body, iso, iso_pos, bumps, x_scalar, n_l),
+             f"lanes ({n_l} designs per call)": lambda: kernel_lanes.run_lanes(
+                 w0.copy(), p, n_iso, inp.accel_m_s2, inp.dt_s, sub, x_lanes)}
+    numba.set_num_threads(1)
+    best = {name: np.inf for name in calls}
+    for fn in calls.values():
+        fn()
+    for _ in range(rounds):
+        for name, fn in calls.items():
+            best[name] = min(best[name], _cpu(fn))
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    ns = {name: t * 1e9 / (n_l * inp.n) for name, t in best.items()}
+    first, second = ns.values()
+    return {"ns_per_design_step": ns, "speedup": first / second,
+            "max_rel_state_diff": float(np.max(np.abs(x_lanes - x_scalar) / np.maximum(np.abs(x_scalar), 1e-300))),
+            "bit_identical": bool(np.array_equal(x_lanes, x_scalar)), "load_1min": os.getloadavg()[0]}
 
 
 def _cpu(fn) -> float:
@@ -158,7 +223,8 @@ def main():
     ap.add_argument("--designs", type=int, default=256)
     a = ap.parse_args()
     from run import machine, write_readme  # noqa: PLC0415 (run.py's page carries this section)
-    res = {"machine": machine(), "ab": ab(a.baseline or DEFAULT_BASELINES, a.designs), "profile": profile()}
+    res = {"machine": machine(), "ab": ab(a.baseline or DEFAULT_BASELINES, a.designs), "profile": profile(),
+           "lanes": lanes()}
     (ROOT / "benchmarks" / "results_kernel.json").write_text(json.dumps(res, indent=1))
     write_readme(json.loads((ROOT / "benchmarks" / "results.json").read_text()))
     print(json.dumps(res, indent=1))

@@ -351,6 +351,26 @@ def _kernel_section() -> list[str]:
     for name, ns in prof["parts_ns"].items():
         lines.append(f"| {name} | {ns:.0f} | {100 * ns / whole:.0f} % |")
     lines += [f"| **whole run** | **{whole:.0f}** | 100 % |", ""]
+    if "rhs_parts_ns" in prof:
+        rhs = next(ns for name, ns in prof["parts_ns"].items() if name.startswith("right-hand sides"))
+        lines += ["**Inside the right-hand side** (the same calls without the per-isolator loop, without the stop "
+                  "faces, without both; the kernel has no trigonometry: its rotation and Euler rates are the "
+                  "small-angle products of Eq 5-12 and 5-21..5-23). The per-isolator loop runs at "
+                  f"{100 * prof['iso_loop_share_of_rhs_calls']:.0f} % of the trajectory's samples.", "",
+                  "| part | ns per design-step | share of the right-hand sides |", "|---|---:|---:|"]
+        for name, ns in prof["rhs_parts_ns"].items():
+            lines.append(f"| {name} | {ns:.0f} | {100 * ns / rhs:.0f} % |")
+        lines.append("")
+    if "lanes" in res:
+        la = res["lanes"]
+        (scalar, t_s), (lanes, t_l) = la["ns_per_design_step"].items()
+        lines += ["**Designs in SIMD lanes, prototype** (`tests/kernel_lanes.py`: the right-hand side and RK4 "
+                  "step of 8 designs per call, branch-free, no stop faces; one thread, process CPU, best of 15; "
+                  f"load {la['load_1min']:.1f}):", "",
+                  "| path | ns per design-step |", "|---|---:|",
+                  f"| {scalar} | {t_s:.0f} |", f"| {lanes} | {t_l:.0f} ({la['speedup']:.2f}×) |", "",
+                  f"Final states after the 5000 samples: largest relative difference {la['max_rel_state_diff']:.1e} "
+                  f"({'bit-identical' if la['bit_identical'] else 'not bit-identical: rounding'}).", ""]
     return lines
 
 
@@ -422,8 +442,8 @@ def write_readme(res):
               "can still beat its peak. Each shortcut gives the plain computation's result (the skips "
               "exactly, the closed-form sums to rounding), and a test holds each against it. "
               "Vectorising across designs instead (designs in SIMD lanes, the issue's first "
-              "suggestion) was tried before and ran 2× slower under numba: the per-isolator regimes and the "
-              "stop contacts branch differently in every lane.", ""]
+              "suggestion) was tried before with a branch per lane and ran 2× slower; the branch-free "
+              "prototype above (`tests/kernel_lanes.py`) is not yet the kernel.", ""]
     path = ROOT / "benchmarks" / "README.md"
     old = path.read_text() if path.exists() else ""
     # this script owns the page up to the frequency section; from there on the sections belong

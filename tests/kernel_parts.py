@@ -26,9 +26,16 @@ def srs_alone(g, coef, reps):
 
 
 @njit(cache=True, fastmath=K.FAST)
-def rhs_alone(states, u, body, iso, iso_pos, bumps, reps, per_sample):
+def rhs_alone(states, u, body, iso, iso_pos, bumps, reps, per_sample, iso_loop=True, faces_on=True):
+    """``per_sample`` right-hand sides per state of ``states``; ``iso_loop=False`` drops the
+    per-isolator loop (the closed-form sums still hold every isolator) and ``faces_on=False`` the
+    stop faces, so that the differences time those parts of the right-hand side."""
     sums, faces = K.design_aux(body, iso_pos, bumps)
     b, i, s = K._values(body, iso, sums[0])
+    if not faces_on:
+        faces = faces[:0]
+    if not iso_loop:
+        iso_pos = iso_pos[:0]
     no_pen = np.zeros(0)
     acc = 0.0
     for _ in range(reps):
