@@ -171,6 +171,14 @@ class Outputs(NamedTuple):
     carry: np.ndarray  # (n,) CARRY
     open_win: np.ndarray  # (n,) METRICS of the window not yet closed
     open_pen_m: np.ndarray  # (n, max_bump) its penetrations
+    # the run at the start of the window in which a stop is first touched (its last window's
+    # start when none is): the state and SRS carry, and the metrics folded before it; its
+    # penetrations are all 0 (no stop touched before), its open window empty (_run_design)
+    snap_state: np.ndarray  # (n, 12)
+    snap_srs_w: np.ndarray  # (n, SRS_STATE + 9, n_freq)
+    snap_srs_q: np.ndarray  # (n, 2 + SRS_BLOCK, 3)
+    snap_carry: np.ndarray  # (n,) CARRY
+    snap_met: np.ndarray  # (n,) METRICS
 
     @classmethod
     def empty(cls, n: int, n_freq: int, max_bump: int, max_probe: int, n_hist: int, n_win: int = 0) -> "Outputs":
@@ -179,7 +187,9 @@ class Outputs(NamedTuple):
         return cls(np.zeros(n, METRICS), np.zeros((n, 3, n_freq)), np.zeros((n, max_bump)),
                    np.zeros((n, max_probe)), np.zeros((n, n_hist, 3)), np.zeros((n, n_win), METRICS),
                    np.zeros((n, n_win, max_bump)), np.zeros((n, n_win, 12)), np.zeros((n, 12)), np.zeros((n, SRS_STATE + 9, n_freq)),
-                   np.zeros((n, 2 + SRS_BLOCK, 3)), np.zeros(n, CARRY), np.zeros(n, METRICS), np.zeros((n, max_bump)))
+                   np.zeros((n, 2 + SRS_BLOCK, 3)), np.zeros(n, CARRY), np.zeros(n, METRICS), np.zeros((n, max_bump)),
+                   np.zeros((n, 12)), np.zeros((n, SRS_STATE + 9, n_freq)), np.zeros((n, 2 + SRS_BLOCK, 3)),
+                   np.zeros(n, CARRY), np.zeros(n, METRICS))
 
 
 #: the runaway bound on the Euler angles (rad): the small-angle model means nothing near it,
@@ -889,7 +899,8 @@ def _fold_window(met, wm, pen_max, wpen):
 @njit(cache=True, fastmath=FAST)
 def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
                met, srs_peak, pen_max, probe_max, hist, window, win_met, win_pen, win_state,
-               x_carry, w_carry, xb_carry, carry, wm_carry, wpen_carry, first, last):
+               x_carry, w_carry, xb_carry, carry, wm_carry, wpen_carry, snap_x, snap_w, snap_xb, snap_carry, snap_met,
+               first, last):
     """Integrate one design over its input (or one block of it), folding every metric in as it goes.
 
     The design is as in :func:`integrate`; ``srs_coef`` (5, nf) the SRS filter bank
@@ -917,6 +928,13 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
     of them (arrays of its own, which the compiler knows alias nothing) and writes them back. A block that is not the
     last holds one more row than it has samples: the next block's first, which the RK4 step
     after its last sample interpolates to.
+
+    Until a window touches a stop, each window's start is kept in ``snap_x``, ``snap_w``,
+    ``snap_xb``, ``snap_carry`` (a (1,) :data:`CARRY` array) and ``snap_met`` (a (1,)
+    :data:`METRICS` array): the carry a block starting at that sample would find, so that a
+    run from there (``first`` False, the penetrations and the open window empty) continues
+    this one, bit for bit at the same substeps (the step check's rerun from the first contact,
+    :func:`batsusp.sweep.rows.check_steps`).
     """
     n = u.shape[0] if last else u.shape[0] - 1
     no_pen = np.zeros(0)
@@ -956,6 +974,14 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
             met.diverged_at = carry.samples_done + k
             carry.ended = True
             break
+        if filled == 0 and not met.stop_touched:  # a window starts and none before touched a stop
+            _store(x, snap_x)
+            snap_w[:] = w
+            snap_xb[:] = xb
+            snap_met[0] = met
+            sc = snap_carry[0]
+            sc.srs_queued, sc.samples_done, sc.window_filled = nb, carry.samples_done + k, 0
+            sc.windows_closed, sc.ended = carry.windows_closed + n_win, False
         k1, f, travel, touching = _rhs_core(
             x, u[k, 0], u[k, 1], u[k, 2], body, iso, iso_pos, bumps, sums, faces,
             (wm.iso_x_m, wm.iso_y_m, wm.iso_comp_m, wm.iso_tension_m), wpen)
@@ -1051,9 +1077,10 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bo
 def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_m, n_iso, bumps, n_bump, probes,
                  n_probe, metrics, srs_peak_g, pen_max_m, probe_max_m, hist_g, win_met, win_pen_m, win_state, state, srs_w,
                  srs_q,
-                 carry, open_win, open_pen_m, window, first, last):
+                 carry, open_win, open_pen_m, snap_state, snap_srs_w, snap_srs_q, snap_carry, snap_met, window, first,
+                 last):
     """:func:`_run_design` for every design d, in parallel: the fields of :class:`Designs`
-    (``substeps`` … ``n_probe``) and of :class:`Outputs` (``metrics`` … ``hist_g``), in their
+    (``substeps`` … ``n_probe``) and of :class:`Outputs` (``metrics`` … ``snap_met``), in their
     order, then ``window``, ``first`` and ``last``, as :func:`sweep_batch` documents them. Each design's slices are cut
     once, outside its integration loop."""
     for d in prange(x0.shape[0]):
@@ -1062,7 +1089,8 @@ def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_
                     srs_coef, n_pad, probes[d, :npr], metrics[d], srs_peak_g[d], pen_max_m[d, :nb],
                     probe_max_m[d, :npr], hist_g[d], window, win_met[d], win_pen_m[d, :, :nb], win_state[d], state[d],
                     srs_w[d],
-                    srs_q[d], carry[d], open_win[d:d + 1], open_pen_m[d, :nb], first, last)
+                    srs_q[d], carry[d], open_win[d:d + 1], open_pen_m[d, :nb], snap_state[d], snap_srs_w[d],
+                    snap_srs_q[d], snap_carry[d:d + 1], snap_met[d:d + 1], first, last)
 
 
 sweep_batch.kernel = _sweep_batch  # the compiled function behind the wrapper (cache_is_warm reads it)
