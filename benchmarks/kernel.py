@@ -15,7 +15,7 @@ and the kernel section of ``benchmarks/README.md`` (through ``run.py``'s page).
    what the whole run takes beyond them; inside the right-hand side, the per-isolator loop and
    the stop faces by difference (the same calls without them).
 3. **Designs in SIMD lanes**: the prototype in ``tests/kernel_lanes.py`` (right-hand side and
-   RK4 step for 8 designs per call, no stop faces) against the kernel's scalar path on the same
+   RK4 step for 8 designs per call, with and without the stop faces) against the kernel's scalar path on the same
    work.
 """
 
@@ -180,35 +180,38 @@ def _loop_share(states, d, iso_pos, bumps) -> float:
 # --------------------------------------------------------------------------- designs in SIMD lanes
 
 def lanes(rounds: int = 15) -> dict:
-    """The lane prototype (tests/kernel_lanes.py: right-hand side and RK4 step for 8 designs at
-    once, no stop faces) against the kernel's scalar right-hand side and RK4 step on the same
-    8 designs, one after the other, one thread, process CPU; their final states compared."""
+    """The lane prototype (tests/kernel_lanes.py: the right-hand side and RK4 step for 8 designs
+    per call) against the kernel's scalar right-hand side and RK4 step on the same 8 designs, one
+    after the other, one thread, process CPU; without the stop faces and with them; their final
+    states compared."""
     design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
     inp = load_input("severe_shock")
     d = sweep.make_batch([design], ["shock"]).designs
     ni, nb = int(d.n_iso[0]), int(d.n_bump[0])
     body, iso = d.body[0], d.isolators[0]
     iso_pos, bumps = np.ascontiguousarray(d.iso_pos_m[0, :ni]), np.ascontiguousarray(d.bumps[0, :nb])
-    w0, p, n_iso = kernel_lanes.lane_arrays(body, iso, iso_pos, bumps, d.x0[0])
     n_l, sub = kernel_lanes.L, int(d.substeps[0])
-    x_lanes, x_scalar = np.zeros((n_l, 12)), np.zeros((n_l, 12))
-    calls = {"scalar (kernel._rhs_core + _rk4_step, per design)": lambda: kernel_lanes.run_scalar(
-                 d.x0[0], inp.accel_m_s2, inp.dt_s, sub, body, iso, iso_pos, bumps, x_scalar, n_l),
-             f"lanes ({n_l} designs per call)": lambda: kernel_lanes.run_lanes(
-                 w0.copy(), p, n_iso, inp.accel_m_s2, inp.dt_s, sub, x_lanes)}
+    rows = []
     numba.set_num_threads(1)
-    best = {name: np.inf for name in calls}
-    for fn in calls.values():
-        fn()
-    for _ in range(rounds):
-        for name, fn in calls.items():
-            best[name] = min(best[name], _cpu(fn))
+    for faces in (False, True):
+        w0, *lane_args = kernel_lanes.lane_arrays(body, iso, iso_pos, bumps, d.x0[0], faces)
+        x_lanes, x_scalar = np.zeros((n_l, 12)), np.zeros((n_l, 12))
+        calls = {"scalar": lambda: kernel_lanes.run_scalar(d.x0[0], inp.accel_m_s2, inp.dt_s, sub, body, iso, iso_pos,
+                                                           bumps, x_scalar, n_l, faces),
+                 "lanes": lambda: kernel_lanes.run_lanes(w0.copy(), *lane_args, inp.accel_m_s2, inp.dt_s, sub, x_lanes)}
+        best = {name: np.inf for name in calls}
+        for fn in calls.values():
+            fn()
+        for _ in range(rounds):
+            for name, fn in calls.items():
+                best[name] = min(best[name], _cpu(fn))
+        ns = {name: t * 1e9 / (n_l * inp.n) for name, t in best.items()}
+        rows.append({"stop_faces": faces, "scalar_ns": ns["scalar"], "lanes_ns": ns["lanes"],
+                     "speedup": ns["scalar"] / ns["lanes"],
+                     "max_rel_state_diff": float(np.max(np.abs(x_lanes - x_scalar) / np.abs(x_scalar))),
+                     "bit_identical": bool(np.array_equal(x_lanes, x_scalar))})
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-    ns = {name: t * 1e9 / (n_l * inp.n) for name, t in best.items()}
-    first, second = ns.values()
-    return {"ns_per_design_step": ns, "speedup": first / second,
-            "max_rel_state_diff": float(np.max(np.abs(x_lanes - x_scalar) / np.maximum(np.abs(x_scalar), 1e-300))),
-            "bit_identical": bool(np.array_equal(x_lanes, x_scalar)), "load_1min": os.getloadavg()[0]}
+    return {"lanes": n_l, "rows": rows, "load_1min": os.getloadavg()[0]}
 
 
 def _cpu(fn) -> float:

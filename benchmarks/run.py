@@ -363,14 +363,20 @@ def _kernel_section() -> list[str]:
         lines.append("")
     if "lanes" in res:
         la = res["lanes"]
-        (scalar, t_s), (lanes, t_l) = la["ns_per_design_step"].items()
-        lines += ["**Designs in SIMD lanes, prototype** (`tests/kernel_lanes.py`: the right-hand side and RK4 "
-                  "step of 8 designs per call, branch-free, no stop faces; one thread, process CPU, best of 15; "
-                  f"load {la['load_1min']:.1f}):", "",
-                  "| path | ns per design-step |", "|---|---:|",
-                  f"| {scalar} | {t_s:.0f} |", f"| {lanes} | {t_l:.0f} ({la['speedup']:.2f}×) |", "",
-                  f"Final states after the 5000 samples: largest relative difference {la['max_rel_state_diff']:.1e} "
-                  f"({'bit-identical' if la['bit_identical'] else 'not bit-identical: rounding'}).", ""]
+        lines += [f"**Designs in SIMD lanes, prototype** (`tests/kernel_lanes.py`: the right-hand side and RK4 "
+                  f"step of {la['lanes']} designs per call, branch-free, the stop faces checked in every lane and "
+                  "run lane by lane where one may touch; against the kernel's own right-hand side and RK4 step on "
+                  "the same designs, one after the other, one thread, process CPU, best of 15; "
+                  f"load {la['load_1min']:.1f}). Every lane holds the same design here, so the lanes never "
+                  "disagree on a regime: the best case. Without the stop faces (both paths) the battery "
+                  "travels further and the isolator loop runs more often.", "",
+                  "| stop faces | scalar, ns per design-step | lanes | speed-up | final states |",
+                  "|---|---:|---:|---:|---|"]
+        for r in la["rows"]:
+            same = "bit-identical" if r["bit_identical"] else f"within {r['max_rel_state_diff']:.0e} relative"
+            lines.append(f"| {'with' if r['stop_faces'] else 'without'} | {r['scalar_ns']:.0f} | {r['lanes_ns']:.0f} "
+                         f"| {r['speedup']:.2f}× | {same} |")
+        lines.append("")
     return lines
 
 

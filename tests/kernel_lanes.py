@@ -14,14 +14,17 @@ checks below 16 iterations, and gathers any index it cannot prove affine). The i
 live in ``P`` (4 rows per isolator: x, y, z, 1 for a real one, 0 for padding), copied four
 isolators at a time into ``W`` (a copy of ≥ 16 elements may check aliasing at run time).
 The regimes are selects, so every lane runs the same instructions; the isolator loop runs when
-any lane needs it, and padded isolators add exactly nothing. The stop faces are left out here
-(and dropped from the scalar path it is timed against); the kernel would run them per lane.
+any lane needs it, and padded isolators add exactly nothing. The six stop faces' boxes sit at
+fixed rows of ``W``; all six are checked in every lane in one loop, and a face that may touch
+runs lane by lane with the kernel's scalar arithmetic. Not here: the per-sample metrics, the SRS
+bank, probes, divergence, the block carry (what :func:`batsusp.model.kernel.sweep_batch` adds).
 """
 import numpy as np
 from numba import njit
 
 from batsusp.model import kernel as K
 
+#: designs per call (lanes): 8 doubles fill an AVX-512 register
 L = 8
 FAST = K.FAST
 M = K.BOUND_MARGIN_M
@@ -29,7 +32,7 @@ M = K.BOUND_MARGIN_M
 # constant rows (per lane)
 (C_DSTAT, C_INVM, C_INVJX, C_INVJY, C_INVJZ, C_JX, C_JY, C_JZ,
  C_KX, C_KY, C_KC, C_KT, C_CX, C_CY, C_CC, C_CTLO, C_CTHI, C_DCX, C_DCY, C_DCC, C_BX, C_BY, C_BC, C_BT,
- C_N, C_SX, C_SY, C_SZ, C_SXX, C_SXY, C_SXZ, C_SYY, C_SYZ, C_SZZ, C_CEX, C_CEY, C_CEZ, C_HX, C_HY, C_HZ) = range(101, 101 + 40)
+ C_N, C_SX, C_SY, C_SZ, C_SXX, C_SXY, C_SXZ, C_SYY, C_SYZ, C_SZZ, C_CEX, C_CEY, C_CEZ, C_HX, C_HY, C_HZ) = range(161, 161 + 40)
 N_C = 40
 
 # work rows
@@ -40,9 +43,11 @@ R_DR = 69  # 9 rows rate
 R_TR = 78  # travel maxima 4
 R_U = 82  # input 3
 R_PI = 85  # 16 rows: four isolators' points and weights
-N_W = 101
+R_FC = 101  # 10 rows per stop face, six faces: box centre and half sizes, axis, sigma, engage distance, may touch
+N_W = 161
 
 
+#: isolators per pass of the lane loop (their accumulators stay in registers over the four)
 G = 4
 
 
@@ -80,8 +85,87 @@ def iso_one(x, a, d, c, px, py, pz, real, acc, tr):
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
-def rhs_lanes(W, P, xo, ko, n_iso, use_travel):
-    """ẋ at the state in rows xo..xo+12 of W, written to rows ko..ko+12; input in R_U rows."""
+def face_lane(W, xo, l, bumps, start, stop):
+    """Lane ``l``'s stop elements ``start:stop`` (one face), the kernel's arithmetic, added to
+    the lane's force and moment accumulators."""
+    x0 = W[(xo + 0) * L + l]; x1 = W[(xo + 1) * L + l]; x2 = W[(xo + 2) * L + l]
+    x6 = W[(xo + 6) * L + l]; x7 = W[(xo + 7) * L + l]; x8 = W[(xo + 8) * L + l]
+    a_mat = (W[(R_ROT + 0) * L + l], W[(R_ROT + 1) * L + l], W[(R_ROT + 2) * L + l], W[(R_ROT + 3) * L + l],
+             W[(R_ROT + 4) * L + l], W[(R_ROT + 5) * L + l], W[(R_ROT + 6) * L + l], W[(R_ROT + 7) * L + l],
+             W[(R_ROT + 8) * L + l])
+    d_mat = (W[(R_DR + 0) * L + l], W[(R_DR + 1) * L + l], W[(R_DR + 2) * L + l], W[(R_DR + 3) * L + l],
+             W[(R_DR + 4) * L + l], W[(R_DR + 5) * L + l], W[(R_DR + 6) * L + l], W[(R_DR + 7) * L + l],
+             W[(R_DR + 8) * L + l])
+    for j in range(start, stop):
+        bump = bumps[j]
+        px, py, pz = bump.x_m, bump.y_m, bump.z_m
+        axis = bump.axis
+        sigma = bump.sigma
+        e = sigma * K._along(x0, x1, x2, a_mat, px, py, pz, axis) - bump.engage_m
+        if e <= 0.0:
+            continue
+        va = K._along(x6, x7, x8, d_mat, px, py, pz, axis)
+        mag = e * (bump.a1_n_m + e * (bump.a2_n_m2 + e * bump.a3_n_m3))
+        mag += bump.c_n_s_m * sigma * va
+        if mag <= 0.0:
+            continue
+        g = -sigma * mag
+        r = R_F + axis  # fx, fy or fz; its moment rows follow the nine w rows by axis
+        W[r * L + l] += g
+        W[(R_F + 3 + 3 * axis) * L + l] += g * px
+        W[(R_F + 4 + 3 * axis) * L + l] += g * py
+        W[(R_F + 5 + 3 * axis) * L + l] += g * pz
+
+
+#: the stop faces a lane may carry (a box has six; :func:`lane_arrays` pads with faces that never touch)
+N_FACES = 6
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, fr):
+    """:func:`batsusp.model.kernel.face_clear` in lane ``l`` for the face in rows ``fr`` … ``fr + 8``
+    of ``W`` (box centre and half sizes, axis, sigma, engage distance); row ``fr + 9`` set to 1
+    where the face may touch. Returns whether it may."""
+    fcx, fcy, fcz = W[(fr + 0) * L + l], W[(fr + 1) * L + l], W[(fr + 2) * L + l]
+    fhx, fhy, fhz = W[(fr + 3) * L + l], W[(fr + 4) * L + l], W[(fr + 5) * L + l]
+    axis, sigma, engage = W[(fr + 6) * L + l], W[(fr + 7) * L + l], W[(fr + 8) * L + l]
+    c0 = x0 + a00 * fcx + r01 * fcy + r02 * fcz
+    c1 = x1 + r10 * fcx + a11 * fcy + r12 * fcz
+    c2 = x2 + r20 * fcx + r21 * fcy + a22 * fcz
+    e0 = 0.0 + abs(a00) * fhx + abs(r01) * fhy + abs(r02) * fhz
+    e1 = 0.0 + abs(r10) * fhx + abs(a11) * fhy + abs(r12) * fhz
+    e2 = 0.0 + abs(r20) * fhx + abs(r21) * fhy + abs(a22) * fhz
+    centre = c0 if axis == 0.0 else (c1 if axis == 1.0 else c2)
+    reach = e0 if axis == 0.0 else (e1 if axis == 1.0 else e2)
+    touch = not (sigma * centre + reach + M < engage)
+    W[(fr + 9) * L + l] = 1.0 if touch else 0.0
+    return touch
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def face_checks(W, xo):
+    """:func:`face_clear_lane` for the six faces in every lane, in one loop (a loop per face is
+    small enough that LLVM unrolls it before it could vectorise it); which faces any lane may touch."""
+    h0 = h1 = h2 = h3 = h4 = h5 = False
+    for l in range(L):
+        x0 = W[(xo + 0) * L + l]; x1 = W[(xo + 1) * L + l]; x2 = W[(xo + 2) * L + l]
+        a00 = W[(R_ROT + 0) * L + l]; r01 = W[(R_ROT + 1) * L + l]; r02 = W[(R_ROT + 2) * L + l]
+        r10 = W[(R_ROT + 3) * L + l]; a11 = W[(R_ROT + 4) * L + l]; r12 = W[(R_ROT + 5) * L + l]
+        r20 = W[(R_ROT + 6) * L + l]; r21 = W[(R_ROT + 7) * L + l]; a22 = W[(R_ROT + 8) * L + l]
+        h0 |= face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, R_FC)
+        h1 |= face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, R_FC + 10)
+        h2 |= face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, R_FC + 20)
+        h3 |= face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, R_FC + 30)
+        h4 |= face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, R_FC + 40)
+        h5 |= face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, R_FC + 50)
+    return h0, h1, h2, h3, h4, h5
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def rhs_lanes(W, P, FR, BM, xo, ko, n_iso, use_travel):
+    """ẋ at the state in rows xo..xo+12 of W, written to rows ko..ko+12; input in R_U rows;
+    the stop faces' boxes in rows ``R_FC`` on, their element runs in ``FR`` (L, n_faces, 2)
+    of the lanes' :data:`~batsusp.model.kernel.BUMP` arrays ``BM`` (L, n_bump)."""
     need = False
     for l in range(L):
         x0 = W[(xo + 0) * L + l]; x1 = W[(xo + 1) * L + l]; x2 = W[(xo + 2) * L + l]
@@ -197,7 +281,13 @@ def rhs_lanes(W, P, xo, ko, n_iso, use_travel):
                 W[(R_TR + 1) * L + l] = tr[1]
                 W[(R_TR + 2) * L + l] = tr[2]
                 W[(R_TR + 3) * L + l] = tr[3]
-    # (faces: scalar per lane, omitted in the prototype: the benchmark checks them as a group below)
+    # face_clear in every lane, face by face at fixed rows (a face loop would index them by a
+    # variable, which the vectoriser refuses), then the faces that may touch, lane by lane
+    for f, hit in enumerate(face_checks(W, xo)):
+        if hit:
+            for l in range(L):
+                if W[(R_FC + 10 * f + 9) * L + l] > 0.0:
+                    face_lane(W, xo, l, BM[l], FR[l, f, 0], FR[l, f, 1])
     for l in range(L):
         a00 = W[(R_ROT + 0) * L + l]; r01 = W[(R_ROT + 1) * L + l]; r02 = W[(R_ROT + 2) * L + l]
         r10 = W[(R_ROT + 3) * L + l]; a11 = W[(R_ROT + 4) * L + l]; r12 = W[(R_ROT + 5) * L + l]
@@ -230,7 +320,10 @@ def rhs_lanes(W, P, xo, ko, n_iso, use_travel):
 
 
 @njit(cache=True, fastmath=FAST)
-def run_lanes(W, P, n_iso, u, dt, substeps, out_x):
+def run_lanes(W, P, FR, BM, n_iso, u, dt, substeps, out_x):
+    """Integrate the L lanes of ``W`` (from :func:`lane_arrays`) over the input ``u`` as
+    :func:`batsusp.model.kernel.integrate` does (a right-hand side per sample, then ``substeps``
+    RK4 steps); the last states into ``out_x`` (L, 12)."""
     n = u.shape[0]
     hs = dt / substeps
     for k in range(n):
@@ -238,7 +331,7 @@ def run_lanes(W, P, n_iso, u, dt, substeps, out_x):
             W[(R_U + 0) * L + l] = u[k, 0]
             W[(R_U + 1) * L + l] = u[k, 1]
             W[(R_U + 2) * L + l] = u[k, 2]
-        rhs_lanes(W, P, R_X, R_ACC, n_iso, True)  # k1 into ACC... then copy to K
+        rhs_lanes(W, P, FR, BM, R_X, R_ACC, n_iso, True)  # k1 into ACC... then copy to K
         for j in range(12 * L):
             W[R_K * L + j] = W[R_ACC * L + j]
         if k == n - 1:
@@ -252,7 +345,7 @@ def run_lanes(W, P, n_iso, u, dt, substeps, out_x):
                     W[(R_U + 0) * L + l] = ua0 + a * du0
                     W[(R_U + 1) * L + l] = ua1 + a * du1
                     W[(R_U + 2) * L + l] = ua2 + a * du2
-                rhs_lanes(W, P, R_X, R_K, n_iso, False)
+                rhs_lanes(W, P, FR, BM, R_X, R_K, n_iso, False)
                 for j in range(12 * L):
                     W[R_ACC * L + j] = W[R_K * L + j]
             for stage in range(1, 4):
@@ -265,7 +358,7 @@ def run_lanes(W, P, n_iso, u, dt, substeps, out_x):
                     W[(R_U + 0) * L + l] = ua0 + a * du0
                     W[(R_U + 1) * L + l] = ua1 + a * du1
                     W[(R_U + 2) * L + l] = ua2 + a * du2
-                rhs_lanes(W, P, R_TMP, R_K, n_iso, False)
+                rhs_lanes(W, P, FR, BM, R_TMP, R_K, n_iso, False)
                 wgt = 2.0 if stage < 3 else 1.0
                 for j in range(12 * L):
                     W[R_ACC * L + j] = W[R_ACC * L + j] + wgt * W[R_K * L + j]
@@ -278,10 +371,13 @@ def run_lanes(W, P, n_iso, u, dt, substeps, out_x):
 
 
 @njit(cache=True, fastmath=FAST)
-def run_scalar(x0, u, dt, substeps, body, iso, iso_pos, bumps, out_x, reps):
+def run_scalar(x0, u, dt, substeps, body, iso, iso_pos, bumps, out_x, reps, with_faces):
+    """The same work by the kernel's own ``_rhs_core`` and ``_rk4_step``, ``reps`` times (once per
+    lane), the last states into ``out_x``."""
     sums_arr, faces = K.design_aux(body, iso_pos, bumps)
     b, i_, s_ = K._values(body, iso, sums_arr[0])
-    faces = faces[:0]  # prototype: no stops in either path
+    if not with_faces:
+        faces = faces[:0]
     no_pen = np.zeros(0)
     no_probes = np.zeros(0, K.PROBE)
     n = u.shape[0]
@@ -297,9 +393,10 @@ def run_scalar(x0, u, dt, substeps, body, iso, iso_pos, bumps, out_x, reps):
         K._store(x, out_x[rr])
 
 
-def lane_arrays(body, iso, iso_pos, bumps, x0):
-    """``(W, P, n_iso_padded)`` for one design copied into every lane, at state ``x0``."""
-    sums, _ = K.design_aux(body, iso_pos, bumps)
+def lane_arrays(body, iso, iso_pos, bumps, x0, with_faces):
+    """``(W, P, FR, BM, n_iso_padded)``, the arguments of :func:`run_lanes`, for one
+    design copied into every lane, at state ``x0`` (its stop faces when ``with_faces``)."""
+    sums, faces = K.design_aux(body, iso_pos, bumps)
     s = sums[0]
     brk = body["breakpoint_frac"]
     vals = [body["d_static_m"], s["inv_m"], s["inv_jx"], s["inv_jy"], s["inv_jz"], body["jx_kg_m2"], body["jy_kg_m2"],
@@ -323,6 +420,14 @@ def lane_arrays(body, iso, iso_pos, bumps, x0):
     for i in range(12):
         W[(R_X + i) * L:(R_X + i + 1) * L] = x0[i]
     W[(R_TR + 2) * L:(R_TR + 4) * L] = -np.inf
-    return W, P, npad
-
-
+    faces = faces if with_faces else faces[:0]
+    assert faces.shape[0] <= N_FACES
+    fr = np.zeros((N_FACES, 2), np.int64)
+    for f in range(N_FACES):
+        rows = [0.0] * 6 + [2.0, 1.0, np.inf, 0.0]  # a padded face: an engage distance nothing reaches
+        if f < faces.shape[0]:
+            rows = [faces[f][k] for k in ("centre_x_m", "centre_y_m", "centre_z_m", "half_x_m", "half_y_m", "half_z_m",
+                                          "axis", "sigma", "engage_m")] + [0.0]
+            fr[f] = faces[f]["start"], faces[f]["stop"]
+        W[(R_FC + 10 * f) * L:(R_FC + 10 * f + 10) * L] = np.repeat(np.array(rows, float), L)
+    return W, P, np.repeat(fr[None], L, 0), np.repeat(bumps[None], L, 0), npad
