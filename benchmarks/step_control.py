@@ -21,9 +21,11 @@ average before it (a shared machine: read the ratios).
 
 ``--chunks`` measures the check's own cost in one process, in short alternating pieces (what a
 loaded machine needs): four of the sweep's chunks (256 consecutive designs, chunks 0, 6, 12 and
-18) under the three inputs on one thread, each without the check, with it, and with it but its
-finer runs not shared (every checked row rerun alone with all its stops: the check before
-issue 18, emulated in this code).
+18) under the three inputs on one thread, each without the check, with it, with it but a shock's
+finer runs whole (not split at the first contact: the check before, emulated in this code) and
+with it but its finer runs whole and not shared (every checked row rerun alone with all its
+stops: the check before issue 18), each piece's wall and CPU seconds (the CPU the loaded
+machine's other jobs change less).
 """
 
 from __future__ import annotations
@@ -144,40 +146,52 @@ def sweep_table(base: Path | None, rounds: int) -> dict:
 
 def chunk_table(rounds: int) -> dict:
     """The sweep's chunk work (:func:`batsusp.sweep.evaluate_designs`, one thread) on four chunks
-    of stacked.yaml, alternating: no check, the check, the check with its runs unshared."""
+    of stacked.yaml, alternating: no check, the check, the check with a shock's finer runs
+    whole, and those also unshared; per mode the wall and CPU seconds of each piece."""
     from batsusp.sweep import rows as sweep_rows
 
     numba.set_num_threads(1)
     plan = plan_sweep("stacked")
     chunks = [plan.space.designs(*plan.chunk_range(c)) for c in (0, 6, 12, 18)]
-    shared_runs = sweep_rows.vibration_results
+    shared_runs, snapshot = sweep_rows.vibration_results, sweep_rows.snapshot
 
     def alone(*args, **kwargs):  # the check's calls (they pass ``active``), every design alone with all its stops
         if "active" in kwargs:
             args = args[:4] + (False,) + args[5:]
         return shared_runs(*args, **kwargs)
 
+    def whole(out, k):  # a shock's snapshot at sample 0: its finer runs are not split
+        snap = snapshot(out, k)
+        snap[3]["samples_done"] = 0
+        return snap
+
     evaluate_designs(chunks[0][:2], plan.inputs)  # compile or load the kernels
-    modes = ("off", "on", "on, unshared")
+    modes = {"off": (shared_runs, snapshot), "on": (shared_runs, snapshot), "on, whole": (shared_runs, whole),
+             "on, whole unshared": (alone, whole)}
     seconds = {m: [] for m in modes}
+    cpu = {m: [] for m in modes}
     loads = []
     for r in range(rounds):
         for c, designs in enumerate(chunks):
-            for mode in modes:
-                sweep_rows.vibration_results = alone if mode == "on, unshared" else shared_runs
+            for mode, (runs, snap) in modes.items():
+                sweep_rows.vibration_results, sweep_rows.snapshot = runs, snap
                 loads.append(os.getloadavg()[0])
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 evaluate_designs(designs, plan.inputs, step_check=mode != "off")
                 seconds[mode].append(time.perf_counter() - t0)
-                print(f"round {r + 1} chunk {c} check {mode:<13}{seconds[mode][-1]:7.1f} s (load {loads[-1]:.2f})",
-                      flush=True)
-    sweep_rows.vibration_results = shared_runs
+                cpu[mode].append(time.process_time() - c0)
+                print(f"round {r + 1} chunk {c} check {mode:<19}{seconds[mode][-1]:7.1f} s, CPU {cpu[mode][-1]:6.1f} s "
+                      f"(load {loads[-1]:.2f})", flush=True)
+    sweep_rows.vibration_results, sweep_rows.snapshot = shared_runs, snapshot
     total = {m: sum(v) for m, v in seconds.items()}
-    out = {"seconds": seconds, "load_1min": loads, "ratio_on": total["on"] / total["off"],
-           "ratio_unshared": total["on, unshared"] / total["off"],
-           "check_cost_shared_over_unshared": (total["on"] - total["off"]) / (total["on, unshared"] - total["off"])}
-    print(f"with the check / without: {out['ratio_on']:.2f}× (unshared: {out['ratio_unshared']:.2f}×); "
-          f"the check's own cost, shared / unshared: {out['check_cost_shared_over_unshared']:.2f}")
+    total_cpu = {m: sum(v) for m, v in cpu.items()}
+    out = {"seconds": seconds, "cpu_seconds": cpu, "load_1min": loads,
+           "ratio": {m: total[m] / total["off"] for m in modes},
+           "cpu_ratio": {m: total_cpu[m] / total_cpu["off"] for m in modes},
+           "check_cpu_split_over_whole": (total_cpu["on"] - total_cpu["off"]) / (total_cpu["on, whole"] - total_cpu["off"])}
+    print("with the check / without: " + ", ".join(f"{m} {out['ratio'][m]:.2f}× wall, {out['cpu_ratio'][m]:.2f}× CPU"
+                                                  for m in modes if m != "off")
+          + f"; the check's own CPU, split / whole: {out['check_cpu_split_over_whole']:.2f}")
     return out
 
 

@@ -58,9 +58,9 @@ def test_the_shared_step_check_equals_every_row_rerun_alone(stacked_designs, nam
     runs = []
     real = sweep_vibration.run_batch
 
-    def counting(batch, *args, **kwargs):
-        runs.append(len(batch.arrays))
-        return real(batch, *args, **kwargs)
+    def counting(batch, seg, *args, resume=None, **kwargs):  # design-samples integrated
+        runs.append(len(batch.arrays) * (seg.n - (0 if resume is None else int(resume[0][3]["samples_done"]))))
+        return real(batch, seg, *args, resume=resume, **kwargs)
 
     monkeypatch.setattr(sweep_vibration, "run_batch", counting)
     shared = evaluate_designs(stacked_designs, [inp])
@@ -68,7 +68,8 @@ def test_the_shared_step_check_equals_every_row_rerun_alone(stacked_designs, nam
     alone = evaluate_designs(stacked_designs, [inp], reuse_vibration=False)
     n_alone = sum(runs)
     checked = [not np.isnan(r["step_check_diff"]) for r in shared]
-    assert sum(checked) >= 4 and n_alone == sum(checked)
+    # alone, each checked row's record is integrated once (split at its first contact: one sample twice)
+    assert sum(checked) >= 4 and sum(checked) * inp.n <= n_alone <= sum(checked) * (inp.n + 1)
     if start == "touched":  # started with its groups, a run is shared or alone: never run twice
         assert n_shared < n_alone if name == "typical_shock" else n_shared <= n_alone
     for a, b in zip(shared, alone):
@@ -81,3 +82,74 @@ def test_the_shared_step_check_equals_every_row_rerun_alone(stacked_designs, nam
         if e is not None:
             assert row["step_check_diff"] == e[0]
             assert ("not converged in the step" in row["reasons"]) == e[1]
+
+
+def test_a_run_resumed_from_its_snapshot_at_the_same_step_is_the_whole_run(stacked_designs):
+    """The kernel's snapshot at the start of the window in which a stop is first touched,
+    continued at the same substeps, gives the whole run's metrics, SRS and penetrations bit for
+    bit; the snapshot lies after the record's start and before the first contact (a run over
+    the samples before it touches no stop), and a run that never touches keeps its last window's."""
+    from batsusp.analysis.extremes import window_samples
+    from batsusp.model.design import stiffness_set_for
+    from batsusp.model.steps import plan_steps
+    from batsusp.sweep.batch import make_batch, run_batch, snapshot
+
+    inp = load_input("typical_shock")
+    designs = stacked_designs[:9]
+    sets = [stiffness_set_for(d, inp.kind) for d in designs]
+    batch = make_batch(designs, sets)
+    substeps = [plan_steps(d, a, inp.dt_s).substeps for d, a in zip(designs, batch.arrays)]
+    batch = make_batch(designs, sets, arrays=batch.arrays, substeps=substeps)
+    window = window_samples(inp.sample_rate_hz)
+    whole = run_batch(batch, inp, window=window)
+    assert whole.metrics["stop_touched"].all()
+    for k in range(len(designs)):
+        snap = snapshot(whole, k)
+        start = int(snap[3]["samples_done"])
+        assert 0 < start < inp.n and start % window == 0
+        one = make_batch([designs[k]], [sets[k]], arrays=[batch.arrays[k]], substeps=[substeps[k]])
+        resumed = run_batch(one, inp, resume=[snap])
+        assert resumed.metrics[0].tobytes() == whole.metrics[k].tobytes()
+        assert np.array_equal(resumed.srs_peak_g[0], whole.srs_peak_g[k])
+        assert np.array_equal(resumed.pen_max_m[0, : one.n_bump[0]], whole.pen_max_m[k, : batch.n_bump[k]])
+        before = run_batch(one, dataclasses.replace(inp, accel_m_s2=inp.accel_m_s2[:start]), window=window)
+        assert not before.metrics["stop_touched"][0] and whole.win_met[k, start // window]["stop_touched"]
+    calm = run_batch(batch, dataclasses.replace(inp, accel_m_s2=0.01 * inp.accel_m_s2), window=window)
+    assert not calm.metrics["stop_touched"].any()
+    assert (calm.snap_carry["samples_done"] == (inp.n - 1) // window * window).all()
+
+
+def _space_sample(config, step):
+    """Every ``step``-th design of ``config``'s space and its shock inputs."""
+    plan = plan_sweep(config)
+    return [plan.space.design(i) for i in range(0, len(plan.space), step)], [i for i in plan.inputs if i.kind == "shock"]
+
+
+@pytest.mark.parametrize("config,step", [("stacked", 97), ("single", 53), ("stacked_standards", 5)])
+def test_the_split_shock_check_is_the_whole_record_check(config, step, monkeypatch):
+    """On the shipped shock inputs (a sample of each space: stacked.yaml, single.yaml, and
+    stacked_standards.yaml under its three standard shocks), the check that reruns a shock's
+    samples before its first contact once per isolator design and each design's rest from
+    there gives every checked row the step_check_diff and verdict of its own whole-record
+    rerun at the finer step, bit for bit (batched: shock runs share nothing), and it did split
+    every checked row."""
+    designs, inputs = _space_sample(config, step)
+    split = []
+    real = sweep_rows._split_runs
+    monkeypatch.setattr(sweep_rows, "_split_runs", lambda finer, *a: split.append(len(finer)) or real(finer, *a))
+    n_checked = 0
+    for inp in inputs:
+        rows = evaluate_designs(designs, [inp])
+        idx = [i for i, r in enumerate(rows) if not np.isnan(r["step_check_diff"])]
+        n_checked += len(idx)
+        if not idx:
+            continue
+        coarse = evaluate_designs([designs[i] for i in idx], [inp], step_check=False)
+        fine = evaluate_designs([dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * c["substeps"])
+                                 for i, c in zip(idx, coarse)], [inp], step_check=False)
+        for i, c, f in zip(idx, coarse, fine):
+            diff, why = step_check_reason(designs[i], record_view(c), record_view(f), c["substeps"], f["feasible"],
+                                          f["reasons"])
+            assert rows[i]["step_check_diff"] == diff
+            assert ("not converged in the step" in rows[i]["reasons"]) == (why is not None)
+    assert n_checked and sum(split) == n_checked

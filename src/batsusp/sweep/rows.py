@@ -45,7 +45,7 @@ from ..model.steps import (
     stiffest_modes,
     stretch_check_reason,
 )
-from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch, stream_batch
+from .batch import SRS_F_MAX_HZ, SRS_F_MIN_HZ, SRS_PER_OCTAVE, make_batch, run_batch, snapshot, stream_batch
 from .vibration import vibration_results
 
 _AX_KEYS = {kind: tuple(f"{kind}_{ax}_g" for ax in "xyz") for kind in ("peak_accel", "peak_input", "srs_max", "srs")}
@@ -515,9 +515,10 @@ def _lengthen_unresolved(designs, rows, inp, reuse_vibration, step_check, shared
 def _window_of(inp, step_check: bool) -> int:
     """Samples per kept window of the kernel's runs of ``inp`` (0: none): the extrapolation's
     (:func:`batsusp.analysis.extremes.exposure_of`), or for the step check of a long record
-    (:data:`batsusp.model.steps.STRETCH_MIN_RECORD_S`), whose stretches start on window ends."""
+    (:data:`batsusp.model.steps.STRETCH_MIN_RECORD_S`), whose stretches start on window ends,
+    and of a shock, rerun from the start of the window of its first contact (:func:`check_steps`)."""
     window = exposure_of(inp).window
-    if not window and step_check and inp.duration_s >= STRETCH_MIN_RECORD_S:
+    if not window and step_check and (inp.kind == "shock" or inp.duration_s >= STRETCH_MIN_RECORD_S):
         window = window_samples(inp.sample_rate_hz)
     return window
 
@@ -541,7 +542,8 @@ def _compile(designs, todo, compiled, modes, shared):
 def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays, window: int = 0) -> list:
     """Kernel runs of ``designs`` under ``inp``: vibration through :func:`vibration_results`,
     shocks as one batch; per design (arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats,
-    windows), ``windows`` kept when ``window`` > 0 (samples per window)."""
+    windows), ``windows`` = (win_met, win_pen_m, win_state, snapshot) kept when ``window`` > 0
+    (samples per window; the snapshot is :func:`batsusp.sweep.batch.snapshot`'s)."""
     if not designs:
         return []
     if inp.kind == "vibration":
@@ -550,7 +552,8 @@ def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays, wind
     batch = make_batch(designs, sets, arrays=arrays, substeps=[st.substeps for st in steps])
     r = run_batch(batch, inp, window=window)
     return [(batch.arrays[i], r.metrics[i], r.srs_peak_g[i], r.pen_max_m[i, : batch.n_bump[i]], None, False, None,
-             (r.win_met[i], r.win_pen_m[i, :, : batch.n_bump[i]], r.win_state[i]) if window > 0 else None)
+             (r.win_met[i], r.win_pen_m[i, :, : batch.n_bump[i]], r.win_state[i], snapshot(r, i)) if window > 0
+             else None)
             for i in range(len(designs))]
 
 
@@ -586,10 +589,13 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, window
 
     A record of :data:`batsusp.model.steps.STRETCH_MIN_RECORD_S` or more is checked on the
     stretches around its largest responses (:func:`_check_stretches`, ``windows``: per row
-    index the run's ``(arrays, win_met, win_pen_m, win_state)``), a shorter one whole. The
-    check always runs on the record, also for ``exposure: full`` (docs/long_tests.md). With
-    ``reuse_vibration`` the finer runs are shared as the vibration runs are
-    (:func:`_finer_runs`: exact), under every input."""
+    index the run's ``(arrays, win_met, win_pen_m, win_state, snapshot)``), a shorter one whole;
+    a shock's finer run is split at the start of the window in which its run first touched a
+    stop (:func:`batsusp.sweep.batch.snapshot`): the samples before, where its stops lie idle,
+    are run once per isolator design (:func:`_split_runs`, exact). The check always runs
+    on the record, also for ``exposure: full`` (docs/long_tests.md). With ``reuse_vibration``
+    the finer runs are shared as the vibration runs are (:func:`_finer_runs`: exact), under
+    every input."""
     todo = [i for i, r in enumerate(rows) if r["feasible"] and r["stop_touched"]]
     if not todo:
         return
@@ -597,12 +603,15 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, window
         _check_stretches(designs, rows, inp, todo, windows, reuse_vibration)
         return
     finer = [dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"]) for i in todo]
-    base = rows
+    base, starts = rows, None
     if exposure_of(inp).streamed:  # the rows hold the whole test's maxima: check the record's, at both steps
         inp = dataclasses.replace(inp, meta={**inp.meta, "exposure": "extrapolate"})
         base = dict(zip(todo, evaluate_designs([designs[i] for i in todo], [inp], reuse_vibration, step_check=False,
                                                shared=shared)))
-    checks = _finer_rows(finer, [rows[i] for i in todo], inp, reuse_vibration, shared)
+    elif (inp.kind == "shock" and windows is not None and not _window_of(inp, False)
+          and all(i in windows for i in todo)):
+        starts = [int(windows[i][4][3]["samples_done"]) for i in todo]
+    checks = _finer_rows(finer, [rows[i] for i in todo], inp, reuse_vibration, shared, starts)
     for i, fine in zip(todo, checks):
         diff, why = step_check_reason(designs[i], record_view(base[i]), record_view(fine), rows[i]["substeps"],
                                       fine["feasible"] or not base[i]["feasible"], fine["reasons"])
@@ -618,23 +627,30 @@ def _step_verdict(row: dict, diff: float, why: str | None) -> None:
         row["reasons"] = "; ".join(filter(None, [row["reasons"], why]))
 
 
-def _finer_runs(finer, arrays, inp, reuse: bool, touched: list, window: int = 0, stats: bool = True) -> list:
+def _finer_runs(finer, arrays, inp, reuse: bool, touched: list, window: int = 0, stats: bool = True,
+                resume: list | None = None) -> list:
     """The kernel runs of the step check's ``finer`` designs (compiled as ``arrays``, each
     starting from its ``initial_state``) under ``inp``, per design as :func:`_time_results`
     gives them, shared as :func:`batsusp.sweep.vibration.vibration_results` shares the vibration runs:
     designs that differ only in stop groups a run's probes prove untouched (at every RK4
     stage), with equal substeps and initial state, share one run, exactly. ``touched[i]``: the
     groups design i's own run touched (its shared run starts with them); ``stats``: a vibration
-    run's record statistics too (a row's verdict reads them, a stretch's does not). Without ``reuse``
-    every design runs alone with all its stops (the reference the shared runs are held to)."""
+    run's record statistics too (a row's verdict reads them, a stretch's does not); ``resume[i]``:
+    the snapshot design i continues from (:func:`batsusp.sweep.batch.run_batch`; all at one
+    sample), shared only by designs with equal snapshots. Without ``reuse`` every design runs
+    alone with all its stops (the reference the shared runs are held to)."""
     params, _ = designs_params(finer)
     keys = []
-    for d, p in zip(finer, params):
+    for k, (d, p) in enumerate(zip(finer, params)):
         iso, groups = _param_keys(p)
-        x0 = None if d.initial_state is None else np.asarray(d.initial_state, dtype=float).tobytes()
+        if resume is not None:  # a record's fields one by one: its padding bytes are not its value
+            x0 = b"".join(np.asarray(a[f] if a.dtype.names else a).tobytes()
+                          for a in map(np.asarray, resume[k]) for f in (a.dtype.names or ("",)))
+        else:
+            x0 = None if d.initial_state is None else np.asarray(d.initial_state, dtype=float).tobytes()
         keys.append(((iso, x0), groups))
     return vibration_results(finer, [a.stiffness_set for a in arrays], inp, [d.substeps for d in finer], reuse, keys,
-                             arrays, window, active=touched, stats=stats and inp.kind == "vibration")
+                             arrays, window, active=touched, stats=stats and inp.kind == "vibration", resume=resume)
 
 
 def _touched_groups(design: Design, row: dict) -> set:
@@ -643,20 +659,56 @@ def _touched_groups(design: Design, row: dict) -> set:
     return {g for g, b in design.bumps.items() if b.is_linear or row[f"max_bump_strain_{g}"] > 0}
 
 
-def _finer_rows(finer, coarse_rows, inp, reuse: bool, shared: bool) -> list[dict]:
+def _finer_rows(finer, coarse_rows, inp, reuse: bool, shared: bool, starts: list | None = None) -> list[dict]:
     """The rows of the step check's ``finer`` designs under ``inp``, equal to
     ``evaluate_designs(finer, [inp], step_check=False)``'s in every column the check reads
-    (the runs shared by :func:`_finer_runs`; ``coarse_rows`` the rows being checked)."""
+    (the runs shared by :func:`_finer_runs`; ``coarse_rows`` the rows being checked).
+
+    ``starts[i]``: a sample before which design i's coarse run touched no stop (the start of
+    its first contact's window): there its finer run is split (:func:`_split_runs`), exactly."""
     sets = [stiffness_set_for(d, inp.kind) for d in finer]
     compiled, modes = {}, {}
     _compile(finer, list(enumerate(sets)), compiled, modes, shared)
     arrays = [compiled[(i, s)] for i, s in enumerate(sets)]
     steps = [plan_steps(d, a, inp.dt_s, mode=modes[(i, s)]) for i, (d, a, s) in enumerate(zip(finer, arrays, sets))]
-    res = _finer_runs(finer, arrays, inp, reuse, [_touched_groups(d, r) for d, r in zip(finer, coarse_rows)],
-                      _window_of(inp, False))
+    touched = [_touched_groups(d, r) for d, r in zip(finer, coarse_rows)]
+    if starts is None:
+        res = _finer_runs(finer, arrays, inp, reuse, touched, _window_of(inp, False))
+    else:
+        res = _split_runs(finer, arrays, inp, reuse, touched, starts)
     return _metric_rows(finer, arrays, inp, np.array([r[1] for r in res], dtype=kernel.METRICS),
                         np.array([r[2] for r in res]), [r[3] for r in res], [r[4] for r in res], None, steps,
                         [r[6] for r in res], [r.get("linear_valid") for r in coarse_rows], [r[7] for r in res])
+
+
+def _split_runs(finer, arrays, inp, reuse: bool, touched: list, starts: list) -> list:
+    """:func:`_finer_runs` of a shock (no windows kept) in two parts, equal to the whole runs bit
+    for bit: the samples before ``starts[i]``, where the stops of most designs lie idle (their
+    coarse runs touched none), run once per isolator design and substeps (the probes of
+    :func:`_finer_runs` prove each design's stops untouched there at the finer step too), then
+    each design continues from that run's snapshot at ``starts[i]``
+    (:func:`batsusp.sweep.batch.run_batch`'s ``resume``), shared as :func:`_finer_runs` shares.
+    A design whose finer run touches a stop before its start runs whole."""
+    res = [None] * len(finer)
+    by_start: dict = {}
+    for k, s in enumerate(starts):
+        by_start.setdefault(int(s), []).append(k)
+    whole = by_start.pop(0, [])
+    for s, ks in by_start.items():
+        prefix = TrayInput(inp.name, inp.accel_m_s2[: s + 1], inp.sample_rate_hz, inp.kind)
+        runs = _finer_runs([finer[k] for k in ks], [arrays[k] for k in ks], prefix, reuse, [set()] * len(ks),
+                           window=s, stats=False)
+        snaps = {k: r[7][3] for k, r in zip(ks, runs)}  # the snapshot at s: no stop touched before it
+        idle = [k for k in ks if int(snaps[k][3]["samples_done"]) == s]
+        whole += [k for k in ks if int(snaps[k][3]["samples_done"]) != s]
+        for k, r in zip(idle, _finer_runs([finer[k] for k in idle], [arrays[k] for k in idle], inp, reuse,
+                                          [touched[k] for k in idle], resume=[snaps[k] for k in idle])):
+            res[k] = r
+    if whole:
+        for k, r in zip(whole, _finer_runs([finer[k] for k in whole], [arrays[k] for k in whole], inp, reuse,
+                                           [touched[k] for k in whole])):
+            res[k] = r
+    return res
 
 
 def _stretch_extremes(cols: dict, mask) -> tuple:
@@ -679,7 +731,7 @@ def _check_stretches(designs, rows, inp, todo, windows, reuse: bool = True) -> N
     n, window = inp.n, window_samples(inp.sample_rate_hz)
     coarse, groups = {}, {}
     for i in todo:
-        arr, win_met, win_pen, _ = windows[i]
+        arr, win_met, win_pen = windows[i][:3]
         cols = _window_columns(designs[i], arr, win_met, win_pen)
         matrix = np.hstack([cols["iso"], cols["corner"] * np.array([1, -1, 1, -1, 1, -1]), cols["peak"]]
                            + [v[:, None] for v in cols["strain"].values() if v is not None])

@@ -16,7 +16,7 @@ from ..analysis import signals as analysis
 from ..analysis.frequency import input_spectrum, record_statistics
 from ..inputs.records import TrayInput
 from ..model import geometry, kernel
-from .batch import make_batch, run_batch
+from .batch import make_batch, run_batch, snapshot
 
 #: the cells' resonance, where the sweep reports the isolation (dB per axis)
 ISOLATION_HZ = 35.0
@@ -25,7 +25,7 @@ VIB_BATCH = 16
 
 
 def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: int = 0, active=None,
-                      stats: bool = True):
+                      stats: bool = True, resume=None):
     """Vibration metrics with as few 60-s runs as the physics allows (exact).
 
     Bump stops exert no force until engaged, so a design's run equals a run with only the stop
@@ -39,12 +39,15 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     groups design i's shared run starts with (default none; a group its run is known to touch
     saves a round; any set is exact, the probes add what it misses). ``stats`` False leaves
     ``isolation_35hz_db`` and ``stats`` None (the step check's reruns of a shock or a stretch).
+    ``resume[i]``: a snapshot design i's run continues from (:func:`batsusp.sweep.batch.run_batch`;
+    all at one sample, and designs whose runs share must have equal snapshots: a part of ``keys``).
 
     Returns per design ``(arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats,
     windows)``, ``stats`` the record's :func:`batsusp.analysis.frequency.record_statistics` (the
     expected peak over the input's full test) and ``isolation_db`` {Hz: (3,) dB} at the
-    requirements' frequencies; ``windows`` None, or ``(win_met, win_pen_m, win_state)`` (the
-    design's kernel windows, its stop elements' penetrations in the order of its own arrays).
+    requirements' frequencies; ``windows`` None, or ``(win_met, win_pen_m, win_state, snapshot)`` (the
+    design's kernel windows, its stop elements' penetrations in the order of its own arrays, and
+    :func:`batsusp.sweep.batch.snapshot` of its run).
     """
     n = len(designs)
     results = [None] * n
@@ -96,7 +99,8 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
             maps.append(member_map)
         batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes,
                            substeps=[substeps[members[0]] for members in part])
-        r = run_batch(batch, inp, keep_history=stats, window=window)
+        r = run_batch(batch, inp, keep_history=stats, window=window,
+                      resume=None if resume is None else [resume[members[0]] for members in part])
         for k, members in enumerate(part):
             iso_db = st = None  # computed for the first member the run settles (none: not at all)
             labels = batch.arrays[k].bump_labels
@@ -122,7 +126,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                     for j, label in enumerate(full[m].bump_labels):
                         if label in rep_col:
                             wp[:, j] = r.win_pen_m[k, :, rep_col[label]]
-                    win = (r.win_met[k], wp, r.win_state[k])
+                    win = (r.win_met[k], wp, r.win_state[k], snapshot(r, k))
                 results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, st, win)
         return still
 
