@@ -494,7 +494,8 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
             these.append(row)
         if step_check:
             check_steps(designs, these, inp, reuse_vibration, shared,
-                        {i: (results[i][0], *results[i][7]) for i in timed if results[i][7] is not None})
+                        {i: (results[i][0], *results[i][7]) for i in timed if results[i][7] is not None},
+                        {i: (results[i][0], modes[(i, sets[i])]) for i in timed})
         _lengthen_unresolved(designs, these, inp, reuse_vibration, step_check, shared)
         rows += these
     return rows
@@ -576,7 +577,8 @@ def _stream_results(designs, sets, arrays, steps, inp) -> list:
     return out
 
 
-def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, windows: dict | None = None):
+def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, windows: dict | None = None,
+                compiled: dict | None = None):
     """The step check (in place): a feasible row whose run touched a stop (at any RK4 stage:
     a contact with a stiff stop can begin and end between two samples) is run again at
     STEP_CHECK_FACTOR × its substeps. Contacts make the right-hand side non-smooth (a stop's
@@ -595,7 +597,9 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, window
     are run once per isolator design (:func:`_split_runs`, exact). The check always runs
     on the record, also for ``exposure: full`` (docs/long_tests.md). With ``reuse_vibration``
     the finer runs are shared as the vibration runs are (:func:`_finer_runs`: exact), under
-    every input."""
+    every input. ``compiled``: per row index the arrays and stiffest mode its run was planned
+    with (the finer design differs only in its substeps, so they are its own too); without
+    it the finer designs are compiled again."""
     todo = [i for i, r in enumerate(rows) if r["feasible"] and r["stop_touched"]]
     if not todo:
         return
@@ -611,7 +615,8 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, window
     elif (inp.kind == "shock" and windows is not None and not _window_of(inp, False)
           and all(i in windows for i in todo)):
         starts = [int(windows[i][4][3]["samples_done"]) for i in todo]
-    checks = _finer_rows(finer, [rows[i] for i in todo], inp, reuse_vibration, shared, starts)
+    checks = _finer_rows(finer, [rows[i] for i in todo], inp, reuse_vibration, shared, starts,
+                         None if compiled is None else [compiled[i] for i in todo])
     for i, fine in zip(todo, checks):
         diff, why = step_check_reason(designs[i], record_view(base[i]), record_view(fine), rows[i]["substeps"],
                                       fine["feasible"] or not base[i]["feasible"], fine["reasons"])
@@ -627,8 +632,14 @@ def _step_verdict(row: dict, diff: float, why: str | None) -> None:
         row["reasons"] = "; ".join(filter(None, [row["reasons"], why]))
 
 
+def _finer_keys(finer) -> list:
+    """Per design its (isolator/damping key, per-group keys) (:func:`_param_keys`), what
+    :func:`_finer_runs` shares runs by."""
+    return [_param_keys(p) for p in designs_params(finer)[0]]
+
+
 def _finer_runs(finer, arrays, inp, reuse: bool, touched: list, window: int = 0, stats: bool = True,
-                resume: list | None = None) -> list:
+                resume: list | None = None, keys: list | None = None) -> list:
     """The kernel runs of the step check's ``finer`` designs (compiled as ``arrays``, each
     starting from its ``initial_state``) under ``inp``, per design as :func:`_time_results`
     gives them, shared as :func:`batsusp.sweep.vibration.vibration_results` shares the vibration runs:
@@ -637,19 +648,18 @@ def _finer_runs(finer, arrays, inp, reuse: bool, touched: list, window: int = 0,
     groups design i's own run touched (its shared run starts with them); ``stats``: a vibration
     run's record statistics too (a row's verdict reads them, a stretch's does not); ``resume[i]``:
     the snapshot design i continues from (:func:`batsusp.sweep.batch.run_batch`; all at one
-    sample), shared only by designs with equal snapshots. Without ``reuse`` every design runs
-    alone with all its stops (the reference the shared runs are held to)."""
-    params, _ = designs_params(finer)
-    keys = []
-    for k, (d, p) in enumerate(zip(finer, params)):
-        iso, groups = _param_keys(p)
+    sample), shared only by designs with equal snapshots; ``keys``: :func:`_finer_keys` of
+    ``finer`` when the caller has them. Without ``reuse`` every design runs alone with all its
+    stops (the reference the shared runs are held to)."""
+    run_keys = []
+    for k, (d, (iso, groups)) in enumerate(zip(finer, _finer_keys(finer) if keys is None else keys)):
         if resume is not None:  # a record's fields one by one: its padding bytes are not its value
             x0 = b"".join(np.asarray(a[f] if a.dtype.names else a).tobytes()
                           for a in map(np.asarray, resume[k]) for f in (a.dtype.names or ("",)))
         else:
             x0 = None if d.initial_state is None else np.asarray(d.initial_state, dtype=float).tobytes()
-        keys.append(((iso, x0), groups))
-    return vibration_results(finer, [a.stiffness_set for a in arrays], inp, [d.substeps for d in finer], reuse, keys,
+        run_keys.append(((iso, x0), groups))
+    return vibration_results(finer, [a.stiffness_set for a in arrays], inp, [d.substeps for d in finer], reuse, run_keys,
                              arrays, window, active=touched, stats=stats and inp.kind == "vibration", resume=resume)
 
 
@@ -659,36 +669,42 @@ def _touched_groups(design: Design, row: dict) -> set:
     return {g for g, b in design.bumps.items() if b.is_linear or row[f"max_bump_strain_{g}"] > 0}
 
 
-def _finer_rows(finer, coarse_rows, inp, reuse: bool, shared: bool, starts: list | None = None) -> list[dict]:
+def _finer_rows(finer, coarse_rows, inp, reuse: bool, shared: bool, starts: list | None = None,
+                compiled: list | None = None) -> list[dict]:
     """The rows of the step check's ``finer`` designs under ``inp``, equal to
     ``evaluate_designs(finer, [inp], step_check=False)``'s in every column the check reads
     (the runs shared by :func:`_finer_runs`; ``coarse_rows`` the rows being checked).
 
     ``starts[i]``: a sample before which design i's coarse run touched no stop (the start of
-    its first contact's window): there its finer run is split (:func:`_split_runs`), exactly."""
-    sets = [stiffness_set_for(d, inp.kind) for d in finer]
-    compiled, modes = {}, {}
-    _compile(finer, list(enumerate(sets)), compiled, modes, shared)
-    arrays = [compiled[(i, s)] for i, s in enumerate(sets)]
-    steps = [plan_steps(d, a, inp.dt_s, mode=modes[(i, s)]) for i, (d, a, s) in enumerate(zip(finer, arrays, sets))]
+    its first contact's window): there its finer run is split (:func:`_split_runs`), exactly.
+    ``compiled[i]``: (arrays, stiffest mode) of design i (default: compiled here)."""
+    if compiled is None:
+        sets = [stiffness_set_for(d, inp.kind) for d in finer]
+        done, modes = {}, {}
+        _compile(finer, list(enumerate(sets)), done, modes, shared)
+        compiled = [(done[(i, s)], modes[(i, s)]) for i, s in enumerate(sets)]
+    arrays = [a for a, _ in compiled]
+    steps = [plan_steps(d, a, inp.dt_s, mode=m) for d, (a, m) in zip(finer, compiled)]
     touched = [_touched_groups(d, r) for d, r in zip(finer, coarse_rows)]
+    keys = _finer_keys(finer)
     if starts is None:
-        res = _finer_runs(finer, arrays, inp, reuse, touched, _window_of(inp, False))
+        res = _finer_runs(finer, arrays, inp, reuse, touched, _window_of(inp, False), keys=keys)
     else:
-        res = _split_runs(finer, arrays, inp, reuse, touched, starts)
+        res = _split_runs(finer, arrays, inp, reuse, touched, starts, keys)
     return _metric_rows(finer, arrays, inp, np.array([r[1] for r in res], dtype=kernel.METRICS),
                         np.array([r[2] for r in res]), [r[3] for r in res], [r[4] for r in res], None, steps,
                         [r[6] for r in res], [r.get("linear_valid") for r in coarse_rows], [r[7] for r in res])
 
 
-def _split_runs(finer, arrays, inp, reuse: bool, touched: list, starts: list) -> list:
+def _split_runs(finer, arrays, inp, reuse: bool, touched: list, starts: list, keys: list) -> list:
     """:func:`_finer_runs` of a shock (no windows kept) in two parts, equal to the whole runs bit
     for bit: the samples before ``starts[i]``, where the stops of most designs lie idle (their
     coarse runs touched none), run once per isolator design and substeps (the probes of
     :func:`_finer_runs` prove each design's stops untouched there at the finer step too), then
     each design continues from that run's snapshot at ``starts[i]``
     (:func:`batsusp.sweep.batch.run_batch`'s ``resume``), shared as :func:`_finer_runs` shares.
-    A design whose finer run touches a stop before its start runs whole."""
+    A design whose finer run touches a stop before its start runs whole. ``keys``:
+    :func:`_finer_keys` of ``finer``."""
     res = [None] * len(finer)
     by_start: dict = {}
     for k, s in enumerate(starts):
@@ -697,16 +713,17 @@ def _split_runs(finer, arrays, inp, reuse: bool, touched: list, starts: list) ->
     for s, ks in by_start.items():
         prefix = TrayInput(inp.name, inp.accel_m_s2[: s + 1], inp.sample_rate_hz, inp.kind)
         runs = _finer_runs([finer[k] for k in ks], [arrays[k] for k in ks], prefix, reuse, [set()] * len(ks),
-                           window=s, stats=False)
+                           window=s, stats=False, keys=[keys[k] for k in ks])
         snaps = {k: r[7][3] for k, r in zip(ks, runs)}  # the snapshot at s: no stop touched before it
         idle = [k for k in ks if int(snaps[k][3]["samples_done"]) == s]
         whole += [k for k in ks if int(snaps[k][3]["samples_done"]) != s]
         for k, r in zip(idle, _finer_runs([finer[k] for k in idle], [arrays[k] for k in idle], inp, reuse,
-                                          [touched[k] for k in idle], resume=[snaps[k] for k in idle])):
+                                          [touched[k] for k in idle], resume=[snaps[k] for k in idle],
+                                          keys=[keys[k] for k in idle])):
             res[k] = r
     if whole:
         for k, r in zip(whole, _finer_runs([finer[k] for k in whole], [arrays[k] for k in whole], inp, reuse,
-                                           [touched[k] for k in whole])):
+                                           [touched[k] for k in whole], keys=[keys[k] for k in whole])):
             res[k] = r
     return res
 
