@@ -17,11 +17,13 @@ from batsusp.analysis.extremes import (
     exposure_maxima,
     exposure_of,
     exposure_verdict,
+    is_unresolved,
     longer_input,
     window_maxima,
     window_samples,
 )
 from batsusp.analysis.random_vibration import peak_factor
+from batsusp.analysis.simulation import simulate_judged
 from batsusp.sweep.batch import make_batch, run_batch
 
 _CWV_Z = {"standard": "mil-std-810h-514.8-cwv", "axis": "z"}
@@ -191,6 +193,62 @@ def test_a_record_too_short_for_the_fit_is_rerun_longer_never_feasible(standards
     [row] = evaluate_designs([standards_design], [inp], step_check=False)
     # unresolved on 10 s, so rerun on 40 s (800 windows) and on: this design bottoms out over 40 min
     assert row["record_s"] >= 40.0 and not row["feasible"] and UNRESOLVED not in row["reasons"]
+
+
+def test_simulate_reruns_an_unresolved_record_longer_as_the_sweep_does(standards_design):
+    # 10 s of CWV (200 windows) is too short for the fit: the sweep reruns the row on 40 s and
+    # on; simulate applies the same rule (is_unresolved, longer_input) and lands on the same record
+    inp = load_input({**_CWV_Z, "method": "time", "length_s": 10}, mass_kg=724)
+    alone = summarize(simulate(standards_design, inp), step_check=False)
+    assert is_unresolved(alone["duration_basis"], alone["reasons"]) and not alone["feasible"]
+    [row] = evaluate_designs([standards_design], [inp], step_check=False)
+    res, s = simulate_judged(standards_design, inp, step_check=False)
+    assert res.input.duration_s == s["record_s"] == row["record_s"] >= 40.0
+    assert not is_unresolved(s["duration_basis"], s["reasons"]) and s["feasible"] == row["feasible"]
+    for mode in ("comp", "tension"):
+        assert s["max_iso_frac"][mode] == pytest.approx(row[f"max_iso_{mode}_frac"], rel=1e-6)
+        assert s["max_iso_frac_upper95"][mode] == pytest.approx(row[f"max_iso_{mode}_frac_upper95"], rel=1e-6)
+    assert s["peak_accel_g"]["z"] == pytest.approx(row["peak_accel_z_g"], rel=1e-6)
+    shock = load_input({"standard": "un38.3-t4", "axis": "z"}, mass_kg=724)
+    assert simulate_judged(standards_design, shock, step_check=False)[0].input is shock  # nothing to lengthen
+
+
+def _contact_windows(rng, n, law, mass_kg=724.0):
+    """Per-window maxima of a stop contact: the strain max(0, (z − 1)/4) of a Gaussian z, and the
+    acceleration its force law gives with an isolator force linear in the travel beside it (g),
+    plus a little noise; the columns exposure_verdict reads (peak z, the top group's strain)."""
+    s = np.maximum(0.0, 0.25 * (rng.standard_normal(n) - 1.0))
+    force = s * (law[0] + s * (law[1] + s * law[2]))
+    a = np.abs(5.0 + 20.0 * s + 4.0 * force / (mass_kg * 9.81) + 0.5 * rng.standard_normal(n))
+    zeros = np.zeros((n, 6))
+    return {"iso": zeros[:, :4], "corner": zeros, "peak": np.column_stack([np.zeros((n, 2)), a]), "strain": {"top": s}}
+
+
+def test_a_contact_peak_is_read_through_the_stop_law_and_matches_the_brute_force_maximum():
+    # the acceleration of a stop contact grows about as the cube of the penetration: fitted on its
+    # own, its window maxima's tail reads the maximum over 10⁵ windows 0-20 % low (mean −10 %); read
+    # through the force law at the extrapolated strain, the mean of 16 records (4·10⁴ windows each;
+    # one record scatters by ±8 %) is within 3 % of the brute-force expected maximum (200 runs of
+    # 10⁵ windows; measured −0.8 %), and every bound covers it
+    law = (44607.6, 5709.7, 179780.7)  # HT-1260, 3 × 0.125 in (configs/stacked_standards.yaml), N per strain power
+    rng = np.random.default_rng(0)
+    truth = np.mean([_contact_windows(rng, 100_000, law)["peak"][:, 2].max() for _ in range(200)])
+    n_exp = 100_000 * WINDOW_S
+    own, through = [], []
+    for seed in range(16):
+        w = _contact_windows(np.random.default_rng(100 + seed), 40_000, law)
+        own.append(exposure_verdict(_judge(1e9), w, n_exp, WINDOW_S)["peaks"]["expected"][2])
+        out = exposure_verdict(_judge(1e9), w, n_exp, WINDOW_S, laws={"top": law})
+        through.append(out["peaks"]["expected"][2])
+        assert out["peaks"]["upper95"][2] >= truth
+    assert np.mean(own) < 0.95 * truth  # the acceleration fitted on its own: the under-read
+    assert np.mean(through) == pytest.approx(truth, rel=0.03)
+    # a law the windows do not follow (the peak of an axis no contact drives) is not used
+    w = _contact_windows(np.random.default_rng(7), 40_000, law)
+    w["peak"][:, 2] = np.random.default_rng(8).permutation(w["peak"][:, 2])
+    plain = exposure_verdict(_judge(1e9), w, n_exp, WINDOW_S)["peaks"]
+    lawful = exposure_verdict(_judge(1e9), w, n_exp, WINDOW_S, laws={"top": law})["peaks"]
+    assert lawful["expected"][2] == plain["expected"][2] and lawful["upper95"][2] == plain["upper95"][2]
 
 
 def test_the_record_of_an_unresolved_row_grows_by_four_up_to_the_cap():

@@ -206,7 +206,7 @@ def main():
               help="Store every Nth sample in timeseries.parquet (the summary still comes from the full-rate run).")
 def simulate(config, input_names, out_dir, plots, decimate):
     """Simulate one design under its inputs: time histories (Parquet), summary (JSON), Collision report."""
-    from .analysis.simulation import collision_report, simulate as run, warm_up, write_outputs
+    from .analysis.simulation import collision_report, simulate_judged, warm_up, write_outputs
     from .inputs.records import config_inputs
     from .model.config import load_config
     from .model.design import design_from_config
@@ -228,16 +228,18 @@ def simulate(config, input_names, out_dir, plots, decimate):
         bar = _Progress(f"{design.name} / {inp.name}", "samples", delay_s=1.0)
         target = out if len(loaded) == 1 else out / inp.name
         target.mkdir(parents=True, exist_ok=True)
-        try:  # exposure: full streams the whole test's histories into timeseries.parquet as it runs
-            res = run(design, inp, progress=bar, history_path=target / "timeseries.parquet", decimate=decimate)
+        try:  # exposure: full streams the whole test's histories into timeseries.parquet as it runs; a record
+            # that leaves the verdict unresolved is rerun longer, as the sweep reruns its rows
+            res, summary = simulate_judged(design, inp, cfg.step_check, progress=bar,
+                                           history_path=target / "timeseries.parquet", decimate=decimate)
         finally:
             bar.close()
-        summary = write_outputs(res, target, decimate=decimate, step_check=cfg.step_check)
+        summary = write_outputs(res, target, decimate=decimate, summary=summary)
         if mission is not None:
             mission.add(res, summary, target / "summary.json")
         click.echo(collision_report(summary, design.assembly))
         every = "" if decimate == 1 else f", every {decimate}th stored"
-        n = inp.n if res.full is None else res.full["n"]
+        n = res.input.n if res.full is None else res.full["n"]
         click.echo(f"  wrote {target / 'timeseries.parquet'} and {target / 'summary.json'} "
                    f"({n} samples{every}, in {res.elapsed_s:.3f} s)")
         if plots:

@@ -148,6 +148,28 @@ def _max_distribution(p, n_windows: float, lo: float, hi: float):
     return grid, np.exp(-n_windows * _rate(p, grid))
 
 
+def _tail_fit(w, exposure_windows: float, k: int = ACER_K):
+    """The central ACER fit of window maxima ``w``: (levels, counts, ε̂ at them, the fit's shape
+    grid, and the distribution of the maximum over ``exposure_windows``: its levels and
+    P(max ≤ level)), or None when the record is too short or its tail too thin."""
+    if w.size < MIN_WINDOWS or not np.isfinite(w).all():
+        return None
+    ranked = np.sort(w)
+    levels = np.linspace(np.quantile(w, _TAIL_QUANTILE), ranked[-3], _N_LEVELS)
+    if levels[-1] <= levels[0] or (w > levels[0]).sum() < MIN_TAIL_WINDOWS:
+        return None
+    count, m = _acer_counts(w, levels, k)
+    ok = count > 0
+    levels, count = levels[ok], count[ok].astype(float)
+    if levels.size < 4:
+        return None
+    eps = count / m
+    shapes = _shapes(levels)
+    central = _fit(shapes, np.log(eps), count)
+    grid, prob = _max_distribution(central, exposure_windows, levels[0], ranked[-1] + 50.0 * (ranked[-1] - levels[0]))
+    return levels, count, eps, shapes, grid, prob
+
+
 def _extrapolate(w, exposure_windows: float, k: int = ACER_K) -> tuple[float, float]:
     """Expected maximum and upper bound over ``exposure_windows`` windows of one metric whose
     window maxima over the record are ``w`` (ACER of order ``k``, module docstring).
@@ -160,27 +182,14 @@ def _extrapolate(w, exposure_windows: float, k: int = ACER_K) -> tuple[float, fl
     top = float(w.max())
     if w.size and np.all(w == w[0]):
         return top, top
-    if w.size < MIN_WINDOWS or not np.isfinite(w).all():
+    fitted = _tail_fit(w, exposure_windows, k)
+    if fitted is None:
         return float("nan"), float("inf")
-    ranked = np.sort(w)
-    levels = np.linspace(np.quantile(w, _TAIL_QUANTILE), ranked[-3], _N_LEVELS)
-    if levels[-1] <= levels[0] or (w > levels[0]).sum() < MIN_TAIL_WINDOWS:
-        return float("nan"), float("inf")
-    count, m = _acer_counts(w, levels, k)
-    ok = count > 0
-    levels, count = levels[ok], count[ok].astype(float)
-    if levels.size < 4:
-        return float("nan"), float("inf")
-    eps = count / m
-    shapes = _shapes(levels)
-    central = _fit(shapes, np.log(eps), count)
+    levels, count, eps, shapes, grid, prob = fitted
+    expected = levels[0] + float(np.trapezoid(1.0 - prob, grid))
     parts = np.array_split(w, ACER_SUBRECORDS)
     sub = np.array([_acer_counts(s, levels, k)[0] / (s.size - k + 1) for s in parts])
     upper_eps = eps + _T_975_9 * sub.std(axis=0, ddof=1) / np.sqrt(ACER_SUBRECORDS)
-    span = top - levels[0]
-    hi = top + 50.0 * span
-    grid, prob = _max_distribution(central, exposure_windows, levels[0], hi)
-    expected = levels[0] + float(np.trapezoid(1.0 - prob, grid))
     bound = top
     for p in _fit(shapes, np.log(upper_eps), count, profile=True):  # the level where N·ε = −ln(CONFIDENCE)
         log_q, a, b, c = p
@@ -253,8 +262,94 @@ def _steady_maxima(w):
     return float("nan"), float("inf")
 
 
+#: the peak acceleration is read through a stop's force law where the fit of the window maxima of
+#: the acceleration on the group's strain (the windows of the upper 1 − _MAP_QUANTILE of the
+#: group's contact windows) explains at least _MAP_MIN_R2 of their variance
+_MAP_QUANTILE = 0.7
+_MAP_MIN_R2 = 0.8
+#: the fewest windows that fitted tail must hold for the law to give the expected peak (a record of
+#: about 10 min of CWV, 20 min of GB 38031 z on the validation pairs); below it the law's value
+#: scatters more than the ACER fit of the acceleration itself (docs/long_tests.md), and only raises
+#: the bound
+_MAP_MIN_TAIL = 1000
+
+
+def stop_laws(design, arrays) -> dict:
+    """Each silicone group's force law per element in strain units: ``{group: (A1, A2, A3)}``, the
+    force at strain s being s·(A1 + s·(A2 + s·A3)) N (Eq 4-7's a1·e + a2·e² + a3·e³ at e = s·t,
+    t the element's thickness; the mean over the group's elements, whose shape alone is used)."""
+    b = arrays.bumps
+    out = {}
+    for g, grp in design.bumps.items():
+        if grp.is_linear:
+            continue
+        r = arrays.group_rows[g]
+        t = b["thickness_m"][r]
+        out[g] = tuple(float(np.mean(x)) for x in (b["a1_n_m"][r] * t, b["a2_n_m2"][r] * t ** 2, b["a3_n_m3"][r] * t ** 3))
+    return out
+
+
+def _law_fit(a, s, law):
+    """The acceleration as a function of a group's strain in the record's contact windows:
+    least squares of the window maxima ``a`` on [1, s, F(s)] (F the group's force law, an
+    isolator force linear in the travel beside it) over the upper tail of the contact windows.
+    Returns (the function, the number of windows fitted), or None where the fit does not hold
+    (too few windows, R² under :data:`_MAP_MIN_R2`, or a law that does not harden)."""
+    contact = s > 0
+    if contact.sum() < MIN_TAIL_WINDOWS:
+        return None
+    sel = s >= np.quantile(s[contact], _MAP_QUANTILE)
+    if sel.sum() < MIN_TAIL_WINDOWS:
+        return None
+    a1, a2, a3 = law
+    force = lambda x: x * (a1 + x * (a2 + x * a3))  # noqa: E731
+    x = np.column_stack([np.ones(sel.sum()), s[sel], force(s[sel])])
+    coef, *_ = np.linalg.lstsq(x, a[sel], rcond=None)
+    resid = a[sel] - x @ coef
+    total = ((a[sel] - a[sel].mean()) ** 2).sum()
+    if not coef[2] > 0 or total <= 0 or 1.0 - (resid ** 2).sum() / total < _MAP_MIN_R2:
+        return None
+    return (lambda v: coef[0] + coef[1] * v + coef[2] * force(v)), int(sel.sum())
+
+
+def _peaks_through_laws(wm, est, first_peak: int, first_strain: int, laws: list, exposure_windows: float) -> None:
+    """Replace, in ``est``, the expected maximum and bound of each peak acceleration that a stop
+    contact governs by the acceleration its force law gives at the group's extrapolated strain.
+
+    A stop's force grows about as the cube of its penetration, so the acceleration of a contact
+    has a heavy tail whose far end the window maxima of a minute do not show; the penetration's
+    tail is well behaved (it is a travel). For each peak column and silicone group whose fit
+    (:func:`_law_fit`) holds and is increasing up to the strain's bound, the bound is the larger
+    of the ACER bound and the fit at the strain's bound, and where the fit rests on at least
+    :data:`_MAP_MIN_TAIL` windows the expected peak is the fit's mean over the distribution of
+    the strain's maximum over the exposure (E[g(M)], not g(E[M]): the law is convex); with
+    several such groups, the largest.
+    """
+    for j in range(_PEAK_COLS):
+        a = wm[:, first_peak + j]
+        expected, upper = [], []
+        for gi, law in enumerate(laws):
+            c = first_strain + gi
+            s_exp, s_up = est["expected"][c], est["upper95"][c]
+            got = None if law is None else _law_fit(a, wm[:, c], law)
+            if got is None or not (np.isfinite(s_exp) and np.isfinite(s_up)):
+                continue
+            fit, n_fit = got
+            if np.any(np.diff(fit(np.linspace(float(wm[:, c].max()), max(s_up, s_exp), 64))) < 0):
+                continue
+            upper.append(float(fit(s_up)))
+            dist = _tail_fit(wm[:, c], exposure_windows) if n_fit >= _MAP_MIN_TAIL else None
+            if dist is not None:
+                grid, prob = dist[-2:]
+                expected.append(float(fit(grid[0]) * prob[0] + (fit(0.5 * (grid[1:] + grid[:-1])) * np.diff(prob)).sum()))
+        if expected:
+            est["expected"][first_peak + j] = max(expected)
+        if upper:
+            est["upper95"][first_peak + j] = max(est["upper95"][first_peak + j], max(upper))
+
+
 def exposure_verdict(judge, windows: dict, exposure_s: float, window_s: float = WINDOW_S,
-                     periodic: bool = False) -> dict:
+                     periodic: bool = False, laws: dict | None = None) -> dict:
     """The verdict of a run over a test longer than its record, from per-window maxima.
 
     Parameters
@@ -273,6 +368,11 @@ def exposure_verdict(judge, windows: dict, exposure_s: float, window_s: float = 
     periodic : bool
         A sine dwell: its steady state repeats, so the exposure's maximum is the record's when
         the record ends steady (:data:`STEADY_TOL`), else unresolved.
+    laws : dict, optional
+        The silicone groups' force laws (:func:`stop_laws`): where given, a peak acceleration a
+        stop contact governs is read through its group's law at the extrapolated strain
+        (:func:`_peaks_through_laws`) rather than fitted on its own (docs/long_tests.md, "The
+        peak acceleration").
 
     Returns
     -------
@@ -295,6 +395,9 @@ def exposure_verdict(judge, windows: dict, exposure_s: float, window_s: float = 
                "upper95": np.array([p[1] for p in pairs])}
     else:
         est = exposure_maxima(wm, exposure_s, window_s)
+        if laws:
+            _peaks_through_laws(wm, est, _ISO_COLS + _CORNER_COLS, _ISO_COLS + _CORNER_COLS + _PEAK_COLS,
+                                [laws.get(g) for g in silicone], exposure_s / window_s)
     out = {"peaks": {}, "strain": {}}
     for what, v in est.items():
         iso, c = v[:_ISO_COLS], v[_ISO_COLS:_ISO_COLS + _CORNER_COLS] * np.array([1, -1, 1, -1, 1, -1])
@@ -368,6 +471,19 @@ RECORD_GROWTH = 4.0
 #: and a GB 38031 axis, where the study of docs/long_tests.md puts the extrapolation's scatter
 #: at 1-3 % (one standard deviation) on the travels
 AUTO_RECORD_MAX_S = 960.0
+
+
+def is_unresolved(duration_basis: str, reasons) -> bool:
+    """Whether a judged run (a sweep row, or :func:`batsusp.analysis.simulation.summarize`'s
+    summary) is left unresolved by its record: extrapolated, and not feasible for the reason
+    :data:`UNRESOLVED`. ``reasons``: the row's ``"; "``-joined string or the summary's list.
+    The one rule by which the sweep and ``simulate`` rerun it on :func:`longer_input`.
+
+    >>> is_unresolved("extrapolated", [UNRESOLVED + " (the 95 % bound: ...)"]), is_unresolved("record", UNRESOLVED)
+    (True, False)
+    """
+    text = reasons if isinstance(reasons, str) else "; ".join(reasons)
+    return duration_basis == "extrapolated" and UNRESOLVED in text
 
 
 def longer_input(inp):

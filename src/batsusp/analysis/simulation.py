@@ -25,7 +25,7 @@ from ..model.steps import (
     step_check_reason,
     stretch_check_reason,
 )
-from .extremes import exposure_of, exposure_verdict, window_maxima, window_samples
+from .extremes import exposure_of, exposure_verdict, is_unresolved, longer_input, stop_laws, window_maxima, window_samples
 from .frequency import input_spectrum, record_statistics, verdicts
 
 #: the cells' resonance (section 1.2): the vibration metric is the isolation there
@@ -143,6 +143,39 @@ def simulate(design: Design, inp: TrayInput, x0=None, progress=None, block_sampl
     if exposure_of(inp).streamed:
         res.full = _stream_whole_test(res, history_path, decimate, progress)
     return res
+
+
+def simulate_judged(design: Design, inp: TrayInput, step_check: bool = True, **kwargs) -> tuple[SimResult, dict]:
+    """Simulate ``design`` under ``inp`` and judge it, on a longer record where the sweep would.
+
+    A run whose record leaves it unresolved over the full test
+    (:func:`batsusp.analysis.extremes.is_unresolved`) is run again on the next longer record
+    (:func:`batsusp.analysis.extremes.longer_input`: 60 → 240 → 960 s of the same standard and
+    seed), as the sweep reruns its rows (docs/long_tests.md, "The record grows where the verdict
+    needs it"), so that ``simulate`` and ``sweep`` give one design the same verdict.
+
+    Parameters
+    ----------
+    design : batsusp.model.design.Design
+    inp : TrayInput
+    step_check : bool
+        As :func:`summarize`'s.
+    **kwargs
+        :func:`simulate`'s (``progress``, ``history_path``, ``decimate``, ...).
+
+    Returns
+    -------
+    (SimResult, dict)
+        The run the verdict rests on (its ``input`` the record used) and its :func:`summarize`
+        summary, whose ``record_s`` says the record's length.
+    """
+    while True:
+        res = simulate(design, inp, **kwargs)
+        summary = summarize(res, step_check)
+        longer = longer_input(inp) if is_unresolved(summary["duration_basis"], summary["reasons"]) else None
+        if longer is None:
+            return res, summary
+        inp = longer
 
 
 def _result(design, inp, arrays, states, forces, elapsed, step, n_ok, touched) -> SimResult:
@@ -390,7 +423,8 @@ def summarize(res: SimResult, step_check: bool = True) -> dict:
                    "corner": _window_extremes(per_sample["corner"], w),
                    "strain": {g: None if x is None else window_maxima(x[:, None], w)[:, 0]
                               for g, x in per_sample["strain"].items()}}
-        ext = exposure_verdict(judge, windows, exposure.exposure_s, exposure.window_s, exposure.periodic)
+        ext = exposure_verdict(judge, windows, exposure.exposure_s, exposure.window_s, exposure.periodic,
+                               stop_laws(d, res.arrays))
         v, v_record, v_upper = ext["verdict"], ext["record"], ext["upper95"]
         peaks, peaks_record, peaks_upper = ext["peaks"]["expected"], ext["peaks"]["record"], ext["peaks"]["upper95"]
         strain_record, strain_upper = ext["strain"]["record"], ext["strain"]["upper95"]
@@ -675,12 +709,14 @@ def collision_report(summary: dict, assembly: str) -> str:
     return "\n".join(lines)
 
 
-def write_outputs(res: SimResult, out_dir: Path, suffix: str = "", decimate: int = 1, step_check: bool = True) -> dict:
+def write_outputs(res: SimResult, out_dir: Path, suffix: str = "", decimate: int = 1, step_check: bool = True,
+                  summary: dict | None = None) -> dict:
     """Write ``timeseries{suffix}.parquet`` and ``summary{suffix}.json``; return the summary.
 
     ``decimate``: store every Nth sample of the histories (:func:`timeseries_frame`); the
     summary is always that of the full-rate run (``summary["stored_every"]`` records N).
-    ``step_check``: see :func:`summarize`."""
+    ``step_check``: see :func:`summarize`. ``summary``: ``res``'s, when already made
+    (:func:`simulate_judged`), else it is made here."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     if res.full is None or res.full["history"] is None:  # a streamed whole test wrote its own, block by block
@@ -688,7 +724,7 @@ def write_outputs(res: SimResult, out_dir: Path, suffix: str = "", decimate: int
         tmp = out_dir / f".timeseries{suffix}.parquet.tmp"
         df.to_parquet(tmp, index=False)
         tmp.replace(out_dir / f"timeseries{suffix}.parquet")
-    summary = {**summarize(res, step_check), "stored_every": int(decimate)}
+    summary = {**(summarize(res, step_check) if summary is None else summary), "stored_every": int(decimate)}
     write_summary(summary, out_dir / f"summary{suffix}.json")
     return summary
 

@@ -24,7 +24,7 @@ import weakref
 import numpy as np
 
 from ..analysis import signals as analysis
-from ..analysis.extremes import UNRESOLVED, exposure_of, exposure_verdict, longer_input, window_samples
+from ..analysis.extremes import exposure_of, exposure_verdict, is_unresolved, longer_input, stop_laws, window_samples
 from ..analysis.frequency import input_spectrum, linear_system, verdict_columns, verdicts
 from ..core.units import IN_M
 from ..inputs.records import DEFAULT_METHOD, TrayInput, has_spectrum
@@ -143,7 +143,7 @@ def _metric_rows(designs: list[Design], arrays: list, inp: TrayInput, metrics: n
         if windows[i] is not None and diverged_at_s is None and basis == "extrapolated":
             win_met, win_pen = windows[i][:2]
             ext = exposure_verdict(judge, _window_columns(design, arr, win_met, win_pen), exposure.exposure_s,
-                                   exposure.window_s, exposure.periodic)
+                                   exposure.window_s, exposure.periodic, stop_laws(design, arr))
         elif basis == "extrapolated":  # a diverged run: nothing to extrapolate, its verdict is the divergence
             basis = "record"
         row = {"input": inp.name, "input_kind": inp.kind, "stiffness_set": arr.stiffness_set,
@@ -504,7 +504,7 @@ def _lengthen_unresolved(designs, rows, inp, reuse_vibration, step_check, shared
     """Rerun, in place, the ``rows`` whose record leaves them unresolved over the full test
     (:data:`batsusp.analysis.extremes.UNRESOLVED`) on the next longer record
     (:func:`batsusp.analysis.extremes.longer_input`), which reruns its own unresolved rows in turn."""
-    todo = [i for i, r in enumerate(rows) if r["duration_basis"] == "extrapolated" and UNRESOLVED in r["reasons"]]
+    todo = [i for i, r in enumerate(rows) if is_unresolved(r["duration_basis"], r["reasons"])]
     longer = longer_input(inp) if todo else None
     if longer is not None:
         for i, row in zip(todo, evaluate_designs([designs[i] for i in todo], [longer], reuse_vibration, step_check,
