@@ -1,13 +1,14 @@
 """Long tests: the extrapolated maximum from the default record against full-length runs.
 
-``python benchmarks/long_tests.py [--exposure-s T] [--pairs i,j] [--memory]`` writes
+``python benchmarks/long_tests.py [--exposure-s T] [--pairs i,j] [--full] [--memory]`` writes
 ``benchmarks/results_long_tests.json`` (merged with what is there) and prints one line per pair.
 For each design × test pair (stops that engage): the sweep row of the default 60-s record
 (seeds 0, 1, 2: ``duration_basis: extrapolated``, the expected maximum over the exposure and its
 95 % bound) against the rows of the whole test run streamed (``exposure: full``, seeds 100,
-101, 102: ``duration_basis: full``); per metric the error of each seed's extrapolation against
-the full-length mean, and how many "feasible" verdicts of the default record a full-length run
-contradicts. Requirements are removed, so that only the physical limits judge (issue 17's table).
+101, ...: :data:`FULL_SEEDS` per test, ``duration_basis: full``; stored in the json's
+``full_runs`` and reused, ``--full`` runs only the missing ones); per metric the error of each
+seed's extrapolation against the full-length mean, that mean's standard error, and how many
+"feasible" verdicts of the default record a full-length run contradicts. Requirements are removed, so that only the physical limits judge (issue 17's table).
 ``--exposure-s`` shortens every test to T seconds for both (the extrapolation is then checked
 over T, not over the standard's hours). ``--memory`` measures the peak RSS of one streamed
 whole test at several durations, each in a fresh process.
@@ -66,21 +67,68 @@ def pairs(exposure_s: float | None):
     return [(a, b, c, exposure_s or d) for a, b, c, d in out]
 
 
-def _stored_full(pair: str, exposure_s: float) -> dict | None:
-    """The full-length runs of ``pair`` stored in results_long_tests.json: {metric: [per seed]}
-    and their verdicts, so that a rerun of the default records does not repeat 12-h runs."""
+#: full-length seeds per test (100, 101, ...): a 40-min CWV run of one design takes about 12 s of one
+#: core, a 12-h GB 38031 axis about 80 s, so the shorter tests get the larger reference
+FULL_SEEDS = {2400.0: 12, 43200.0: 6}
+FULL_SEEDS_DEFAULT = 12
+
+
+def _full_key(pair: str, exposure_s: float) -> str:
+    return f"{pair} @ {exposure_s:g} s"
+
+
+def _stored_runs() -> dict:
+    """The full-length runs stored in results_long_tests.json: {pair @ exposure: {seed: {metric:
+    value, "feasible": bool}}}, so that a rerun of the default records does not repeat 12-h runs;
+    runs of an older json (three seeds per pair, 100-102, kept per metric) are read into it."""
     path = ROOT / "benchmarks" / "results_long_tests.json"
-    for p in (json.loads(path.read_text()).get("pairs", []) if path.exists() else []):
-        if p["pair"] == pair and p["exposure_s"] == exposure_s:
-            return {"feasible": p["feasible_full"], "full_s": p["full_s"],
-                    **{m: v["full"] for m, v in p["metrics"].items()}}
-    return None
+    data = json.loads(path.read_text()) if path.exists() else {}
+    runs = {k: dict(v) for k, v in data.get("full_runs", {}).items()}
+    for p in data.get("pairs", []):
+        got = runs.setdefault(_full_key(p["pair"], p["exposure_s"]), {})
+        for i, seed in enumerate(p.get("full_seeds", (100, 101, 102))):
+            got.setdefault(str(seed), {"feasible": p["feasible_full"][i],
+                                       **{m: v["full"][i] for m, v in p["metrics"].items()}})
+    return runs
 
 
-def main(exposure_s: float | None = None, which=None, reuse_full: bool = False) -> dict:
+def _stored_full(pair: str, exposure_s: float) -> dict | None:
+    """The stored full-length runs of ``pair``: {metric: [per seed]}, ``feasible`` and ``seeds``."""
+    got = _stored_runs().get(_full_key(pair, exposure_s))
+    if not got:
+        return None
+    seeds = sorted(got, key=int)
+    return {"seeds": [int(s) for s in seeds], "feasible": [got[s]["feasible"] for s in seeds],
+            **{m: [got[s][m] for s in seeds] for m in METRICS if all(m in got[s] for s in seeds)}}
+
+
+def full_runs(exposure_s: float | None = None, which=None, n_seeds: int | None = None) -> dict:
+    """Run (streamed, ``exposure: full``) the full-length seeds 100, 101, ... of each pair that the
+    json does not hold yet (:data:`FULL_SEEDS` per test, or ``n_seeds``) and store them."""
+    runs = _stored_runs()
+    for k, (label, design, spec, exp_s) in enumerate(pairs(exposure_s)):
+        if which is not None and k not in which:
+            continue
+        name = f"{label} / {spec['standard']} {spec['axis']}"
+        got = runs.setdefault(_full_key(name, exp_s), {})
+        for seed in range(100, 100 + (n_seeds or FULL_SEEDS.get(exp_s, FULL_SEEDS_DEFAULT))):
+            if str(seed) in got:
+                continue
+            t0 = time.perf_counter()
+            r = evaluate_designs([design], [_input(spec, exp_s, seed, full=True)], step_check=False)[0]
+            got[str(seed)] = {"feasible": bool(r["feasible"]), "run_s": time.perf_counter() - t0,
+                              **{m: float(r[m]) for m in METRICS}}
+            print(f"{name} over {exp_s:g} s, seed {seed}: {got[str(seed)]['run_s']:.0f} s", flush=True)
+            _save({"full_runs": {_full_key(name, exp_s): got}})  # this pair's alone: other runs may be writing theirs
+    return runs
+
+
+def main(exposure_s: float | None = None, which=None) -> dict:
     """The default-record rows (seeds 0, 1, 2) of each pair against its full-length runs (seeds
-    100, 101, 102; with ``reuse_full`` those stored in the json when there)."""
+    100, 101, ...: :data:`FULL_SEEDS`; those stored in the json are reused, the missing ones run,
+    :func:`full_runs`)."""
     seeds = (0, 1, 2)
+    full_runs(exposure_s, which)
     results = []
     for k, (label, design, spec, exposure_s) in enumerate(pairs(exposure_s)):
         if which is not None and k not in which:
@@ -89,25 +137,24 @@ def main(exposure_s: float | None = None, which=None, reuse_full: bool = False) 
         t0 = time.perf_counter()
         short = [evaluate_designs([design], [_input(spec, exposure_s, s)], step_check=False)[0] for s in seeds]
         t_short = time.perf_counter() - t0
-        stored = _stored_full(name, exposure_s) if reuse_full else None
-        if stored is None:
-            t0 = time.perf_counter()
-            rows = [evaluate_designs([design], [_input(spec, exposure_s, 100 + s, full=True)], step_check=False)[0]
-                    for s in seeds]
-            stored = {"feasible": [bool(r["feasible"]) for r in rows], "full_s": time.perf_counter() - t0,
-                      **{m: [float(r[m]) for r in rows] for m in METRICS}}
+        stored = _stored_full(name, exposure_s)
+        runs = _stored_runs()[_full_key(name, exposure_s)]
         entry = {"pair": name, "exposure_s": exposure_s,
-                 "record_s": [float(r["record_s"]) for r in short], "short_s": t_short, "full_s": stored["full_s"],
-                 "metrics": {}, "feasible_default": [bool(r["feasible"]) for r in short],
+                 "record_s": [float(r["record_s"]) for r in short], "short_s": t_short,
+                 "full_s": float(np.mean([r.get("run_s", np.nan) for r in runs.values()])),
+                 "full_seeds": stored["seeds"], "metrics": {}, "feasible_default": [bool(r["feasible"]) for r in short],
                  "feasible_full": stored["feasible"],
                  "bases": sorted({r["duration_basis"] for r in short} | {"full"})}
         for m in METRICS:
             if m not in stored:
                 continue
-            ref = float(np.mean(stored[m]))
+            full = np.asarray(stored[m], dtype=float)
+            ref = float(np.mean(full))
             if not np.isfinite(ref) or ref == 0:
                 continue
-            entry["metrics"][m] = {"full_mean": ref, "full": stored[m],
+            se = float(np.std(full, ddof=1) / np.sqrt(full.size) / abs(ref))
+            entry["metrics"][m] = {"full_mean": ref, "full": full.tolist(), "full_se": se,
+                                   "full_within3": int((np.abs(full / ref - 1) <= 0.03).sum()),
                                    "record": [float(r[f"{m}_record"]) for r in short],
                                    "expected": [float(r[m]) for r in short],
                                    "upper95": [float(r[f"{m}_upper95"]) for r in short],
@@ -128,6 +175,8 @@ def _save(new: dict) -> dict:
         if key == "pairs":
             done = {(p["pair"], p["exposure_s"]) for p in value}
             value = [p for p in out.get("pairs", []) if (p["pair"], p["exposure_s"]) not in done] + value
+        if key == "full_runs":  # the runs of other pairs stay
+            value = {**out.get("full_runs", {}), **value}
         if key == "memory":  # a new duration joins the rows measured before
             done = {r["duration_s"] for r in value}
             value = sorted([r for r in out.get("memory", []) if r["duration_s"] not in done] + value,
@@ -203,6 +252,21 @@ def _as_metric(design, metric: str, v: float) -> float:
     return v
 
 
+def _law_peaks(w: np.ndarray, exposure_s: float, laws: dict) -> float:
+    """The expected peak z acceleration over ``exposure_s`` from the window columns ``w``
+    (:func:`_stream_windows`) read through the stops' force laws, as a sweep row reads it
+    (:func:`batsusp.analysis.extremes.exposure_verdict` with ``laws``; only the peak and strain
+    columns are passed, the rest held still)."""
+    from batsusp.analysis.extremes import exposure_verdict
+
+    n = w.shape[0]
+    groups = list(laws)
+    windows = {"iso": np.zeros((n, 4)), "corner": np.zeros((n, 6)), "peak": w[:, 10:13],
+               "strain": {g: w[:, 13 + i] for i, g in enumerate(groups)}}
+    out = exposure_verdict(lambda *a: {"feasible": True, "reasons": []}, windows, exposure_s, laws=laws)
+    return float(out["peaks"]["expected"][2])
+
+
 def study(cache: Path, ks=(2, None)) -> dict:
     """Scatter and bias of the extrapolation against the record length (docs/long_tests.md,
     "Record length"). Per pair, :data:`STUDY_SEEDS` streamed records (1200 s for a 40-min test,
@@ -213,6 +277,8 @@ def study(cache: Path, ks=(2, None)) -> dict:
     is scored against a reference the other half makes, so no record is judged by itself.
     ``ks``: the ACER orders compared (None: the library's, ACER_K)."""
     from batsusp.analysis import extremes
+    from batsusp.analysis.extremes import stop_laws
+    from batsusp.model.design import compile_design, stiffness_set_for
 
     cache.mkdir(parents=True, exist_ok=True)
     out = {}
@@ -227,6 +293,7 @@ def study(cache: Path, ks=(2, None)) -> dict:
                 np.save(f, _stream_windows(design, _input(spec, rec_s, seed, full=True), rec_s))
             w.append(np.load(f))
         halves = {"tune": range(0, STUDY_SEEDS // 2), "held_out": range(STUDY_SEEDS // 2, STUDY_SEEDS)}
+        laws = stop_laws(design, compile_design(design, stiffness_set_for(design, "vibration")))
         entry = {}
         for m, c in _COLUMN.items():
             if m not in stored:
@@ -255,6 +322,17 @@ def study(cache: Path, ks=(2, None)) -> dict:
                                                  "max_abs": float(np.abs(err).max()),
                                                  "within3": int((np.abs(err) <= 0.03).sum()), "n": int(err.size),
                                                  "bound_covers": float(cover), "reference": ref}
+                if m == "peak_accel_z_g":  # read through the stops' force laws, as the rows read it now
+                    entry[m][f"{half}_law"] = {}
+                    for L in STUDY_LENGTHS_S:
+                        if L > rec_s:
+                            continue
+                        n = int(round(L / extremes.WINDOW_S))
+                        err = np.array([_law_peaks(w[s][:n], exposure_s, laws) / ref - 1 for s in seeds])
+                        entry[m][f"{half}_law"][str(L)] = {"bias": float(err.mean()), "sd": float(err.std(ddof=1)),
+                                                           "max_abs": float(np.abs(err).max()),
+                                                           "within3": int((np.abs(err) <= 0.03).sum()),
+                                                           "n": int(err.size), "reference": ref}
         out[name] = entry
         print(name, flush=True)
     return _save({"study": out})
@@ -304,23 +382,49 @@ _SHORT = {"max_iso_comp_frac": "comp", "max_iso_tension_frac": "tension", "min_c
           "max_bump_strain_bottom": "strain bottom", "peak_accel_z_g": "peak z"}
 
 
+def _error_cell(e: float, se: float) -> str:
+    """An error, % of the full-length mean; ``*`` where it lies outside the reference's own 95 %
+    uncertainty (1.96 standard errors of that mean)."""
+    return f"{100 * e:+.1f} %" + ("*" if abs(e) > 1.96 * se else "")
+
+
 def table() -> str:
-    """The Markdown table of docs/long_tests.md from benchmarks/results_long_tests.json."""
+    """The Markdown tables of docs/long_tests.md from benchmarks/results_long_tests.json: per pair
+    and metric the error of each default-record seed against the full-length mean (± its standard
+    error, over n full runs), then per metric how many cases meet ±3 %, then the verdicts."""
     data = json.loads((ROOT / "benchmarks" / "results_long_tests.json").read_text())
-    lines = ["| pair | exposure | metric | full-length mean | record's own maximum (3 seeds) | extrapolated (3 seeds) | "
-             "error of the extrapolation | 95 % bound |", "|---|---|---|---|---|---|---|---|"]
+    f3 = lambda xs: " / ".join(f"{x:.3g}" for x in xs)  # noqa: E731
+    lines = ["| pair | exposure | metric | full-length mean ± s.e. (n runs; within ±3 % of it) | record's own maximum "
+             "(3 seeds) | extrapolated (3 seeds) | error of the extrapolation | 95 % bound |",
+             "|---|---|---|---|---|---|---|---|"]
     for p in data.get("pairs", []):
         for m, v in p["metrics"].items():
-            f3 = lambda xs: " / ".join(f"{x:.3g}" for x in xs)  # noqa: E731
-            lines.append(f"| {p['pair']} | {p['exposure_s'] / 60:g} min | {_SHORT.get(m, m)} | {v['full_mean']:.3g} | "
-                         f"{f3(v['record'])} | {f3(v['expected'])} | "
-                         f"{' / '.join(f'{100 * e:+.1f} %' for e in v['error'])} | {f3(v['upper95'])} |")
+            se = v.get("full_se", float("nan"))
+            lines.append(f"| {p['pair']} | {p['exposure_s'] / 60:g} min | {_SHORT.get(m, m)} | {v['full_mean']:.3g} "
+                         f"± {100 * se:.1f} % ({len(v['full'])}; {v.get('full_within3', '')}) | {f3(v['record'])} | "
+                         f"{f3(v['expected'])} | {' / '.join(_error_cell(e, se) for e in v['error'])} | "
+                         f"{f3(v['upper95'])} |")
+    lines += ["", "| exposure | metric | cases within ±3 % | outside ±3 % by more than the reference's uncertainty "
+              "| full runs within ±3 % of their own mean | reference's s.e. |", "|---|---|---|---|---|---|"]
+    for full_test in (True, False):
+        ps = [p for p in data.get("pairs", []) if (p["exposure_s"] in FULL_SEEDS) == full_test]
+        for m in METRICS:
+            vs = [p["metrics"][m] for p in ps if m in p["metrics"]]
+            if not vs:
+                continue
+            errs = [(e, v.get('full_se', np.nan)) for v in vs for e in v["error"]]
+            beyond = sum(abs(e) > 0.03 + 1.96 * se for e, se in errs)
+            lines.append(f"| {'the standard’s' if full_test else '10 min'} | {_SHORT.get(m, m)} | "
+                         f"{sum(abs(e) <= 0.03 for e, _ in errs)} / {len(errs)} | {beyond} | "
+                         f"{sum(v.get('full_within3', 0) for v in vs)} / {sum(len(v['full']) for v in vs)} | "
+                         f"{100 * min(v.get('full_se', np.nan) for v in vs):.1f}–{100 * max(v.get('full_se', np.nan) for v in vs):.1f} % |")
     lines += ["", "| pair | exposure | record used, s (seeds 0, 1, 2) | feasible, default input (seeds 0, 1, 2) "
-              "| feasible, full length (seeds 100, 101, 102) | contradicted |", "|---|---|---|---|---|---|"]
+              "| feasible, full length (seeds 100, …) | contradicted |", "|---|---|---|---|---|---|"]
     for p in data.get("pairs", []):
         rec = p["record_s"] if isinstance(p["record_s"], list) else [p["record_s"]] * 3
+        feas = p["feasible_full"]
         lines.append(f"| {p['pair']} | {p['exposure_s'] / 60:g} min | {' / '.join(f'{r:g}' for r in rec)} | "
-                     f"{p['feasible_default']} | {p['feasible_full']} | {p['contradicted']} |")
+                     f"{p['feasible_default']} | {sum(feas)} of {len(feas)} | {p['contradicted']} |")
     if data.get("memory"):
         lines += ["", "| streamed whole test (GB 38031 z, exposure: full) | peak RSS | before the run | run time |",
                   "|---|---|---|---|"]
@@ -340,17 +444,22 @@ def study_table(order: int = 3, before: int = 2) -> str:
     lines = ["| pair | metric | " + " | ".join(f"{L} s" for L in lengths) + " |", "|---|---|" + "---|" * len(lengths)]
     for pair, entry in data.items():
         for m, v in entry.items():
-            cells = [f"{100 * x['bias']:+.1f} ± {100 * x['sd']:.1f} [{100 * x['max_abs']:.0f}]" if (x := v[f"held_out_k{order}"].get(L))
-                     else "" for L in lengths]
-            lines.append(f"| {pair} | {_SHORT.get(m, m)} | " + " | ".join(cells) + " |")
+            for key, what in ((f"held_out_k{order}", _SHORT.get(m, m)), ("held_out_law", "peak z, stop law")):
+                if key not in v:
+                    continue
+                cells = [f"{100 * x['bias']:+.1f} ± {100 * x['sd']:.1f} [{100 * x['max_abs']:.0f}]" if (x := v[key].get(L))
+                         else "" for L in lengths]
+                lines.append(f"| {pair} | {what} | " + " | ".join(cells) + " |")
     lines += ["", "| metric | ACER order | " + " | ".join(f"{L} s" for L in lengths) + " |", "|---|---|" + "---|" * len(lengths)]
     for m in _COLUMN:
-        for k in (before, order):
+        for key, what in ((f"held_out_k{before}", f"k = {before}"), (f"held_out_k{order}", f"k = {order}"),
+                          ("held_out_law", f"k = {order}, stop law")):
             cells = []
             for L in lengths:
-                xs = [e[m][f"held_out_k{k}"][L] for e in data.values() if m in e and L in e[m][f"held_out_k{k}"]]
+                xs = [e[m][key][L] for e in data.values() if m in e and key in e[m] and L in e[m][key]]
                 cells.append(f"{sum(x['within3'] for x in xs)} / {sum(x['n'] for x in xs)}" if xs else "")
-            lines.append(f"| {_SHORT.get(m, m)} | k = {k} | " + " | ".join(cells) + " |")
+            if any(cells):
+                lines.append(f"| {_SHORT.get(m, m)} | {what} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -362,10 +471,14 @@ if __name__ == "__main__":
         print(study_table())
     elif "--study" in args:
         study(Path(args[args.index("--study") + 1]) if len(args) > args.index("--study") + 1 else ROOT / "benchmarks" / ".study")
+    elif "--full" in args:
+        t = float(args[args.index("--exposure-s") + 1]) if "--exposure-s" in args else None
+        which = {int(x) for x in args[args.index("--pairs") + 1].split(",")} if "--pairs" in args else None
+        full_runs(t, which)
     elif "--memory" in args:
         memory(tuple(float(x) for x in args[args.index("--memory") + 1].split(",")) if len(args) > args.index("--memory") + 1
                else (60.0, 600.0, 3600.0))
     else:
         t = float(args[args.index("--exposure-s") + 1]) if "--exposure-s" in args else None
         which = {int(x) for x in args[args.index("--pairs") + 1].split(",")} if "--pairs" in args else None
-        main(t, which, reuse_full="--reuse-full" in args)
+        main(t, which)

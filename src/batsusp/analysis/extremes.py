@@ -21,6 +21,12 @@ maximum over the full exposure* and a 95 % upper bound on it, estimated here fro
   95 % confidence limits of ε̂ (from the spread of ε̂ over :data:`ACER_SUBRECORDS` sub-records,
   Student's t), so it carries both the randomness of the test and the fit's own uncertainty.
 
+A peak acceleration that a stop contact governs is read through the stop's force law at the
+extrapolated strain (:func:`stop_laws`, the ``laws`` of :func:`exposure_verdict`): the force
+hardens as the cube of the penetration, and the acceleration's own window maxima, a mixture of
+windows in contact and out, do not show that tail's far end; the penetration's tail is well
+behaved.
+
 The minimum record for the fit is :data:`MIN_WINDOWS` windows with at least
 :data:`MIN_TAIL_WINDOWS` window maxima in the fitted tail (above the 70th percentile of the
 window maxima, whose levels are fitted): a shorter record, or a metric whose tail the record
