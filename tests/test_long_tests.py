@@ -213,6 +213,29 @@ def test_simulate_reruns_an_unresolved_record_longer_as_the_sweep_does(standards
     assert simulate_judged(standards_design, shock, step_check=False)[0].input is shock  # nothing to lengthen
 
 
+def test_the_simulate_command_writes_the_record_the_verdict_rests_on(tmp_path):
+    # batsusp simulate on a 10-s CWV record (too short for the fit) reruns it longer, as the sweep
+    import json
+
+    import yaml
+    from click.testing import CliRunner
+
+    from batsusp.cli import main
+    from batsusp.core.paths import configs_dir
+
+    data = yaml.safe_load((configs_dir() / "stacked_standards.yaml").read_text())
+    data.pop("sweep"), data.pop("requirements")
+    data["inputs"] = [{**_CWV_Z, "method": "time", "length_s": 10}]
+    cfg = tmp_path / "cwv10.yaml"
+    cfg.write_text(yaml.safe_dump(data))
+    out = CliRunner().invoke(main, ["simulate", str(cfg), "--out", str(tmp_path / "out"), "--decimate", "50"])
+    assert out.exit_code == 0, out.output
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["duration_basis"] == "extrapolated" and summary["record_s"] >= 40.0
+    assert summary["duration_s"] == summary["record_s"] and UNRESOLVED not in "; ".join(summary["reasons"])
+    assert f"from the {summary['record_s']:g}-s record" in out.output
+
+
 def _contact_windows(rng, n, law, mass_kg=724.0):
     """Per-window maxima of a stop contact: the strain max(0, (z − 1)/4) of a Gaussian z, and the
     acceleration its force law gives with an isolator force linear in the travel beside it (g),
