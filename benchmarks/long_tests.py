@@ -382,10 +382,19 @@ _SHORT = {"max_iso_comp_frac": "comp", "max_iso_tension_frac": "tension", "min_c
           "max_bump_strain_bottom": "strain bottom", "peak_accel_z_g": "peak z"}
 
 
+def _against_target(e: float, se: float) -> str:
+    """Whether an error ``e`` (a fraction of the full-length mean, whose standard error is ``se``)
+    meets ±3 % whatever the reference's own 95 % uncertainty (1.96 ``se``) hides: ``in``, ``out``,
+    or ``open`` where that uncertainty straddles the target."""
+    if abs(e) + 1.96 * se <= 0.03:
+        return "in"
+    return "out" if abs(e) - 1.96 * se > 0.03 else "open"
+
+
 def _error_cell(e: float, se: float) -> str:
-    """An error, % of the full-length mean; ``*`` where it lies outside the reference's own 95 %
-    uncertainty (1.96 standard errors of that mean)."""
-    return f"{100 * e:+.1f} %" + ("*" if abs(e) > 1.96 * se else "")
+    """An error, % of the full-length mean; ``?`` where the reference's uncertainty leaves it
+    open whether it meets ±3 % (:func:`_against_target`)."""
+    return f"{100 * e:+.1f} %" + ("?" if _against_target(e, se) == "open" else "")
 
 
 def table() -> str:
@@ -404,8 +413,9 @@ def table() -> str:
                          f"± {100 * se:.1f} % ({len(v['full'])}; {v.get('full_within3', '')}) | {f3(v['record'])} | "
                          f"{f3(v['expected'])} | {' / '.join(_error_cell(e, se) for e in v['error'])} | "
                          f"{f3(v['upper95'])} |")
-    lines += ["", "| exposure | metric | cases within ±3 % | outside ±3 % by more than the reference's uncertainty "
-              "| full runs within ±3 % of their own mean | reference's s.e. |", "|---|---|---|---|---|---|"]
+    lines += ["", "| exposure | metric | within ±3 % | of them, by more than the reference's uncertainty | "
+              "outside ±3 %, by more than it | open (the reference's uncertainty straddles ±3 %) | "
+              "full runs within ±3 % of their own mean | reference's s.e. | ±3 % met |", "|---|---|---|---|---|---|---|---|---|"]
     for full_test in (True, False):
         ps = [p for p in data.get("pairs", []) if (p["exposure_s"] in FULL_SEEDS) == full_test]
         for m in METRICS:
@@ -413,11 +423,14 @@ def table() -> str:
             if not vs:
                 continue
             errs = [(e, v.get('full_se', np.nan)) for v in vs for e in v["error"]]
-            beyond = sum(abs(e) > 0.03 + 1.96 * se for e, se in errs)
-            lines.append(f"| {'the standard’s' if full_test else '10 min'} | {_SHORT.get(m, m)} | "
-                         f"{sum(abs(e) <= 0.03 for e, _ in errs)} / {len(errs)} | {beyond} | "
+            verdicts = [_against_target(e, se) for e, se in errs]
+            within = sum(abs(e) <= 0.03 for e, _ in errs)
+            lines.append(f"| {'the standard' if full_test else '10 min'} | {_SHORT.get(m, m)} | "
+                         f"{within} / {len(errs)} | {verdicts.count('in')} | {verdicts.count('out')} | "
+                         f"{verdicts.count('open')} | "
                          f"{sum(v.get('full_within3', 0) for v in vs)} / {sum(len(v['full']) for v in vs)} | "
-                         f"{100 * min(v.get('full_se', np.nan) for v in vs):.1f}–{100 * max(v.get('full_se', np.nan) for v in vs):.1f} % |")
+                         f"{100 * min(v.get('full_se', np.nan) for v in vs):.1f}–{100 * max(v.get('full_se', np.nan) for v in vs):.1f} % | "
+                         f"{'yes' if within == len(errs) else 'no'} |")
     lines += ["", "| pair | exposure | record used, s (seeds 0, 1, 2) | feasible, default input (seeds 0, 1, 2) "
               "| feasible, full length (seeds 100, …) | contradicted |", "|---|---|---|---|---|---|"]
     for p in data.get("pairs", []):
