@@ -141,7 +141,7 @@ def main(exposure_s: float | None = None, which=None) -> dict:
         runs = _stored_runs()[_full_key(name, exposure_s)]
         entry = {"pair": name, "exposure_s": exposure_s,
                  "record_s": [float(r["record_s"]) for r in short], "short_s": t_short,
-                 "full_s": float(np.mean([r.get("run_s", np.nan) for r in runs.values()])),
+                 "full_s": float(np.nanmean([r.get("run_s", np.nan) for r in runs.values()])),  # one run, s
                  "full_seeds": stored["seeds"], "metrics": {}, "feasible_default": [bool(r["feasible"]) for r in short],
                  "feasible_full": stored["feasible"],
                  "bases": sorted({r["duration_basis"] for r in short} | {"full"})}
