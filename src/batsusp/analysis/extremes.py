@@ -274,9 +274,9 @@ def _steady_maxima(w):
 _MAP_QUANTILE = 0.7
 _MAP_MIN_R2 = 0.8
 #: the fewest windows that fitted tail must hold for the law to give the expected peak (a record of
-#: about 10 min of CWV, 20 min of GB 38031 z on the validation pairs); below it the law's value
-#: scatters more than the ACER fit of the acceleration itself (docs/long_tests.md), and only raises
-#: the bound
+#: about 6 min of CWV z, 13-16 min of GB 38031 z on the validation pairs: the rows rerun on 960 s);
+#: below it the law's value scatters more than the ACER fit of the acceleration itself
+#: (docs/long_tests.md, "The peak acceleration of a stop contact"), and only raises the bound
 _MAP_MIN_TAIL = 1000
 
 
