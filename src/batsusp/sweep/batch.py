@@ -74,16 +74,18 @@ def srs_setup(sample_rate_hz: float):
     return freqs, analysis.srs_filter_bank(freqs, sample_rate_hz, SRS_Q), int(np.ceil(sample_rate_hz / freqs.min()))
 
 
-def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False, window: int = 0) -> kernel.Outputs:
+def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False, window: int = 0,
+              serial: bool = False) -> kernel.Outputs:
     """Integrate a batch under one input with every metric fused (:func:`kernel.sweep_batch`);
     entry d of each output is design d's. ``window`` > 0 keeps the metrics per window of that
-    many samples (``win_met``, ``win_pen_m``: :class:`batsusp.analysis.extremes.Exposure`)."""
+    many samples (``win_met``, ``win_pen_m``: :class:`batsusp.analysis.extremes.Exposure`);
+    ``serial`` runs the designs in turn on this thread (safe from many threads at once)."""
     freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
     d = batch.designs
     n_win = -(-inp.n // window) if window > 0 else 0
     out = kernel.Outputs.empty(d.x0.shape[0], freqs.size, d.bumps.shape[1], d.probes.shape[1],
                                inp.n if keep_history else 0, n_win)
-    kernel.sweep_batch(inp.accel_m_s2, inp.dt_s, coef, n_pad, d, out, window)
+    kernel.sweep_batch(inp.accel_m_s2, inp.dt_s, coef, n_pad, d, out, window, serial=serial)
     return out
 
 

@@ -13,7 +13,9 @@ completion order: each chunk's rows are a function of the plan and the index alo
 
 from __future__ import annotations
 
+import os
 import socket
+import threading
 from pathlib import Path
 from typing import Callable, Iterable, Protocol
 
@@ -64,6 +66,38 @@ class ChunkTask:
         return index, len(rows)
 
 
+_POOL: list = []  # the process's task pool, made on first use (task_pool)
+_POOL_LOCK = threading.Lock()
+
+
+def task_pool():
+    """The process's one thread pool for the tasks of a chunk with cores to spare (its
+    vibration runs, :func:`batsusp.sweep.vibration._schedule`), numba's thread count wide.
+
+    Made once and kept: its threads live as long as the process, so tasks never run on
+    threads made for one call. A task calls only the serial kernel (``sweep_batch(serial=True)``),
+    so no pool thread ever enters numba's threading layer: GNU OpenMP (numba's ``omp`` layer)
+    then never starts a team from a pool thread, and the ``workqueue`` layer, which aborts on
+    concurrent use from several threads, is never used from two at once. A forked child starts
+    without it (the parent's threads do not survive a fork) and makes its own.
+    """
+    with _POOL_LOCK:
+        if not _POOL:
+            from concurrent.futures import ThreadPoolExecutor
+
+            import numba
+
+            _POOL.append(ThreadPoolExecutor(numba.config.NUMBA_NUM_THREADS, thread_name_prefix="batsusp-task"))
+        return _POOL[0]
+
+
+def _forget_pool() -> None:
+    _POOL.clear()
+
+
+os.register_at_fork(after_in_child=_forget_pool)
+
+
 class Executor(Protocol):
     def map_chunks(self, task: Callable[[int], tuple[int, int]], todo: Iterable[int],
                    on_done: Callable[[int, int], None]) -> None: ...
@@ -85,10 +119,12 @@ class LocalExecutor:
     A sweep with fewer chunks than workers (a handful of designs, or one long test) would leave
     workers idle: each chunk then gets the idle workers' cores as threads of its own,
     ``workers // chunks`` each (numba's thread count in the chunk's thread). Its kernel calls
-    run their designs in parallel, one design per thread, its vibration runs in rounds
-    (:func:`batsusp.sweep.vibration._schedule`; one design's run, one trajectory, bounds a
-    round of three designs at 1.5× on two cores: docs/performance.md, "Small sweeps on several
-    cores").
+    run their designs in parallel, one design per thread, and its vibration runs go as tasks
+    on :func:`task_pool`, one run per task on the serial kernel, each isolator design's next
+    round (the variants whose probes show a stop engaging) as soon as its own runs are done
+    (:func:`batsusp.sweep.vibration._schedule`): three designs under a long record run their
+    six runs as six tasks on two cores instead of two rounds of three, which one design's run,
+    one trajectory, bounded at 1.5× (docs/performance.md, "Small sweeps on several cores").
     """
 
     def __init__(self, workers: int | None = None):

@@ -69,9 +69,10 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
             groups.setdefault(key, []).append(i)
         return list(groups.values())
 
-    def run(part) -> list:
-        """Simulate the runs ``part`` as one batch, fill ``results`` of the members they
-        settle; returns the members whose probes show another group engaging (to run again)."""
+    def run(part, serial: bool = False) -> list:
+        """Simulate the runs ``part`` as one batch (``serial``: on this thread alone, a task of
+        :func:`_schedule`), fill ``results`` of the members they settle; returns the members
+        whose probes show another group engaging (to run again)."""
         still = []
         reps, probes, maps = [], [], []
         for members in part:
@@ -96,7 +97,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
             maps.append(member_map)
         batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes,
                            substeps=[substeps[members[0]] for members in part])
-        r = run_batch(batch, inp, keep_history=stats, window=window)
+        r = run_batch(batch, inp, keep_history=stats, window=window, serial=serial)
         for k, members in enumerate(part):
             iso_db = st = None  # computed for the first member the run settles (none: not at all)
             labels = batch.arrays[k].bump_labels
@@ -126,26 +127,64 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                 results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, st, win)
         return still
 
-    _schedule(runs_of(range(n)), run, runs_of)
+    _schedule(runs_of(range(n)), run, runs_of, [(keys[i][0], substeps[i]) for i in range(n)])
     return results
 
 
-def _schedule(first: list, run, runs_of) -> None:
-    """Run ``first`` (lists of members) and what they lead to: ``run(part)`` simulates a list
-    of runs and returns the members to run again, ``runs_of(members)`` groups those into runs;
-    in rounds, :data:`VIB_BATCH` runs a batch, each batch one kernel call over numba's threads.
+def _schedule(first: list, run, runs_of, family: list) -> None:
+    """Run ``first`` (lists of members) and what they lead to: ``run(part, serial)`` simulates a
+    list of runs and returns the members to run again, ``runs_of(members)`` groups those into runs.
 
-    Running each run as a task on a thread of its own, an isolator design's next round as
-    soon as its own runs were done, measured 1.31–1.35× on two cores for three
-    designs, but a kernel called from a new thread pool per call aborted the process once in
-    a full test run (GNU OpenMP, numba's ``omp`` layer), so it was withdrawn
-    (docs/performance.md, "Small sweeps on several cores")."""
-    todo = first
-    while todo:
-        still = []
-        for start in range(0, len(todo), VIB_BATCH):
-            still += run(todo[start:start + VIB_BATCH])
-        todo = runs_of(still)
+    Runs share only within a family (``family[i]``: design i's isolator design and substeps, the
+    head of every run's key), so a family's next runs are grouped from its members left over
+    once all its runs of the round are done: the same runs as rounds over every design at once,
+    in any order (members sorted, so the representative of a run is too). On one thread
+    (numba's count in this thread, set by :class:`batsusp.sweep.LocalExecutor`) the runs go in
+    rounds, :data:`VIB_BATCH` a batch, each batch one call of the parallel kernel. On more, each
+    run is a task on the process's one pool (:func:`batsusp.sweep.executors.task_pool`), at most
+    that many at once, and each task runs the **serial** kernel (``serial=True``: no OpenMP team
+    is started from a pool thread); a family's next round starts as soon as its own runs are
+    done: three designs under a long record run as six tasks on two cores, not as two rounds of
+    three (docs/performance.md, "Small sweeps on several cores")."""
+    import numba
+
+    threads = numba.get_num_threads()
+    if threads <= 1:
+        todo = first
+        while todo:
+            still = []
+            for start in range(0, len(todo), VIB_BATCH):
+                still += run(todo[start:start + VIB_BATCH])
+            todo = runs_of(sorted(still))
+        return
+    from collections import deque
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    from .executors import task_pool
+
+    pool = task_pool()
+    ready = deque(first)
+    of: dict = {}  # future -> its family
+    open_runs: dict = {}  # family -> its runs in flight
+    left: dict = {}  # family -> members to run again once its runs in flight are done
+    try:
+        while ready or of:
+            while ready and len(of) < threads:
+                members = ready.popleft()
+                f = family[members[0]]
+                open_runs[f] = open_runs.get(f, 0) + 1
+                of[pool.submit(run, [members], True)] = f
+            done, _ = wait(list(of), return_when=FIRST_COMPLETED)
+            for fut in done:
+                f = of.pop(fut)
+                left.setdefault(f, []).extend(fut.result())
+                open_runs[f] -= 1
+                if open_runs[f] == 0 and left[f]:
+                    ready.extend(runs_of(sorted(left.pop(f))))
+    finally:  # a run that failed: the others still in flight finish before the error goes on
+        for fut in of:
+            fut.cancel()
+        wait(list(of))
 
 
 def _record_stats(hist_g, inp: TrayInput, input_psd, iso_hz, duration_s, sine: bool) -> dict:
