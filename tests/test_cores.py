@@ -159,35 +159,49 @@ def test_the_pool_is_one_and_its_threads_last(spied):
 @needs_two
 def test_a_family_goes_on_without_waiting_for_the_others():
     """:func:`batsusp.sweep.vibration._schedule` on two threads: family A's second run starts
-    while family B's first, twice as long, is still running (rounds over every family would
-    wait for it); at most two runs at once; every run as a serial task."""
+    while family B's first, three times as long, is still running (rounds over every family
+    would wait for it); the calls (the input's, then A's first run's statistics) are made on
+    the caller's thread beside the runs, not after them; never more than two runs at once,
+    every run a serial task on the pool, every call made once."""
     log, lock = [], threading.Lock()
-    length = {"a1": 0.1, "a2": 0.1, "b1": 0.3}
-    running = [0, 0]  # now, most
+    length = {"a1": 0.1, "a2": 0.3, "b1": 0.3}
+    now = {"runs": 0, "most": 0}
+    caller = threading.current_thread()
+
+    def stats(name):
+        def call():
+            assert threading.current_thread() is caller
+            log.append(("start", "stats " + name))
+            time.sleep(0.05)
+            log.append(("end", "stats " + name))
+        return call
 
     def run(part, serial=False):
         [members] = part
         name = members[0]
-        assert serial
+        assert serial and threading.current_thread().name.startswith("batsusp-task")
         with lock:
+            now["runs"] += 1
+            now["most"] = max(now["most"], now["runs"])
             log.append(("start", name))
-            running[0] += 1
-            running[1] = max(running)
         time.sleep(length[name])
         with lock:
             log.append(("end", name))
-            running[0] -= 1
-        return ["a2"] if name == "a1" else []
+            now["runs"] -= 1
+        return (["a2"] if name == "a1" else []), ([stats(name)] if name == "a1" else [])
 
     before = numba.get_num_threads()
     numba.set_num_threads(2)
     try:
-        vib._schedule([["a1"], ["b1"]], run, lambda members: [list(members)], {"a1": "A", "a2": "A", "b1": "B"})
+        vib._schedule([["a1"], ["b1"]], run, lambda members: [list(members)], {"a1": "A", "a2": "A", "b1": "B"},
+                      [stats("input")])
     finally:
         numba.set_num_threads(before)
     assert log.index(("start", "a2")) < log.index(("end", "b1"))
-    assert sorted(e for e in log if e[0] == "end") == [("end", "a1"), ("end", "a2"), ("end", "b1")]
-    assert running[1] == 2
+    assert log.index(("end", "stats input")) < log.index(("end", "a1"))  # beside the first runs
+    assert log.index(("end", "stats a1")) < log.index(("end", "b1"))  # beside the runs, not after them
+    assert sorted(e for e in log if e[0] == "end") == [("end", n) for n in ("a1", "a2", "b1", "stats a1", "stats input")]
+    assert now["most"] == 2
 
 
 @needs_two
@@ -201,7 +215,7 @@ def test_a_failing_run_fails_the_schedule_after_the_others_finish():
             raise RuntimeError("boom")
         time.sleep(0.2)
         log.append(name)
-        return []
+        return [], []
 
     before = numba.get_num_threads()
     numba.set_num_threads(2)

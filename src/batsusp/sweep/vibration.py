@@ -9,6 +9,8 @@ reuses that run exactly, the others are simulated in full.
 from __future__ import annotations
 
 import dataclasses
+import functools
+from collections import deque
 
 import numpy as np
 
@@ -48,7 +50,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     """
     n = len(designs)
     results = [None] * n
-    input_psd = _lazy(lambda: _input_psd(inp))  # on the first run that needs it (a task, beside another's kernel)
+    input_psd = _lazy(lambda: _input_psd(inp))  # every run's statistics need it: made first, beside the first runs
     iso_hz = sorted({d.requirements.isolation_hz for d in designs
                      if d.requirements is not None and d.requirements.needs_isolation})
     spectrum = input_spectrum(inp)
@@ -69,11 +71,12 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
             groups.setdefault(key, []).append(i)
         return list(groups.values())
 
-    def run(part, serial: bool = False) -> list:
+    def run(part, serial: bool = False):
         """Simulate the runs ``part`` as one batch (``serial``: on this thread alone, a task of
         :func:`_schedule`), fill ``results`` of the members they settle; returns the members
-        whose probes show another group engaging (to run again)."""
-        still = []
+        whose probes show another group engaging (to run again) and the work left on the runs
+        that settle members (their record statistics, :func:`finish`), as calls."""
+        still, later = [], []
         reps, probes, maps = [], [], []
         for members in part:
             d0 = designs[members[0]]
@@ -99,10 +102,10 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                            substeps=[substeps[members[0]] for members in part])
         r = run_batch(batch, inp, keep_history=stats, window=window, serial=serial)
         for k, members in enumerate(part):
-            iso_db = st = None  # computed for the first member the run settles (none: not at all)
             labels = batch.arrays[k].bump_labels
             rep_pen = dict(zip(labels, r.pen_max_m[k, : batch.n_bump[k]]))
             rep_col = {label: j for j, label in enumerate(labels)}
+            settled = []
             for m, (idx, eng, groups_of) in zip(members, maps[k]):
                 reach = r.probe_max_m[k, idx] if idx.size else np.zeros(0)
                 newly = {g for g, hit in zip(groups_of, reach > eng) if hit}
@@ -110,11 +113,6 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                     active[m] |= newly
                     still.append(m)
                     continue
-                if stats and st is None:
-                    with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
-                        iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
-                                                                         input_psd=input_psd()).db, np.nan)
-                    st = _record_stats(r.hist_g[k], inp, input_psd(), iso_hz, duration_s, sine)
                 pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
                 shared = len(members) > 1 or active[m] != set(designs[m].bumps)
                 win = None
@@ -124,73 +122,106 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                         if label in rep_col:
                             wp[:, j] = r.win_pen_m[k, :, rep_col[label]]
                     win = (r.win_met[k], wp, r.win_state[k])
-                results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, st, win)
-        return still
+                results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, None, shared, None, win)
+                settled.append(m)
+            if stats and settled:
+                later.append(functools.partial(finish, r.hist_g[k], settled))
+        return still, later
 
-    _schedule(runs_of(range(n)), run, runs_of, [(keys[i][0], substeps[i]) for i in range(n)])
+    def finish(hist_g, settled) -> None:
+        """The record statistics of one run (one response PSD for all of them), into the
+        results of the members it settled."""
+        f_in, p_in = input_psd()
+        _, p_out = analysis.psd(hist_g, inp.sample_rate_hz)
+        with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
+            iso_db = np.where(excited, analysis.isolation_from_psd(ISOLATION_HZ, f_in, p_in, p_out).db, np.nan)
+        st = _record_stats(hist_g, inp, f_in, p_in, p_out, iso_hz, duration_s, sine)
+        for m in settled:
+            a, met, srs, pen, _, shared, _, win = results[m]
+            results[m] = (a, met, srs, pen, iso_db, shared, st, win)
+
+    _schedule(runs_of(range(n)), run, runs_of, [(keys[i][0], substeps[i]) for i in range(n)],
+              [input_psd] if stats and n else [])
     return results
 
 
-def _schedule(first: list, run, runs_of, family: list) -> None:
+def _schedule(first: list, run, runs_of, family: list, calls=()) -> None:
     """Run ``first`` (lists of members) and what they lead to: ``run(part, serial)`` simulates a
-    list of runs and returns the members to run again, ``runs_of(members)`` groups those into runs.
+    list of runs and returns the members to run again and the calls left to make on the runs
+    (their record statistics), ``runs_of(members)`` groups members into runs; ``calls`` are
+    made too, first (the input's PSD, which every run's statistics read).
 
     Runs share only within a family (``family[i]``: design i's isolator design and substeps, the
     head of every run's key), so a family's next runs are grouped from its members left over
     once all its runs of the round are done: the same runs as rounds over every design at once,
-    in any order (members sorted, so the representative of a run is too). On one thread
+    in any order (members sorted, so a run's representative is the same too). On one thread
     (numba's count in this thread, set by :class:`batsusp.sweep.LocalExecutor`) the runs go in
-    rounds, :data:`VIB_BATCH` a batch, each batch one call of the parallel kernel. On more, each
-    run is a task on the process's one pool (:func:`batsusp.sweep.executors.task_pool`), at most
-    that many at once, and each task runs the **serial** kernel (``serial=True``: no OpenMP team
-    is started from a pool thread); a family's next round starts as soon as its own runs are
-    done: three designs under a long record run as six tasks on two cores, not as two rounds of
-    three (docs/performance.md, "Small sweeps on several cores")."""
+    rounds, :data:`VIB_BATCH` a batch, each batch one call of the parallel kernel, each call
+    made as it comes. On more, each run is a task on the process's one pool
+    (:func:`batsusp.sweep.executors.task_pool`), at most ``threads`` at once, calling the
+    **serial** kernel (``serial=True``: no pool thread enters numba's threading layer), and a
+    family's next round starts as soon as its own runs are done: three designs under a long
+    record run as six tasks on two cores, not as two rounds of three. The calls are made here,
+    on the caller's thread, beside the runs in flight rather than after the last one: they are
+    memory-bound numpy whose large temporaries cost about three times the CPU time on the
+    pool's threads as on the one thread that makes them all (docs/performance.md, "Small
+    sweeps on several cores")."""
     import numba
 
     threads = numba.get_num_threads()
+    calls = deque(calls)
     if threads <= 1:
         todo = first
+        while calls:
+            calls.popleft()()
         while todo:
             still = []
             for start in range(0, len(todo), VIB_BATCH):
-                still += run(todo[start:start + VIB_BATCH])
+                more, later = run(todo[start:start + VIB_BATCH])
+                for call in later:
+                    call()
+                still += more
             todo = runs_of(sorted(still))
         return
-    from collections import deque
     from concurrent.futures import FIRST_COMPLETED, wait
 
     from .executors import task_pool
 
     pool = task_pool()
-    ready = deque(first)
+    ready = deque(first)  # runs to start
     of: dict = {}  # future -> its family
     open_runs: dict = {}  # family -> its runs in flight
     left: dict = {}  # family -> members to run again once its runs in flight are done
     try:
-        while ready or of:
+        while ready or calls or of:
             while ready and len(of) < threads:
                 members = ready.popleft()
                 f = family[members[0]]
                 open_runs[f] = open_runs.get(f, 0) + 1
                 of[pool.submit(run, [members], True)] = f
-            done, _ = wait(list(of), return_when=FIRST_COMPLETED)
+            if calls:
+                calls.popleft()()
+                done = [fut for fut in of if fut.done()]
+            else:
+                done, _ = wait(list(of), return_when=FIRST_COMPLETED)
             for fut in done:
                 f = of.pop(fut)
-                left.setdefault(f, []).extend(fut.result())
+                more, later = fut.result()
+                calls.extend(later)
+                left.setdefault(f, []).extend(more)
                 open_runs[f] -= 1
                 if open_runs[f] == 0 and left[f]:
                     ready.extend(runs_of(sorted(left.pop(f))))
-    finally:  # a run that failed: the others still in flight finish before the error goes on
+    finally:  # a task or a call that failed: the tasks still in flight finish before the error goes on
         for fut in of:
             fut.cancel()
         wait(list(of))
 
 
-def _record_stats(hist_g, inp: TrayInput, input_psd, iso_hz, duration_s, sine: bool) -> dict:
+def _record_stats(hist_g, inp: TrayInput, f_hz, p_in, p_out, iso_hz, duration_s, sine: bool) -> dict:
     """RMS and expected peak of one response record (NaN for a sine, which has no Gaussian
     peaks to extrapolate), and its isolation at each of ``iso_hz`` (NaN on the axes the input
-    does not excite)."""
+    does not excite) from the input's and the record's PSDs ``p_in``, ``p_out`` on ``f_hz``."""
     out = record_statistics(hist_g, inp.sample_rate_hz, duration_s)
     if sine:
         out = {k: np.full(3, np.nan) for k in out}
@@ -198,7 +229,7 @@ def _record_stats(hist_g, inp: TrayInput, input_psd, iso_hz, duration_s, sine: b
     out["isolation_db"] = {}
     for f in iso_hz:
         with np.errstate(divide="ignore", invalid="ignore"):
-            db = analysis.isolation_at(f, None, hist_g, inp.sample_rate_hz, input_psd=input_psd).db
+            db = analysis.isolation_from_psd(f, f_hz, p_in, p_out).db
         out["isolation_db"][f] = np.where(excited, db, np.nan)
     return out
 
