@@ -1,15 +1,20 @@
-"""Every core busy on a small sweep (issue 18): ``python benchmarks/cores.py [--length-s S] [--designs N]``.
+"""Every core busy on a small sweep (issue 18): ``python benchmarks/cores.py [--length-s S] [--designs N] [--cold]``.
 
 ``benchmarks/configs/long3.yaml`` (three designs under one long MIL-STD-810H CWV record in the
 time domain; ``--designs 2`` keeps the first two damping values, ``--length-s`` sets the record)
 swept by :func:`batsusp.run_sweep` on 1 worker and on 2, alternating, best of ``--repeats``, in
 one process, compile excluded (a short warm-up sweep first). One chunk: with fewer chunks than
 workers the chunk takes the idle cores (:class:`batsusp.sweep.LocalExecutor`), its vibration
-runs as tasks on them (:func:`batsusp.sweep.vibration._schedule`). The rows of 1 and 2 workers
-are compared (equal in every column). Then the ceiling: the kernel alone on two designs in one
-batch on 1 and 2 threads (perfectly parallel work: what the machine gives a second core at the
-time). Prints the table with the load average (1 min) before and after each case; writes
-``benchmarks/results_cores.json``.
+runs go as tasks on the process's one pool, each on the serial kernel
+(:func:`batsusp.sweep.vibration._schedule`). The rows of 1 and 2 workers are compared (equal in
+every column), and the process CPU time of each sweep is kept beside its wall time (on a
+shared machine the CPU a job gets can be the same whatever its thread count: then only the CPU
+column says whether the second worker added work). Then the ceiling: the kernel alone on two
+designs in one batch on 1 and 2 threads (perfectly parallel work: what the machine gives a
+second core at the time). ``--cold`` also times the kernels' first calls in a fresh process
+with an empty numba cache (``NUMBA_CACHE_DIR``): the parallel kernel, then the serial one (the
+compile the task path adds). Prints the table with the load average (1 min) before and after
+each case; writes ``benchmarks/results_cores.json``.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -71,6 +77,31 @@ def _ceiling(tmp: Path, repeats: int) -> dict:
             "speedup": min(times[1]) / min(times[2])}
 
 
+_COLD = """
+import sys, time
+from batsusp.model.design import stiffness_set_for
+from batsusp.sweep import make_batch, plan_sweep, run_batch
+plan = plan_sweep(sys.argv[1])
+inp, designs = plan.inputs[0], plan.space.designs(0, 2)
+batch = make_batch(designs, [stiffness_set_for(d, inp.kind) for d in designs])
+for serial in (False, True):
+    t0 = time.perf_counter()
+    run_batch(batch, inp, serial=serial)
+    print(time.perf_counter() - t0)
+"""
+
+
+def _cold(tmp: Path) -> dict:
+    """Seconds of the first call of the parallel kernel, then of the serial one, in a fresh
+    process with an empty numba cache (the parallel one compiles everything it calls; the
+    serial one's is the compile that the task path adds)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp / "numba-cache")}
+    out = subprocess.run([sys.executable, "-c", _COLD, str(_config(tmp, 2.0, 2))], env=env, capture_output=True,
+                         text=True, check=True)
+    par, ser = (float(x) for x in out.stdout.split())
+    return {"parallel_first_call_s": par, "serial_first_call_s": ser, "load_average_1min": os.getloadavg()[0]}
+
+
 def _same(x, y) -> bool:
     if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
         x, y = np.asarray(x), np.asarray(y)
@@ -89,6 +120,7 @@ def main(argv=None):
     ap.add_argument("--length-s", type=float, default=300.0)
     ap.add_argument("--designs", type=int, nargs="+", default=[3, 2])
     ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--cold", action="store_true", help="also time the kernels' cold compile (minutes)")
     args = ap.parse_args(argv)
     res = {"machine": machine(), "config": str(CONFIG.relative_to(ROOT)), "length_s": args.length_s, "cases": []}
     with tempfile.TemporaryDirectory() as d:
@@ -97,30 +129,39 @@ def main(argv=None):
         run_sweep(_config(tmp, 2.0, 2), tmp / "warm2", workers=2)
         for n in args.designs:
             cfg = _config(tmp, args.length_s, n)
-            times = {1: [], 2: []}
+            times, cpu = {1: [], 2: []}, {1: [], 2: []}
             load = [os.getloadavg()[0]]
             for r in range(args.repeats):
                 for w in (1, 2):
-                    t0 = time.perf_counter()
+                    t0, c0 = time.perf_counter(), time.process_time()
                     run_sweep(cfg, tmp / f"out-{n}-{w}-{r}", workers=w)
                     times[w].append(time.perf_counter() - t0)
+                    cpu[w].append(time.process_time() - c0)
             load.append(os.getloadavg()[0])
             case = {"designs": n, "seconds_1_worker": min(times[1]), "seconds_2_workers": min(times[2]),
-                    "runs_s": times, "speedup": min(times[1]) / min(times[2]),
+                    "runs_s": times, "cpu_s": cpu, "speedup": min(times[1]) / min(times[2]),
                     "load_average_1min": {"start": load[0], "end": load[1]},
                     "rows_equal": _same_rows(tmp / f"out-{n}-1-0", tmp / f"out-{n}-2-0")}
             res["cases"].append(case)
         res["ceiling"] = _ceiling(tmp, args.repeats)
+        if args.cold:
+            res["cold_compile"] = _cold(tmp)
     (ROOT / "benchmarks" / "results_cores.json").write_text(json.dumps(res, indent=1))
     print(f"{res['machine']}; a {args.length_s:g}-s record, best of {args.repeats}")
-    print(f"{'designs':>7s} {'1 worker (s)':>13s} {'2 workers (s)':>14s} {'speedup':>8s} {'load':>11s} {'rows equal':>10s}")
+    print(f"{'designs':>7s} {'1 worker (s)':>13s} {'2 workers (s)':>14s} {'speedup':>8s} {'CPU 1 / 2 (s)':>14s} "
+          f"{'load':>11s} {'rows equal':>10s}")
     for c in res["cases"]:
         ld = c["load_average_1min"]
         print(f"{c['designs']:7d} {c['seconds_1_worker']:13.2f} {c['seconds_2_workers']:14.2f} {c['speedup']:7.2f}× "
-              f"{ld['start']:5.2f}–{ld['end']:<5.2f} {str(c['rows_equal']):>10s}")
+              f"{min(c['cpu_s'][1]):6.2f} / {min(c['cpu_s'][2]):<6.2f} {ld['start']:5.2f}–{ld['end']:<5.2f} "
+              f"{str(c['rows_equal']):>10s}")
     c = res["ceiling"]
     print(f"ceiling: the kernel alone, 2 designs in one batch, 1 thread {c['seconds_1_thread']:.2f} s, "
           f"2 threads {c['seconds_2_threads']:.2f} s: {c['speedup']:.2f}× (what this machine gives a second core now)")
+    if "cold_compile" in res:
+        c = res["cold_compile"]
+        print(f"cold compile (empty numba cache): the parallel kernel's first call {c['parallel_first_call_s']:.1f} s, "
+              f"then the serial one's {c['serial_first_call_s']:.1f} s (load {c['load_average_1min']:.2f})")
     return res
 
 

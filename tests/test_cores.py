@@ -19,7 +19,7 @@ import pytest
 
 from batsusp.model import kernel
 from batsusp.model.design import stiffness_set_for
-from batsusp.sweep import evaluate_designs, executors, make_batch, plan_sweep, run_batch, vibration as vib
+from batsusp.sweep import evaluate_designs, make_batch, plan_sweep, run_batch, vibration as vib
 
 from conftest import TESTS
 
@@ -148,10 +148,10 @@ def test_the_pool_is_one_and_its_threads_last(spied):
     designs, inputs = _small()
     _rows(designs[:4], inputs, 2)
     first = {c[2] for c in spied}
-    pool = executors.task_pool()
+    pool = vib._task_pool()
     spied.clear()
     _rows(designs[:4], inputs, 2)
-    assert executors.task_pool() is pool
+    assert vib._task_pool() is pool
     assert {c[2] for c in spied} <= set(pool._threads) and first <= set(pool._threads)
     assert len(pool._threads) <= numba.config.NUMBA_NUM_THREADS
 

@@ -13,9 +13,7 @@ completion order: each chunk's rows are a function of the plan and the index alo
 
 from __future__ import annotations
 
-import os
 import socket
-import threading
 from pathlib import Path
 from typing import Callable, Iterable, Protocol
 
@@ -66,38 +64,6 @@ class ChunkTask:
         return index, len(rows)
 
 
-_POOL: list = []  # the process's task pool, made on first use (task_pool)
-_POOL_LOCK = threading.Lock()
-
-
-def task_pool():
-    """The process's one thread pool for the tasks of a chunk with cores to spare (its
-    vibration runs, :func:`batsusp.sweep.vibration._schedule`), numba's thread count wide.
-
-    Made once and kept: its threads live as long as the process, so tasks never run on
-    threads made for one call. A task calls only the serial kernel (``sweep_batch(serial=True)``),
-    so no pool thread ever enters numba's threading layer: GNU OpenMP (numba's ``omp`` layer)
-    then never starts a team from a pool thread, and the ``workqueue`` layer, which aborts on
-    concurrent use from several threads, is never used from two at once. A forked child starts
-    without it (the parent's threads do not survive a fork) and makes its own.
-    """
-    with _POOL_LOCK:
-        if not _POOL:
-            from concurrent.futures import ThreadPoolExecutor
-
-            import numba
-
-            _POOL.append(ThreadPoolExecutor(numba.config.NUMBA_NUM_THREADS, thread_name_prefix="batsusp-task"))
-        return _POOL[0]
-
-
-def _forget_pool() -> None:
-    _POOL.clear()
-
-
-os.register_at_fork(after_in_child=_forget_pool)
-
-
 class Executor(Protocol):
     def map_chunks(self, task: Callable[[int], tuple[int, int]], todo: Iterable[int],
                    on_done: Callable[[int, int], None]) -> None: ...
@@ -120,7 +86,7 @@ class LocalExecutor:
     workers idle: each chunk then gets the idle workers' cores as threads of its own,
     ``workers // chunks`` each (numba's thread count in the chunk's thread). Its kernel calls
     run their designs in parallel, one design per thread, and its vibration runs go as tasks
-    on :func:`task_pool`, one run per task on the serial kernel, each isolator design's next
+    on the process's one task pool, one run per task on the serial kernel, each isolator design's next
     round (the variants whose probes show a stop engaging) as soon as its own runs are done
     (:func:`batsusp.sweep.vibration._schedule`): three designs under a long record run their
     six runs as six tasks on two cores instead of two rounds of three, which one design's run,

@@ -10,8 +10,12 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import os
+import threading
 from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 
+import numba
 import numpy as np
 
 from ..analysis import signals as analysis
@@ -158,7 +162,7 @@ def _schedule(first: list, run, runs_of, family: list, calls=()) -> None:
     (numba's count in this thread, set by :class:`batsusp.sweep.LocalExecutor`) the runs go in
     rounds, :data:`VIB_BATCH` a batch, each batch one call of the parallel kernel, each call
     made as it comes. On more, each run is a task on the process's one pool
-    (:func:`batsusp.sweep.executors.task_pool`), at most ``threads`` at once, calling the
+    (:func:`_task_pool`), at most ``threads`` at once, calling the
     **serial** kernel (``serial=True``: no pool thread enters numba's threading layer), and a
     family's next round starts as soon as its own runs are done: three designs under a long
     record run as six tasks on two cores, not as two rounds of three. The calls are made here,
@@ -166,8 +170,6 @@ def _schedule(first: list, run, runs_of, family: list, calls=()) -> None:
     memory-bound numpy whose large temporaries cost about three times the CPU time on the
     pool's threads as on the one thread that makes them all (docs/performance.md, "Small
     sweeps on several cores")."""
-    import numba
-
     threads = numba.get_num_threads()
     calls = deque(calls)
     if threads <= 1:
@@ -185,9 +187,7 @@ def _schedule(first: list, run, runs_of, family: list, calls=()) -> None:
         return
     from concurrent.futures import FIRST_COMPLETED, wait
 
-    from .executors import task_pool
-
-    pool = task_pool()
+    pool = _task_pool()
     ready = deque(first)  # runs to start
     of: dict = {}  # future -> its family
     open_runs: dict = {}  # family -> its runs in flight
@@ -216,6 +216,35 @@ def _schedule(first: list, run, runs_of, family: list, calls=()) -> None:
         for fut in of:
             fut.cancel()
         wait(list(of))
+
+
+_POOL: list = []  # the process's task pool, made on first use (_task_pool)
+_POOL_LOCK = threading.Lock()
+
+
+def _task_pool() -> ThreadPoolExecutor:
+    """The process's one thread pool for the vibration runs of a chunk with cores to spare
+    (:func:`_schedule`), numba's thread count wide.
+
+    Made once and kept: its threads live as long as the process, so no task runs on a thread
+    made for one call. A task calls only the serial kernel (``sweep_batch(serial=True)``), so
+    no pool thread ever enters numba's threading layer: under GNU OpenMP (the ``omp`` layer) no
+    team is started from a pool thread, and the ``workqueue`` layer, which aborts when two
+    threads use it at once, is never reached from the pool (docs/performance.md, "Small sweeps
+    on several cores"). A forked child starts without it (the parent's threads do not survive
+    a fork) and makes its own.
+    """
+    with _POOL_LOCK:
+        if not _POOL:
+            _POOL.append(ThreadPoolExecutor(numba.config.NUMBA_NUM_THREADS, thread_name_prefix="batsusp-task"))
+        return _POOL[0]
+
+
+def _forget_pool() -> None:
+    _POOL.clear()
+
+
+os.register_at_fork(after_in_child=_forget_pool)
 
 
 def _record_stats(hist_g, inp: TrayInput, f_hz, p_in, p_out, iso_hz, duration_s, sine: bool) -> dict:
