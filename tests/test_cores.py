@@ -228,8 +228,8 @@ def test_a_failing_run_fails_the_schedule_after_the_others_finish():
 
 
 def _stress(sweeps: int, threads: int = 4) -> int:
-    """``sweeps`` task sweeps of the small space's vibration input (a fifth of its record, 8
-    designs each), ``threads`` at a time from threads of their own, each with numba's 2 threads
+    """``sweeps`` task sweeps of the small space's vibration input (a fifth of its record, 9
+    designs, 15 runs each), ``threads`` at a time from threads of their own, each with numba's 2 threads
     (so each schedules its runs as tasks on the one pool), while this thread keeps calling the
     parallel kernel on 2 threads; every result checked against the one-thread one. Returns the
     task sweeps done."""

@@ -166,9 +166,8 @@ def _schedule(first: list, run, runs_of, family: list, calls=()) -> None:
     **serial** kernel (``serial=True``: no pool thread enters numba's threading layer), and a
     family's next round starts as soon as its own runs are done: three designs under a long
     record run as six tasks on two cores, not as two rounds of three. The calls are made here,
-    on the caller's thread, beside the runs in flight rather than after the last one: they are
-    memory-bound numpy whose large temporaries cost about three times the CPU time on the
-    pool's threads as on the one thread that makes them all (docs/performance.md, "Small
+    on the caller's thread (idle otherwise), beside the runs in flight: they take no run's
+    place in the pool, and do not all wait for the last run (docs/performance.md, "Small
     sweeps on several cores")."""
     threads = numba.get_num_threads()
     calls = deque(calls)
