@@ -11,7 +11,8 @@ every column), and the process CPU time of each sweep is kept beside its wall ti
 shared machine the CPU a job gets can be the same whatever its thread count: then only the CPU
 column says whether the second worker added work). Then the ceiling: the kernel alone on two
 designs in one batch on 1 and 2 threads (perfectly parallel work: what the machine gives a
-second core at the time). ``--cold`` also times the kernels' first calls in a fresh process
+second core at the time). ``--log`` also logs one sweep on each worker count: every vibration
+kernel call and every PSD with its thread, start, end and thread CPU time. ``--cold`` also times the kernels' first calls in a fresh process
 with an empty numba cache (``NUMBA_CACHE_DIR``): the parallel kernel, then the serial one (the
 compile the task path adds). Prints the table with the load average (1 min) before and after
 each case; writes ``benchmarks/results_cores.json``.
@@ -102,6 +103,40 @@ def _cold(tmp: Path) -> dict:
     return {"parallel_first_call_s": par, "serial_first_call_s": ser, "load_average_1min": os.getloadavg()[0]}
 
 
+def _log(cfg: Path, tmp: Path) -> dict:
+    """One sweep of ``cfg`` on 1 worker and on 2 with every vibration kernel call and every PSD
+    logged: (thread, start and end s from the sweep's start, CPU s of the thread meanwhile)."""
+    import threading
+
+    from batsusp.sweep import vibration
+
+    events = []
+    t0 = [0.0]
+
+    def logged(what, func):
+        def call(*args, **kw):
+            start, cpu = time.perf_counter(), time.thread_time()
+            out = func(*args, **kw)
+            events.append({"what": what, "thread": threading.current_thread().name, "start_s": start - t0[0],
+                           "end_s": time.perf_counter() - t0[0], "cpu_s": time.thread_time() - cpu})
+            return out
+        return call
+
+    real = vibration.run_batch, vibration.analysis.psd
+    vibration.run_batch, vibration.analysis.psd = logged("kernel", real[0]), logged("psd", real[1])
+    out = {}
+    try:
+        for w in (1, 2):
+            events.clear()
+            t0[0], c0 = time.perf_counter(), time.process_time()
+            run_sweep(cfg, tmp / f"log-{w}", workers=w)
+            out[w] = {"wall_s": time.perf_counter() - t0[0], "cpu_s": time.process_time() - c0,
+                      "events": sorted(events, key=lambda e: e["start_s"])}
+    finally:
+        vibration.run_batch, vibration.analysis.psd = real
+    return out
+
+
 def _same(x, y) -> bool:
     if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
         x, y = np.asarray(x), np.asarray(y)
@@ -121,6 +156,7 @@ def main(argv=None):
     ap.add_argument("--designs", type=int, nargs="+", default=[3, 2])
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--cold", action="store_true", help="also time the kernels' cold compile (minutes)")
+    ap.add_argument("--log", action="store_true", help="also log one sweep's kernel calls and PSDs per thread")
     args = ap.parse_args(argv)
     res = {"machine": machine(), "config": str(CONFIG.relative_to(ROOT)), "length_s": args.length_s, "cases": []}
     with tempfile.TemporaryDirectory() as d:
@@ -144,6 +180,8 @@ def main(argv=None):
                     "rows_equal": _same_rows(tmp / f"out-{n}-1-0", tmp / f"out-{n}-2-0")}
             res["cases"].append(case)
         res["ceiling"] = _ceiling(tmp, args.repeats)
+        if args.log:
+            res["log"] = _log(_config(tmp, args.length_s, args.designs[0]), tmp)
         if args.cold:
             res["cold_compile"] = _cold(tmp)
     (ROOT / "benchmarks" / "results_cores.json").write_text(json.dumps(res, indent=1))
@@ -158,6 +196,10 @@ def main(argv=None):
     c = res["ceiling"]
     print(f"ceiling: the kernel alone, 2 designs in one batch, 1 thread {c['seconds_1_thread']:.2f} s, "
           f"2 threads {c['seconds_2_threads']:.2f} s: {c['speedup']:.2f}× (what this machine gives a second core now)")
+    for w, lg in res.get("log", {}).items():
+        print(f"log, {res['cases'][0]['designs']} designs on {w} worker(s): {lg['wall_s']:.2f} s, {lg['cpu_s']:.2f} s CPU")
+        for e in lg["events"]:
+            print(f"  {e['thread']:>16s} {e['what']:6s} {e['start_s']:7.2f}–{e['end_s']:<7.2f} s  CPU {e['cpu_s']:5.2f} s")
     if "cold_compile" in res:
         c = res["cold_compile"]
         print(f"cold compile (empty numba cache): the parallel kernel's first call {c['parallel_first_call_s']:.1f} s, "

@@ -162,7 +162,8 @@ def _schedule(first: list, run, runs_of, family: list, calls=()) -> None:
     (numba's count in this thread, set by :class:`batsusp.sweep.LocalExecutor`) the runs go in
     rounds, :data:`VIB_BATCH` a batch, each batch one call of the parallel kernel, each call
     made as it comes. On more, each run is a task on the process's one pool
-    (:func:`_task_pool`), at most ``threads`` at once, calling the
+    (:func:`_task_pool`), ``threads`` of them in flight and one queued in the pool (a pool
+    thread that finishes one starts it while this thread makes a call), each calling the
     **serial** kernel (``serial=True``: no pool thread enters numba's threading layer), and a
     family's next round starts as soon as its own runs are done: three designs under a long
     record run as six tasks on two cores, not as two rounds of three. The calls are made here,
@@ -193,7 +194,7 @@ def _schedule(first: list, run, runs_of, family: list, calls=()) -> None:
     left: dict = {}  # family -> members to run again once its runs in flight are done
     try:
         while ready or calls or of:
-            while ready and len(of) < threads:
+            while ready and len(of) <= threads:  # one queued ahead: a thread done starts it at once
                 members = ready.popleft()
                 f = family[members[0]]
                 open_runs[f] = open_runs.get(f, 0) + 1
