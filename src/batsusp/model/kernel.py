@@ -1037,8 +1037,7 @@ def _close_window(met, wm, pen_max, wpen, win_met, win_pen, win_state, x, n_win)
     return n_win + 1
 
 
-def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bool = True, last: bool = True,
-                serial: bool = False):
+def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bool = True, last: bool = True):
     """Integrate every design of a padded batch under one input, every sweep metric fused in.
 
     Parameters
@@ -1062,11 +1061,6 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bo
         Whether ``u`` starts and ends the input: a long input runs block by block, each block
         continuing from the state the one before left in ``out`` (:func:`_run_design`); a block
         that is not the last ends with the next block's first sample.
-    serial : bool
-        Run the designs one after another on the calling thread (:func:`_sweep_batch_serial`,
-        the same code compiled without ``parallel``): no threading layer is entered, so it is safe
-        to call from many Python threads at once (the vibration runs as tasks,
-        :func:`batsusp.sweep.vibration._schedule`).
 
     Notes
     -----
@@ -1076,7 +1070,7 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bo
     spread over numba's threads; the kernel releases the GIL, so another Python thread can
     prepare the next batch meanwhile.
     """
-    (_sweep_batch_serial if serial else _sweep_batch)(u, dt, srs_coef, n_pad, *designs, *out, window, first, last)
+    _sweep_batch(u, dt, srs_coef, n_pad, *designs, *out, window, first, last)
 
 
 @njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
@@ -1100,19 +1094,3 @@ def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_
 
 
 sweep_batch.kernel = _sweep_batch  # the compiled function behind the wrapper (cache_is_warm reads it)
-
-
-def _renamed(func, name: str):
-    """A copy of the Python function ``func`` under ``name``: numba's cache index is keyed by the
-    function's qualified name and signature, not by its options, so a second dispatcher with other
-    options over the same function would load the first one's machine code (numba issue 6845)."""
-    import types
-
-    copy = types.FunctionType(func.__code__, func.__globals__, name, func.__defaults__, func.__closure__)
-    copy.__qualname__, copy.__doc__ = name, func.__doc__
-    return copy
-
-
-#: :func:`_sweep_batch` compiled without ``parallel`` (its ``prange`` runs as ``range``): the designs in
-#: turn on the calling thread, and no OpenMP team is ever started from it (``sweep_batch(serial=True)``)
-_sweep_batch_serial = njit(cache=True, nogil=True, fastmath=FAST)(_renamed(_sweep_batch.py_func, "_sweep_batch_serial"))

@@ -85,12 +85,10 @@ class LocalExecutor:
     A sweep with fewer chunks than workers (a handful of designs, or one long test) would leave
     workers idle: each chunk then gets the idle workers' cores as threads of its own,
     ``workers // chunks`` each (numba's thread count in the chunk's thread). Its kernel calls
-    run their designs in parallel, one design per thread, and its vibration runs go as tasks
-    on the process's one task pool, one run per task on the serial kernel, each isolator design's next
-    round (the variants whose probes show a stop engaging) as soon as its own runs are done
-    (:func:`batsusp.sweep.vibration._schedule`): three designs under a long record run their
-    six runs as six tasks on two cores instead of two rounds of three, which one design's run,
-    one trajectory, bounded at 1.5× (docs/performance.md, "Small sweeps on several cores").
+    run their designs in parallel, one design per thread, its vibration runs in rounds
+    (:func:`batsusp.sweep.vibration._schedule`; one design's run, one trajectory, bounds a
+    round of three designs at 1.5× on two cores: docs/performance.md, "Small sweeps on several
+    cores").
     """
 
     def __init__(self, workers: int | None = None):

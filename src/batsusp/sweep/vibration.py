@@ -9,20 +9,14 @@ reuses that run exactly, the others are simulated in full.
 from __future__ import annotations
 
 import dataclasses
-import functools
-import os
-import threading
-from collections import deque
-from concurrent.futures import ThreadPoolExecutor
 
-import numba
 import numpy as np
 
 from ..analysis import signals as analysis
 from ..analysis.frequency import input_spectrum, record_statistics
 from ..inputs.records import TrayInput
 from ..model import geometry, kernel
-from .batch import make_batch, run_batch
+from .batch import make_batch, run_batch, snapshot
 
 #: the cells' resonance, where the sweep reports the isolation (dB per axis)
 ISOLATION_HZ = 35.0
@@ -31,7 +25,7 @@ VIB_BATCH = 16
 
 
 def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: int = 0, active=None,
-                      stats: bool = True):
+                      stats: bool = True, resume=None):
     """Vibration metrics with as few 60-s runs as the physics allows (exact).
 
     Bump stops exert no force until engaged, so a design's run equals a run with only the stop
@@ -45,16 +39,19 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     groups design i's shared run starts with (default none; a group its run is known to touch
     saves a round; any set is exact, the probes add what it misses). ``stats`` False leaves
     ``isolation_35hz_db`` and ``stats`` None (the step check's reruns of a shock or a stretch).
+    ``resume[i]``: a snapshot design i's run continues from (:func:`batsusp.sweep.batch.run_batch`;
+    all at one sample, and designs whose runs share must have equal snapshots: a part of ``keys``).
 
     Returns per design ``(arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats,
     windows)``, ``stats`` the record's :func:`batsusp.analysis.frequency.record_statistics` (the
     expected peak over the input's full test) and ``isolation_db`` {Hz: (3,) dB} at the
-    requirements' frequencies; ``windows`` None, or ``(win_met, win_pen_m, win_state)`` (the
-    design's kernel windows, its stop elements' penetrations in the order of its own arrays).
+    requirements' frequencies; ``windows`` None, or ``(win_met, win_pen_m, win_state, snapshot)`` (the
+    design's kernel windows, its stop elements' penetrations in the order of its own arrays, and
+    :func:`batsusp.sweep.batch.snapshot` of its run).
     """
     n = len(designs)
     results = [None] * n
-    input_psd = _lazy(lambda: _input_psd(inp))  # every run's statistics need it: made first, beside the first runs
+    input_psd = _lazy(lambda: _input_psd(inp))  # on the first run that needs it (a task, beside another's kernel)
     iso_hz = sorted({d.requirements.isolation_hz for d in designs
                      if d.requirements is not None and d.requirements.needs_isolation})
     spectrum = input_spectrum(inp)
@@ -75,12 +72,10 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
             groups.setdefault(key, []).append(i)
         return list(groups.values())
 
-    def run(part, serial: bool = False):
-        """Simulate the runs ``part`` as one batch (``serial``: on this thread alone, a task of
-        :func:`_schedule`), fill ``results`` of the members they settle; returns the members
-        whose probes show another group engaging (to run again) and the work left on the runs
-        that settle members (their record statistics, :func:`finish`), as calls."""
-        still, later = [], []
+    def run(part) -> list:
+        """Simulate the runs ``part`` as one batch, fill ``results`` of the members they
+        settle; returns the members whose probes show another group engaging (to run again)."""
+        still = []
         reps, probes, maps = [], [], []
         for members in part:
             d0 = designs[members[0]]
@@ -104,12 +99,13 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
             maps.append(member_map)
         batch = make_batch(reps, [sets[members[0]] for members in part], probes=probes,
                            substeps=[substeps[members[0]] for members in part])
-        r = run_batch(batch, inp, keep_history=stats, window=window, serial=serial)
+        r = run_batch(batch, inp, keep_history=stats, window=window,
+                      resume=None if resume is None else [resume[members[0]] for members in part])
         for k, members in enumerate(part):
+            iso_db = st = None  # computed for the first member the run settles (none: not at all)
             labels = batch.arrays[k].bump_labels
             rep_pen = dict(zip(labels, r.pen_max_m[k, : batch.n_bump[k]]))
             rep_col = {label: j for j, label in enumerate(labels)}
-            settled = []
             for m, (idx, eng, groups_of) in zip(members, maps[k]):
                 reach = r.probe_max_m[k, idx] if idx.size else np.zeros(0)
                 newly = {g for g, hit in zip(groups_of, reach > eng) if hit}
@@ -117,6 +113,13 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                     active[m] |= newly
                     still.append(m)
                     continue
+                if stats and st is None:  # one response PSD for the 35-Hz isolation and every requirement's
+                    f_in, p_in = input_psd()
+                    _, p_out = analysis.psd(r.hist_g[k], inp.sample_rate_hz)
+                    with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
+                        iso_db = np.where(excited, analysis.isolation_from_psd(ISOLATION_HZ, f_in, p_in, p_out).db,
+                                          np.nan)
+                    st = _record_stats(r.hist_g[k], inp, f_in, p_in, p_out, iso_hz, duration_s, sine)
                 pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
                 shared = len(members) > 1 or active[m] != set(designs[m].bumps)
                 win = None
@@ -125,126 +128,31 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                     for j, label in enumerate(full[m].bump_labels):
                         if label in rep_col:
                             wp[:, j] = r.win_pen_m[k, :, rep_col[label]]
-                    win = (r.win_met[k], wp, r.win_state[k])
-                results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, None, shared, None, win)
-                settled.append(m)
-            if stats and settled:
-                later.append(functools.partial(finish, r.hist_g[k], settled))
-        return still, later
+                    win = (r.win_met[k], wp, r.win_state[k], snapshot(r, k))
+                results[m] = (full[m], r.metrics[k], r.srs_peak_g[k], pen, iso_db, shared, st, win)
+        return still
 
-    def finish(hist_g, settled) -> None:
-        """The record statistics of one run (one response PSD for all of them), into the
-        results of the members it settled."""
-        f_in, p_in = input_psd()
-        _, p_out = analysis.psd(hist_g, inp.sample_rate_hz)
-        with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
-            iso_db = np.where(excited, analysis.isolation_from_psd(ISOLATION_HZ, f_in, p_in, p_out).db, np.nan)
-        st = _record_stats(hist_g, inp, f_in, p_in, p_out, iso_hz, duration_s, sine)
-        for m in settled:
-            a, met, srs, pen, _, shared, _, win = results[m]
-            results[m] = (a, met, srs, pen, iso_db, shared, st, win)
-
-    _schedule(runs_of(range(n)), run, runs_of, [(keys[i][0], substeps[i]) for i in range(n)],
-              [input_psd] if stats and n else [])
+    _schedule(runs_of(range(n)), run, runs_of)
     return results
 
 
-def _schedule(first: list, run, runs_of, family: list, calls=()) -> None:
-    """Run ``first`` (lists of members) and what they lead to: ``run(part, serial)`` simulates a
-    list of runs and returns the members to run again and the calls left to make on the runs
-    (their record statistics), ``runs_of(members)`` groups members into runs; ``calls`` are
-    made too, first (the input's PSD, which every run's statistics read).
+def _schedule(first: list, run, runs_of) -> None:
+    """Run ``first`` (lists of members) and what they lead to: ``run(part)`` simulates a list
+    of runs and returns the members to run again, ``runs_of(members)`` groups those into runs;
+    in rounds, :data:`VIB_BATCH` runs a batch, each batch one kernel call over numba's threads.
 
-    Runs share only within a family (``family[i]``: design i's isolator design and substeps, the
-    head of every run's key), so a family's next runs are grouped from its members left over
-    once all its runs of the round are done: the same runs as rounds over every design at once,
-    in any order (members sorted, so a run's representative is the same too). On one thread
-    (numba's count in this thread, set by :class:`batsusp.sweep.LocalExecutor`) the runs go in
-    rounds, :data:`VIB_BATCH` a batch, each batch one call of the parallel kernel, each call
-    made as it comes. On more, each run is a task on the process's one pool
-    (:func:`_task_pool`), ``threads`` of them in flight and one queued in the pool (a pool
-    thread that finishes one starts it while this thread makes a call), each calling the
-    **serial** kernel (``serial=True``: no pool thread enters numba's threading layer), and a
-    family's next round starts as soon as its own runs are done: three designs under a long
-    record run as six tasks on two cores, not as two rounds of three. The calls are made here,
-    on the caller's thread (idle otherwise), beside the runs in flight: they take no run's
-    place in the pool, and do not all wait for the last run (docs/performance.md, "Small
-    sweeps on several cores")."""
-    threads = numba.get_num_threads()
-    calls = deque(calls)
-    if threads <= 1:
-        todo = first
-        while calls:
-            calls.popleft()()
-        while todo:
-            still = []
-            for start in range(0, len(todo), VIB_BATCH):
-                more, later = run(todo[start:start + VIB_BATCH])
-                for call in later:
-                    call()
-                still += more
-            todo = runs_of(sorted(still))
-        return
-    from concurrent.futures import FIRST_COMPLETED, wait
-
-    pool = _task_pool()
-    ready = deque(first)  # runs to start
-    of: dict = {}  # future -> its family
-    open_runs: dict = {}  # family -> its runs in flight
-    left: dict = {}  # family -> members to run again once its runs in flight are done
-    try:
-        while ready or calls or of:
-            while ready and len(of) <= threads:  # one queued ahead: a thread done starts it at once
-                members = ready.popleft()
-                f = family[members[0]]
-                open_runs[f] = open_runs.get(f, 0) + 1
-                of[pool.submit(run, [members], True)] = f
-            if calls:
-                calls.popleft()()
-                done = [fut for fut in of if fut.done()]
-            else:
-                done, _ = wait(list(of), return_when=FIRST_COMPLETED)
-            for fut in done:
-                f = of.pop(fut)
-                more, later = fut.result()
-                calls.extend(later)
-                left.setdefault(f, []).extend(more)
-                open_runs[f] -= 1
-                if open_runs[f] == 0 and left[f]:
-                    ready.extend(runs_of(sorted(left.pop(f))))
-    finally:  # a task or a call that failed: the tasks still in flight finish before the error goes on
-        for fut in of:
-            fut.cancel()
-        wait(list(of))
-
-
-_POOL: list = []  # the process's task pool, made on first use (_task_pool)
-_POOL_LOCK = threading.Lock()
-
-
-def _task_pool() -> ThreadPoolExecutor:
-    """The process's one thread pool for the vibration runs of a chunk with cores to spare
-    (:func:`_schedule`), numba's thread count wide.
-
-    Made once and kept: its threads live as long as the process, so no task runs on a thread
-    made for one call. A task calls only the serial kernel (``sweep_batch(serial=True)``), so
-    no pool thread ever enters numba's threading layer: under GNU OpenMP (the ``omp`` layer) no
-    team is started from a pool thread, and the ``workqueue`` layer, which aborts when two
-    threads use it at once, is never reached from the pool (docs/performance.md, "Small sweeps
-    on several cores"). A forked child starts without it (the parent's threads do not survive
-    a fork) and makes its own.
-    """
-    with _POOL_LOCK:
-        if not _POOL:
-            _POOL.append(ThreadPoolExecutor(numba.config.NUMBA_NUM_THREADS, thread_name_prefix="batsusp-task"))
-        return _POOL[0]
-
-
-def _forget_pool() -> None:
-    _POOL.clear()
-
-
-os.register_at_fork(after_in_child=_forget_pool)
+    Running each run as a task on a thread of its own, an isolator design's next round as
+    soon as its own runs were done, measured 1.31–1.35× on two cores for three
+    designs, but a kernel called from a new thread pool per call aborted the process once in
+    a full test run (GNU OpenMP, numba's ``omp`` layer), so it was withdrawn; a second
+    attempt (the serial kernel on one persistent pool) aborted once too, and was withdrawn as
+    well (docs/performance.md, "Small sweeps on several cores")."""
+    todo = first
+    while todo:
+        still = []
+        for start in range(0, len(todo), VIB_BATCH):
+            still += run(todo[start:start + VIB_BATCH])
+        todo = runs_of(still)
 
 
 def _record_stats(hist_g, inp: TrayInput, f_hz, p_in, p_out, iso_hz, duration_s, sine: bool) -> dict:
