@@ -1,21 +1,19 @@
-"""Every core busy on a small sweep (issue 18): ``python benchmarks/cores.py [--length-s S] [--designs N] [--cold]``.
+"""Every core busy on a small sweep (issue 18): ``python benchmarks/cores.py [--length-s S] [--designs N] [--log]``.
 
 ``benchmarks/configs/long3.yaml`` (three designs under one long MIL-STD-810H CWV record in the
 time domain; ``--designs 2`` keeps the first two damping values, ``--length-s`` sets the record)
 swept by :func:`batsusp.run_sweep` on 1 worker and on 2, alternating, best of ``--repeats``, in
 one process, compile excluded (a short warm-up sweep first). One chunk: with fewer chunks than
 workers the chunk takes the idle cores (:class:`batsusp.sweep.LocalExecutor`), its vibration
-runs go as tasks on the process's one pool, each on the serial kernel
-(:func:`batsusp.sweep.vibration._schedule`). The rows of 1 and 2 workers are compared (equal in
-every column), and the process CPU time of each sweep is kept beside its wall time (on a
-shared machine the CPU a job gets can be the same whatever its thread count: then only the CPU
-column says whether the second worker added work). Then the ceiling: the kernel alone on two
-designs in one batch on 1 and 2 threads (perfectly parallel work: what the machine gives a
-second core at the time). ``--log`` also logs one sweep on each worker count: every vibration
-kernel call and every PSD with its thread, start, end and thread CPU time. ``--cold`` also times the kernels' first calls in a fresh process
-with an empty numba cache (``NUMBA_CACHE_DIR``): the parallel kernel, then the serial one (the
-compile the task path adds). Prints the table with the load average (1 min) before and after
-each case; writes ``benchmarks/results_cores.json``.
+runs go in rounds, each one kernel call over them (:func:`batsusp.sweep.vibration._schedule`).
+The rows of 1 and 2 workers are compared (equal in every column), and the process CPU time of
+each sweep is kept beside its wall time (on a shared machine the CPU a job gets can be the same
+whatever its thread count: then only the CPU column says whether the second worker added
+work). Then the ceiling: the kernel alone on two designs in one batch on 1 and 2 threads
+(perfectly parallel work: what the machine gives a second core at the time). ``--log`` also
+logs one sweep on each worker count: every vibration kernel call and every PSD with its
+thread, start, end and thread CPU time. Prints the table with the load average (1 min) before
+and after each case; writes ``benchmarks/results_cores.json``.
 """
 
 from __future__ import annotations
@@ -23,7 +21,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -78,31 +75,6 @@ def _ceiling(tmp: Path, repeats: int) -> dict:
             "speedup": min(times[1]) / min(times[2])}
 
 
-_COLD = """
-import sys, time
-from batsusp.model.design import stiffness_set_for
-from batsusp.sweep import make_batch, plan_sweep, run_batch
-plan = plan_sweep(sys.argv[1])
-inp, designs = plan.inputs[0], plan.space.designs(0, 2)
-batch = make_batch(designs, [stiffness_set_for(d, inp.kind) for d in designs])
-for serial in (False, True):
-    t0 = time.perf_counter()
-    run_batch(batch, inp, serial=serial)
-    print(time.perf_counter() - t0)
-"""
-
-
-def _cold(tmp: Path) -> dict:
-    """Seconds of the first call of the parallel kernel, then of the serial one, in a fresh
-    process with an empty numba cache (the parallel one compiles everything it calls; the
-    serial one's is the compile that the task path adds)."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp / "numba-cache")}
-    out = subprocess.run([sys.executable, "-c", _COLD, str(_config(tmp, 2.0, 2))], env=env, capture_output=True,
-                         text=True, check=True)
-    par, ser = (float(x) for x in out.stdout.split())
-    return {"parallel_first_call_s": par, "serial_first_call_s": ser, "load_average_1min": os.getloadavg()[0]}
-
-
 def _log(cfg: Path, tmp: Path) -> dict:
     """One sweep of ``cfg`` on 1 worker and on 2 with every vibration kernel call and every PSD
     logged: (thread, start and end s from the sweep's start, CPU s of the thread meanwhile)."""
@@ -155,7 +127,6 @@ def main(argv=None):
     ap.add_argument("--length-s", type=float, default=300.0)
     ap.add_argument("--designs", type=int, nargs="+", default=[3, 2])
     ap.add_argument("--repeats", type=int, default=2)
-    ap.add_argument("--cold", action="store_true", help="also time the kernels' cold compile (minutes)")
     ap.add_argument("--log", action="store_true", help="also log one sweep's kernel calls and PSDs per thread")
     args = ap.parse_args(argv)
     res = {"machine": machine(), "config": str(CONFIG.relative_to(ROOT)), "length_s": args.length_s, "cases": []}
@@ -182,8 +153,6 @@ def main(argv=None):
         res["ceiling"] = _ceiling(tmp, args.repeats)
         if args.log:
             res["log"] = _log(_config(tmp, args.length_s, args.designs[0]), tmp)
-        if args.cold:
-            res["cold_compile"] = _cold(tmp)
     (ROOT / "benchmarks" / "results_cores.json").write_text(json.dumps(res, indent=1))
     print(f"{res['machine']}; a {args.length_s:g}-s record, best of {args.repeats}")
     print(f"{'designs':>7s} {'1 worker (s)':>13s} {'2 workers (s)':>14s} {'speedup':>8s} {'CPU 1 / 2 (s)':>14s} "
@@ -200,10 +169,6 @@ def main(argv=None):
         print(f"log, {res['cases'][0]['designs']} designs on {w} worker(s): {lg['wall_s']:.2f} s, {lg['cpu_s']:.2f} s CPU")
         for e in lg["events"]:
             print(f"  {e['thread']:>16s} {e['what']:6s} {e['start_s']:7.2f}–{e['end_s']:<7.2f} s  CPU {e['cpu_s']:5.2f} s")
-    if "cold_compile" in res:
-        c = res["cold_compile"]
-        print(f"cold compile (empty numba cache): the parallel kernel's first call {c['parallel_first_call_s']:.1f} s, "
-              f"then the serial one's {c['serial_first_call_s']:.1f} s (load {c['load_average_1min']:.2f})")
     return res
 
 

@@ -51,7 +51,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     """
     n = len(designs)
     results = [None] * n
-    input_psd = _lazy(lambda: _input_psd(inp))  # on the first run that needs it (a task, beside another's kernel)
+    input_psd = _lazy(lambda: _input_psd(inp))  # on the first run that needs it
     iso_hz = sorted({d.requirements.isolation_hz for d in designs
                      if d.requirements is not None and d.requirements.needs_isolation})
     spectrum = input_spectrum(inp)
