@@ -51,7 +51,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     """
     n = len(designs)
     results = [None] * n
-    input_psd = _lazy(lambda: _input_psd(inp))  # on the first run that needs it (a task, beside another's kernel)
+    input_psd = _lazy(lambda: _input_psd(inp))  # on the first run that needs it
     iso_hz = sorted({d.requirements.isolation_hz for d in designs
                      if d.requirements is not None and d.requirements.needs_isolation})
     spectrum = input_spectrum(inp)
@@ -113,11 +113,13 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                     active[m] |= newly
                     still.append(m)
                     continue
-                if stats and st is None:
+                if stats and st is None:  # one response PSD for the 35-Hz isolation and every requirement's
+                    f_in, p_in = input_psd()
+                    _, p_out = analysis.psd(r.hist_g[k], inp.sample_rate_hz)
                     with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
-                        iso_db = np.where(excited, analysis.isolation_at(ISOLATION_HZ, None, r.hist_g[k], inp.sample_rate_hz,
-                                                                         input_psd=input_psd()).db, np.nan)
-                    st = _record_stats(r.hist_g[k], inp, input_psd(), iso_hz, duration_s, sine)
+                        iso_db = np.where(excited, analysis.isolation_from_psd(ISOLATION_HZ, f_in, p_in, p_out).db,
+                                          np.nan)
+                    st = _record_stats(r.hist_g[k], inp, f_in, p_in, p_out, iso_hz, duration_s, sine)
                 pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
                 shared = len(members) > 1 or active[m] != set(designs[m].bumps)
                 win = None
@@ -142,8 +144,9 @@ def _schedule(first: list, run, runs_of) -> None:
     Running each run as a task on a thread of its own, an isolator design's next round as
     soon as its own runs were done, measured 1.31–1.35× on two cores for three
     designs, but a kernel called from a new thread pool per call aborted the process once in
-    a full test run (GNU OpenMP, numba's ``omp`` layer), so it was withdrawn
-    (docs/performance.md, "Small sweeps on several cores")."""
+    a full test run (GNU OpenMP, numba's ``omp`` layer), so it was withdrawn; a second
+    attempt (the serial kernel on one persistent pool) aborted once too, and was withdrawn as
+    well (docs/performance.md, "Small sweeps on several cores")."""
     todo = first
     while todo:
         still = []
@@ -152,10 +155,10 @@ def _schedule(first: list, run, runs_of) -> None:
         todo = runs_of(still)
 
 
-def _record_stats(hist_g, inp: TrayInput, input_psd, iso_hz, duration_s, sine: bool) -> dict:
+def _record_stats(hist_g, inp: TrayInput, f_hz, p_in, p_out, iso_hz, duration_s, sine: bool) -> dict:
     """RMS and expected peak of one response record (NaN for a sine, which has no Gaussian
     peaks to extrapolate), and its isolation at each of ``iso_hz`` (NaN on the axes the input
-    does not excite)."""
+    does not excite) from the input's and the record's PSDs ``p_in``, ``p_out`` on ``f_hz``."""
     out = record_statistics(hist_g, inp.sample_rate_hz, duration_s)
     if sine:
         out = {k: np.full(3, np.nan) for k in out}
@@ -163,7 +166,7 @@ def _record_stats(hist_g, inp: TrayInput, input_psd, iso_hz, duration_s, sine: b
     out["isolation_db"] = {}
     for f in iso_hz:
         with np.errstate(divide="ignore", invalid="ignore"):
-            db = analysis.isolation_at(f, None, hist_g, inp.sample_rate_hz, input_psd=input_psd).db
+            db = analysis.isolation_from_psd(f, f_hz, p_in, p_out).db
         out["isolation_db"][f] = np.where(excited, db, np.nan)
     return out
 
