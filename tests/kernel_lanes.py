@@ -88,8 +88,8 @@ def iso_one(x, a, d, c, px, py, pz, real, acc, tr):
 def face_lane(W, xo, l, bumps, start, stop):
     """Lane ``l``'s stop elements ``start:stop`` (one face), the kernel's arithmetic, added to
     the lane's force and moment accumulators."""
-    x0 = W[(xo + 0) * L + l]; x1 = W[(xo + 1) * L + l]; x2 = W[(xo + 2) * L + l]
-    x6 = W[(xo + 6) * L + l]; x7 = W[(xo + 7) * L + l]; x8 = W[(xo + 8) * L + l]
+    x0, x1, x2 = W[(xo + 0) * L + l], W[(xo + 1) * L + l], W[(xo + 2) * L + l]
+    x6, x7, x8 = W[(xo + 6) * L + l], W[(xo + 7) * L + l], W[(xo + 8) * L + l]
     a_mat = (W[(R_ROT + 0) * L + l], W[(R_ROT + 1) * L + l], W[(R_ROT + 2) * L + l], W[(R_ROT + 3) * L + l],
              W[(R_ROT + 4) * L + l], W[(R_ROT + 5) * L + l], W[(R_ROT + 6) * L + l], W[(R_ROT + 7) * L + l],
              W[(R_ROT + 8) * L + l])
@@ -148,10 +148,10 @@ def face_checks(W, xo):
     small enough that LLVM unrolls it before it could vectorise it); which faces any lane may touch."""
     h0 = h1 = h2 = h3 = h4 = h5 = False
     for l in range(L):
-        x0 = W[(xo + 0) * L + l]; x1 = W[(xo + 1) * L + l]; x2 = W[(xo + 2) * L + l]
-        a00 = W[(R_ROT + 0) * L + l]; r01 = W[(R_ROT + 1) * L + l]; r02 = W[(R_ROT + 2) * L + l]
-        r10 = W[(R_ROT + 3) * L + l]; a11 = W[(R_ROT + 4) * L + l]; r12 = W[(R_ROT + 5) * L + l]
-        r20 = W[(R_ROT + 6) * L + l]; r21 = W[(R_ROT + 7) * L + l]; a22 = W[(R_ROT + 8) * L + l]
+        x0, x1, x2 = W[(xo + 0) * L + l], W[(xo + 1) * L + l], W[(xo + 2) * L + l]
+        a00, r01, r02 = W[(R_ROT + 0) * L + l], W[(R_ROT + 1) * L + l], W[(R_ROT + 2) * L + l]
+        r10, a11, r12 = W[(R_ROT + 3) * L + l], W[(R_ROT + 4) * L + l], W[(R_ROT + 5) * L + l]
+        r20, r21, a22 = W[(R_ROT + 6) * L + l], W[(R_ROT + 7) * L + l], W[(R_ROT + 8) * L + l]
         h0 |= face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, R_FC)
         h1 |= face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, R_FC + 10)
         h2 |= face_clear_lane(W, l, x0, x1, x2, a00, r01, r02, r10, a11, r12, r20, r21, a22, R_FC + 20)
@@ -168,10 +168,10 @@ def rhs_lanes(W, P, FR, BM, xo, ko, n_iso, use_travel):
     of the lanes' :data:`~batsusp.model.kernel.BUMP` arrays ``BM`` (L, n_bump)."""
     need = False
     for l in range(L):
-        x0 = W[(xo + 0) * L + l]; x1 = W[(xo + 1) * L + l]; x2 = W[(xo + 2) * L + l]
-        phi = W[(xo + 3) * L + l]; th = W[(xo + 4) * L + l]; psi = W[(xo + 5) * L + l]
-        x6 = W[(xo + 6) * L + l]; x7 = W[(xo + 7) * L + l]; x8 = W[(xo + 8) * L + l]
-        p = W[(xo + 9) * L + l]; q = W[(xo + 10) * L + l]; r = W[(xo + 11) * L + l]
+        x0, x1, x2 = W[(xo + 0) * L + l], W[(xo + 1) * L + l], W[(xo + 2) * L + l]
+        phi, th, psi = W[(xo + 3) * L + l], W[(xo + 4) * L + l], W[(xo + 5) * L + l]
+        x6, x7, x8 = W[(xo + 6) * L + l], W[(xo + 7) * L + l], W[(xo + 8) * L + l]
+        p, q, r = W[(xo + 9) * L + l], W[(xo + 10) * L + l], W[(xo + 11) * L + l]
         dphi, dth, dpsi = K._euler_rates(phi, th, p, q, r)
         rot = K.rotation(phi, th, psi)
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
@@ -289,9 +289,9 @@ def rhs_lanes(W, P, FR, BM, xo, ko, n_iso, use_travel):
                 if W[(R_FC + 10 * f + 9) * L + l] > 0.0:
                     face_lane(W, xo, l, BM[l], FR[l, f, 0], FR[l, f, 1])
     for l in range(L):
-        a00 = W[(R_ROT + 0) * L + l]; r01 = W[(R_ROT + 1) * L + l]; r02 = W[(R_ROT + 2) * L + l]
-        r10 = W[(R_ROT + 3) * L + l]; a11 = W[(R_ROT + 4) * L + l]; r12 = W[(R_ROT + 5) * L + l]
-        r20 = W[(R_ROT + 6) * L + l]; r21 = W[(R_ROT + 7) * L + l]; a22 = W[(R_ROT + 8) * L + l]
+        a00, r01, r02 = W[(R_ROT + 0) * L + l], W[(R_ROT + 1) * L + l], W[(R_ROT + 2) * L + l]
+        r10, a11, r12 = W[(R_ROT + 3) * L + l], W[(R_ROT + 4) * L + l], W[(R_ROT + 5) * L + l]
+        r20, r21, a22 = W[(R_ROT + 6) * L + l], W[(R_ROT + 7) * L + l], W[(R_ROT + 8) * L + l]
         r00, r11, r22 = a00 + 1.0, a11 + 1.0, a22 + 1.0
         fx, fy, fz = W[(R_F + 0) * L + l], W[(R_F + 1) * L + l], W[(R_F + 2) * L + l]
         wxx, wxy, wxz = W[(R_F + 3) * L + l], W[(R_F + 4) * L + l], W[(R_F + 5) * L + l]
@@ -302,8 +302,8 @@ def rhs_lanes(W, P, FR, BM, xo, ko, n_iso, use_travel):
         tz = (wxx * r01 - wxy * r00) + (wyx * r11 - wyy * r10) + (wzx * r21 - wzy * r20)
         jx, jy, jz = W[C_JX * L + l], W[C_JY * L + l], W[C_JZ * L + l]
         inv_m = W[C_INVM * L + l]
-        phi = W[(xo + 3) * L + l]; th = W[(xo + 4) * L + l]
-        p = W[(xo + 9) * L + l]; q = W[(xo + 10) * L + l]; r = W[(xo + 11) * L + l]
+        phi, th = W[(xo + 3) * L + l], W[(xo + 4) * L + l]
+        p, q, r = W[(xo + 9) * L + l], W[(xo + 10) * L + l], W[(xo + 11) * L + l]
         dphi, dth, dpsi = K._euler_rates(phi, th, p, q, r)
         W[(ko + 0) * L + l] = W[(xo + 6) * L + l]
         W[(ko + 1) * L + l] = W[(xo + 7) * L + l]
