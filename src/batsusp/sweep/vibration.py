@@ -51,7 +51,6 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
     """
     n = len(designs)
     results = [None] * n
-    input_psd = _lazy(lambda: _input_psd(inp))  # on the first run that needs it
     iso_hz = sorted({d.requirements.isolation_hz for d in designs
                      if d.requirements is not None and d.requirements.needs_isolation})
     spectrum = input_spectrum(inp)
@@ -114,7 +113,7 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                     still.append(m)
                     continue
                 if stats and st is None:  # one response PSD for the 35-Hz isolation and every requirement's
-                    f_in, p_in = input_psd()
+                    f_in, p_in = _input_psd(inp)  # memoised: computed on the first run that needs it
                     _, p_out = analysis.psd(r.hist_g[k], inp.sample_rate_hz)
                     with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
                         iso_db = np.where(excited, analysis.isolation_from_psd(ISOLATION_HZ, f_in, p_in, p_out).db,
@@ -172,20 +171,6 @@ def _record_stats(hist_g, inp: TrayInput, f_hz, p_in, p_out, iso_hz, duration_s,
 
 
 _INPUT_PSDS: dict = {}
-
-
-def _lazy(make):
-    """``make()`` once, on the first call of what this returns, from any thread."""
-    import threading
-
-    lock, box = threading.Lock(), []
-
-    def get():
-        with lock:
-            if not box:
-                box.append(make())
-            return box[0]
-    return get
 
 
 def _input_psd(inp: TrayInput):
