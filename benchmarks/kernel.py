@@ -17,6 +17,10 @@ and the kernel section of ``benchmarks/README.md`` (through ``run.py``'s page).
 3. **Designs in SIMD lanes**: the prototype in ``tests/kernel_lanes.py`` (right-hand side and
    RK4 step for 8 designs per call, with and without the stop faces) against the kernel's scalar path on the same
    work.
+4. **Multiply-add fusion off**: copies of ``kernel.py`` and of the prototype with ``FAST = set()``
+   (numba's ``fastmath={"contract"}`` removed), loaded beside today's: whether the lanes' states are
+   then bit-identical to the scalar path's, what the change costs the kernel (1. on the two), and the
+   lanes' speed-up left (3. on the copies).
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "tests"))  # kernel_parts: the loops that time the kernel's parts alone
 
 import kernel_lanes  # noqa: E402
+import kernel_parts  # noqa: E402
 from kernel_parts import metrics_alone, rhs_alone, srs_alone  # noqa: E402
 
 from batsusp import sweep  # noqa: E402
@@ -64,14 +69,28 @@ def _kernel_at(rev: str, folder: Path):
             continue
     else:
         raise SystemExit(f"Error: --baseline: no kernel at revision {rev!r}")
-    file = folder / f"kernel_{rev}.py"
+    return _module_from_source(f"kernel_{rev}", src, folder)
+
+
+def _module_from_source(name: str, src: bytes, folder: Path):
+    """Source ``src`` imported as module ``name`` from a file in ``folder`` (rewritten only when
+    it changed, so numba's cache of it stays valid)."""
+    file = folder / f"{name}.py"
     if not file.exists() or file.read_bytes() != src:
         file.write_bytes(src)
-    spec = importlib.util.spec_from_file_location(f"kernel_{rev}", file)
+    spec = importlib.util.spec_from_file_location(name, file)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = mod  # numba's cache finds its functions' module by name
     spec.loader.exec_module(mod)
     return mod
+
+
+def _edited(path: Path, old: str, new: str) -> bytes:
+    """The text of ``path`` with its one occurrence of ``old`` replaced by ``new``."""
+    src = path.read_text()
+    if src.count(old) != 1:
+        raise SystemExit(f"Error: {path.name}: expected one {old!r}, found {src.count(old)}")
+    return src.replace(old, new).encode()
 
 
 def _caller(mod, d, inp, coef, n_pad, n_freq):
@@ -86,19 +105,32 @@ def _caller(mod, d, inp, coef, n_pad, n_freq):
     return (lambda: mod._sweep_batch(inp.accel_m_s2, inp.dt_s, coef, n_pad, *d, *outs)), met
 
 
+def _folder() -> Path:
+    folder = Path(tempfile.gettempdir()) / "batsusp-kernel-baselines"
+    folder.mkdir(exist_ok=True)
+    return folder
+
+
 def ab(baselines, n_designs: int, rounds: int = 5) -> dict:
+    """Each baseline revision's kernel against today's (:func:`_ab`)."""
+    return _ab([(rev, _kernel_at(rev, _folder())) for rev in baselines] + [("today", K)], n_designs, rounds)
+
+
+def _ab(kernels, n_designs: int, rounds: int = 5) -> dict:
+    """``kernels`` (name, module), the last the reference, each integrating the same batch in
+    turn, round after round, best of ``rounds``; one thread by process CPU, two by the wall clock."""
     design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
     inp = load_input("severe_shock")
     d = sweep.make_batch([design] * n_designs, ["shock"] * n_designs).designs
     freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
-    folder = Path(tempfile.gettempdir()) / "batsusp-kernel-baselines"
-    folder.mkdir(exist_ok=True)
-    kernels = [(rev, _kernel_at(rev, folder)) for rev in baselines] + [("today", K)]
     calls = [(name, *_caller(mod, d, inp, coef, n_pad, freqs.size)) for name, mod in kernels]
     for _, call, _ in calls:
         call()  # compile or load the cache
     ref = calls[-1][2]
     equal = {name: all(np.array_equal(met[f], ref[f]) for f in ref.dtype.names) for name, _, met in calls}
+    floats = [f for f in ref.dtype.names if ref.dtype[f].kind == "f"]
+    rel = {name: max(float(np.max(np.abs(met[f] - ref[f]) / np.maximum(np.abs(ref[f]), 1e-300))) for f in floats)
+           for name, _, met in calls}
     rows = []
     for threads, clock in ((1, time.process_time), (2, time.perf_counter)):
         numba.set_num_threads(threads)
@@ -114,7 +146,8 @@ def ab(baselines, n_designs: int, rounds: int = 5) -> dict:
                          "speedup_vs_first": best[calls[0][0]] / best[name]})
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     return {"designs": n_designs, "steps": inp.n, "substeps": sorted(set(d.substeps.tolist())),
-            "metrics_equal_to_today": equal, "rows": rows, "load_1min": os.getloadavg()[0]}
+            "metrics_equal_to_today": equal,
+            "max_rel_metric_diff": rel, "rows": rows, "load_1min": os.getloadavg()[0]}
 
 
 # --------------------------------------------------------------------------- profile by parts
@@ -179,26 +212,30 @@ def _loop_share(states, d, iso_pos, bumps) -> float:
 
 # --------------------------------------------------------------------------- designs in SIMD lanes
 
-def lanes(rounds: int = 15) -> dict:
+def lanes(rounds: int = 15, mod=kernel_lanes, reference=None) -> dict:
     """The lane prototype (tests/kernel_lanes.py: the right-hand side and RK4 step for 8 designs
     per call) against the kernel's scalar right-hand side and RK4 step on the same 8 designs, one
     after the other, one thread, process CPU; without the stop faces and with them; their final
-    states compared."""
+    states compared. ``mod`` is the prototype's module (an edited copy, :func:`contract_off`);
+    ``reference``, when given, another whose scalar path is timed in the same rounds."""
     design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
     inp = load_input("severe_shock")
     d = sweep.make_batch([design], ["shock"]).designs
     ni, nb = int(d.n_iso[0]), int(d.n_bump[0])
     body, iso = d.body[0], d.isolators[0]
     iso_pos, bumps = np.ascontiguousarray(d.iso_pos_m[0, :ni]), np.ascontiguousarray(d.bumps[0, :nb])
-    n_l, sub = kernel_lanes.L, int(d.substeps[0])
+    n_l, sub = mod.L, int(d.substeps[0])
     rows = []
     numba.set_num_threads(1)
     for faces in (False, True):
-        w0, *lane_args = kernel_lanes.lane_arrays(body, iso, iso_pos, bumps, d.x0[0], faces)
+        w0, *lane_args = mod.lane_arrays(body, iso, iso_pos, bumps, d.x0[0], faces)
         x_lanes, x_scalar = np.zeros((n_l, 12)), np.zeros((n_l, 12))
-        calls = {"scalar": lambda: kernel_lanes.run_scalar(d.x0[0], inp.accel_m_s2, inp.dt_s, sub, body, iso, iso_pos,
+        calls = {"scalar": lambda: mod.run_scalar(d.x0[0], inp.accel_m_s2, inp.dt_s, sub, body, iso, iso_pos,
                                                            bumps, x_scalar, n_l, faces),
-                 "lanes": lambda: kernel_lanes.run_lanes(w0.copy(), *lane_args, inp.accel_m_s2, inp.dt_s, sub, x_lanes)}
+                 "lanes": lambda: mod.run_lanes(w0.copy(), *lane_args, inp.accel_m_s2, inp.dt_s, sub, x_lanes)}
+        if reference is not None:
+            calls["reference"] = lambda: reference.run_scalar(d.x0[0], inp.accel_m_s2, inp.dt_s, sub, body, iso,
+                                                              iso_pos, bumps, np.zeros((n_l, 12)), n_l, faces)
         best = {name: np.inf for name in calls}
         for fn in calls.values():
             fn()
@@ -210,8 +247,70 @@ def lanes(rounds: int = 15) -> dict:
                      "speedup": ns["scalar"] / ns["lanes"],
                      "max_rel_state_diff": float(np.max(np.abs(x_lanes - x_scalar) / np.abs(x_scalar))),
                      "bit_identical": bool(np.array_equal(x_lanes, x_scalar))})
+        if reference is not None:
+            rows[-1].update(reference_scalar_ns=ns["reference"], speedup_vs_reference=ns["reference"] / ns["lanes"])
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-    return {"lanes": n_l, "rows": rows, "load_1min": os.getloadavg()[0]}
+    return {"lanes": n_l, "fastmath": sorted(mod.FAST), "rows": rows, "load_1min": os.getloadavg()[0]}
+
+
+# --------------------------------------------------------------------------- FMA contraction off
+
+def contract_off(n_designs: int, rounds: int = 5) -> dict:
+    """The kernel and the lane prototype with numba's ``fastmath={"contract"}`` removed
+    (``FAST = set()``: LLVM may no longer fuse a multiply and an add into one FMA), loaded as
+    modules of their own beside today's: is the lane path then bit-identical to the scalar one,
+    what does the change cost the kernel (today's sweep batch against the edited copy, in turn),
+    and what is left of the lanes' speed-up."""
+    folder = _folder()
+    k_off = _module_from_source("kernel_contract_off", _edited(
+        ROOT / "src" / "batsusp" / "model" / "kernel.py", 'FAST = {"contract"}', "FAST = set()"), folder)
+    lanes_off = _module_from_source("kernel_lanes_contract_off", _edited(
+        ROOT / "tests" / "kernel_lanes.py", "from batsusp.model import kernel as K", "import kernel_contract_off as K"),
+        folder)
+    parts_off = _module_from_source("kernel_parts_contract_off", _edited(
+        ROOT / "tests" / "kernel_parts.py", "from batsusp.model import kernel as K", "import kernel_contract_off as K"),
+        folder)
+    return {"kernel": _ab([("contract off", k_off), ("today (contract on)", K)], n_designs, rounds),
+            "parts": _parts_ab({"contract off": (k_off, parts_off), "today (contract on)": (K, kernel_parts)}),
+            "lanes": lanes(mod=lanes_off, reference=kernel_lanes)}
+
+
+def _parts_ab(kernels: dict, n_designs: int = 64, rounds: int = 5) -> dict:
+    """The parts of :func:`profile` (the whole batch run, the SRS bank, the right-hand sides, the
+    per-sample metrics, each alone) for each of ``kernels`` (name: (kernel module, its
+    ``kernel_parts`` module)), in turn, round after round; one thread, process CPU, best of
+    ``rounds``; ns per design-step by part, then by kernel."""
+    design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
+    inp = load_input("severe_shock")
+    d = sweep.make_batch([design] * n_designs, ["shock"] * n_designs).designs
+    freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
+    ni, nb = int(d.n_iso[0]), int(d.n_bump[0])
+    body, iso = d.body[0], d.isolators[0]
+    iso_pos, bumps = np.ascontiguousarray(d.iso_pos_m[0, :ni]), np.ascontiguousarray(d.bumps[0, :nb])
+    states, forces = np.zeros((inp.n, 12)), np.zeros((inp.n, 3))
+    K.integrate(d.x0[0], inp.accel_m_s2, inp.dt_s, int(d.substeps[0]), body, iso, iso_pos, bumps, states, forces)
+    g = np.ascontiguousarray(forces / body["mass_kg"] / K.G_M_S2)
+    per_sample = 4 * int(d.substeps[0])
+    calls = {}
+    for name, (kmod, parts) in kernels.items():
+        calls["whole batch run", name] = _caller(kmod, d, inp, coef, n_pad, freqs.size)[0]
+        calls["SRS filter bank", name] = lambda p=parts: p.srs_alone(g, coef, n_designs)
+        calls[f"right-hand sides ({per_sample} per sample)", name] = lambda p=parts: p.rhs_alone(
+            states, inp.accel_m_s2, body, iso, iso_pos, bumps, n_designs, per_sample)
+        calls["per-sample metrics", name] = lambda p=parts: p.metrics_alone(
+            states, forces, body, iso, iso_pos, bumps, n_designs)
+    numba.set_num_threads(1)
+    for fn in calls.values():
+        fn()
+    best = dict.fromkeys(calls, np.inf)
+    for _ in range(rounds):
+        for key, fn in calls.items():
+            best[key] = min(best[key], _cpu(fn))
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    out = {}
+    for (part, name), t in best.items():
+        out.setdefault(part, {})[name] = t * 1e9 / (n_designs * inp.n)
+    return {"ns_per_design_step": out, "load_1min": os.getloadavg()[0]}
 
 
 def _cpu(fn) -> float:
@@ -227,7 +326,7 @@ def main():
     a = ap.parse_args()
     from run import machine, write_readme  # noqa: PLC0415 (run.py's page carries this section)
     res = {"machine": machine(), "ab": ab(a.baseline or DEFAULT_BASELINES, a.designs), "profile": profile(),
-           "lanes": lanes()}
+           "lanes": lanes(), "contract_off": contract_off(a.designs)}
     (ROOT / "benchmarks" / "results_kernel.json").write_text(json.dumps(res, indent=1))
     write_readme(json.loads((ROOT / "benchmarks" / "results.json").read_text()))
     print(json.dumps(res, indent=1))

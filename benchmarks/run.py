@@ -339,7 +339,9 @@ def _kernel_section() -> list[str]:
              f"Design E, severe shock ({ab['steps']} samples, RK4 substeps {ab['substeps']}), sweep metrics on; "
              "each commit's `kernel.py` loaded beside today's in one process and run in turn, best of 5 rounds; "
              "metrics bit-identical to today's: "
-             + ", ".join(f"{k} {'yes' if v else '**no**'}" for k, v in ab["metrics_equal_to_today"].items()) + ".", "",
+             + ", ".join(f"{k} {'yes' if v else '**no**'}" + (
+                 f" (within {ab['max_rel_metric_diff'][k]:.0e} relative)" if not v and "max_rel_metric_diff" in ab else "")
+                 for k, v in ab["metrics_equal_to_today"].items()) + ".", "",
              f"| kernel | threads | clock | ns per design-step | speed-up against {first} |", "|---|---:|---|---:|---:|"]
     for r in ab["rows"]:
         lines.append(f"| {r['kernel']} | {r['threads']} | {r['clock']} | {r['ns_per_design_step']:.0f} "
@@ -377,6 +379,55 @@ def _kernel_section() -> list[str]:
             lines.append(f"| {'with' if r['stop_faces'] else 'without'} | {r['scalar_ns']:.0f} | {r['lanes_ns']:.0f} "
                          f"| {r['speedup']:.2f}× | {same} |")
         lines.append("")
+    if "contract_off" in res:
+        lines += _contract_off_section(res["contract_off"])
+    return lines
+
+
+def _contract_off_section(co: dict) -> list[str]:
+    """``benchmarks/kernel.py``'s contract-off experiment: the kernel and the lane prototype with
+    LLVM's multiply-add fusion off, against today's."""
+    ab, la = co["kernel"], co["lanes"]
+    by = {(r["kernel"], r["threads"]): r for r in ab["rows"]}
+    off, on = (r["kernel"] for r in ab["rows"][:2])
+    lines = ["**Multiply-add fusion off** (`fastmath={\"contract\"}` removed, `FAST = set()`, in an edited copy of "
+             "`kernel.py` and of the lane prototype, loaded beside today's in one process). Why: with fusion on, "
+             "LLVM fuses multiplies into adds differently in the lane code and the scalar code, so their states "
+             "differ in the last bits, and the sweep's guarantees compare runs made in batches of different "
+             "compositions bit for bit.", "",
+             "| question | answer |", "|---|---|"]
+    for r in la["rows"]:
+        same = "**bit-identical**" if r["bit_identical"] else f"not bit-identical: within {r['max_rel_state_diff']:.0e} relative"
+        lines.append(f"| lane states against the scalar path, fusion off, stop faces {'on' if r['stop_faces'] else 'off'} "
+                     f"| {same} |")
+    for t in (1, 2):
+        a, b = by[off, t], by[on, t]
+        lines.append(f"| the kernel's cost of fusion off, {ab['designs']} × stacked E, severe shock, {t} thread{'s' * (t > 1)} "
+                     f"({a['clock']}, best of 5, in turn) | {a['ns_per_design_step']:.0f} against {b['ns_per_design_step']:.0f} "
+                     f"ns per design-step: **{100 * (a['seconds'] / b['seconds'] - 1):+.1f} %** |")
+    lines.append(f"| its metrics against today's | largest relative difference {ab['max_rel_metric_diff'][off]:.0e} "
+                 "(rounding) |")
+    if "parts" in co:
+        for part, ns in co["parts"]["ns_per_design_step"].items():
+            lines.append(f"| {part}, fusion off against on (1 thread, process CPU, in turn; load "
+                         f"{co['parts']['load_1min']:.1f}) | {ns[off]:.0f} against {ns[on]:.0f} ns per design-step: "
+                         f"**{100 * (ns[off] / ns[on] - 1):+.0f} %** |")
+    for r in la["rows"]:
+        lines.append(f"| the lanes' speed-up with fusion off, stop faces {'on' if r['stop_faces'] else 'off'} "
+                     f"| {r['scalar_ns']:.0f} against {r['lanes_ns']:.0f} ns per design-step: **{r['speedup']:.2f}×** |")
+        if "reference_scalar_ns" in r:
+            lines.append(f"| the same unfused lanes against today's fused scalar path, stop faces "
+                         f"{'on' if r['stop_faces'] else 'off'} | {r['reference_scalar_ns']:.0f} against "
+                         f"{r['lanes_ns']:.0f} ns per design-step: **{r['speedup_vs_reference']:.2f}×** |")
+    if "parts" in co and "reference_scalar_ns" in la["rows"][-1]:
+        whole = co["parts"]["ns_per_design_step"]["whole batch run"]
+        r = la["rows"][-1]
+        est = whole[off] - r["scalar_ns"] + r["lanes_ns"]
+        lines.append(f"| a lane kernel with fusion off, estimated: the unfused batch run with its right-hand sides and RK4 "
+                     f"({r['scalar_ns']:.0f} ns, the prototype's scalar path, stop faces on) replaced by the lanes' "
+                     f"({r['lanes_ns']:.0f} ns); every lane the same design, the best case | {est:.0f} ns per design-step "
+                     f"against today's {whole[on]:.0f}: **{whole[on] / est:.2f}×** |")
+    lines += ["", f"1-min load {ab['load_1min']:.1f} after the kernel's rounds, {la['load_1min']:.1f} after the lanes'.", ""]
     return lines
 
 
