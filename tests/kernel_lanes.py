@@ -3,7 +3,10 @@
 
 Test support, like ``kernel_parts.py``: it calls the kernel's internals on purpose. Not used by
 the package; what it measured, and why it was not carried into the kernel, is in
-benchmarks/README.md and docs/performance.md.
+benchmarks/README.md and docs/performance.md. Its states differ from the scalar path's in the
+last bits through LLVM's multiply-add fusion alone: with ``fastmath={"contract"}`` removed from
+both (``benchmarks/kernel.py``'s ``contract_off`` loads edited copies of this file and of the
+kernel), they are bit-identical, and fusion off costs the kernel more than the lanes would win.
 
 Layout: one flat float array ``W`` holds, for L = 8 lanes, row after row of L values (row r,
 lane l at ``W[r * L + l]``): the state, the RK4 stage state, derivative and sum, the force and

@@ -37,7 +37,10 @@ import numpy as np
 from numba import njit, prange
 
 #: let LLVM fuse multiply-adds (and nothing else): the same code runs simulate and the sweep,
-#: so both give the same numbers; results move by rounding only (~1e-16 relative per operation)
+#: so both give the same numbers; results move by rounding only (~1e-16 relative per operation).
+#: Every compiled function here that is not inlined states it: numba gives a function that states
+#: no ``fastmath`` its first caller's, and caches that one compile, so a callee first compiled
+#: from Python and one first compiled by the kernel would round differently (tests/test_kernel_flags.py)
 FAST = {"contract"}
 
 
@@ -268,7 +271,7 @@ def _box(xs, ys, zs):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def design_aux(body, iso_pos, bumps):
     """What :func:`_rhs_core` derives once per design from the points: ``(sums, faces)``, one
     :data:`_ISO_SUMS` record in a (1,) array and a :data:`_FACE` array.
@@ -704,7 +707,7 @@ SRS_STATE = 5
 SRS_BLOCK = 4
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def srs_work(coef, n_axes):
     """The SRS filters' coefficients ``coef`` (5, nf) (:func:`batsusp.analysis.signals.srs_filter_bank`)
     and, for ``n_axes`` inputs, their states at rest, as one array (one array lets LLVM vectorise
