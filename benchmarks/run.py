@@ -391,7 +391,8 @@ def _contract_off_section(co: dict) -> list[str]:
     by = {(r["kernel"], r["threads"]): r for r in ab["rows"]}
     off, on = (r["kernel"] for r in ab["rows"][:2])
     lines = ["**Multiply-add fusion off** (`fastmath={\"contract\"}` removed, `FAST = set()`, in an edited copy of "
-             "`kernel.py` and of the lane prototype, loaded beside today's in one process). Why: with fusion on, "
+             "`kernel.py` and of the lane prototype, loaded beside today's in one process"
+             + (f"; {co['machine']}" if "machine" in co else "") + "). Why: with fusion on, "
              "LLVM fuses multiplies into adds differently in the lane code and the scalar code, so their states "
              "differ in the last bits, and the sweep's guarantees compare runs made in batches of different "
              "compositions bit for bit.", "",
@@ -427,7 +428,18 @@ def _contract_off_section(co: dict) -> list[str]:
                      f"({r['scalar_ns']:.0f} ns, the prototype's scalar path, stop faces on) replaced by the lanes' "
                      f"({r['lanes_ns']:.0f} ns); every lane the same design, the best case | {est:.0f} ns per design-step "
                      f"against today's {whole[on]:.0f}: **{whole[on] / est:.2f}×** |")
-    lines += ["", f"1-min load {ab['load_1min']:.1f} after the kernel's rounds, {la['load_1min']:.1f} after the lanes'.", ""]
+    lines += ["", f"1-min load {ab['load_1min']:.1f} after the kernel's rounds, {la['load_1min']:.1f} after the lanes'. "
+              "The gate for folding the lanes into the kernel was fusion off costing it ≤ ~5 %; they were not "
+              "folded in (docs/performance.md).", "",
+              "Found on the way: numba gives a compiled function that states no `fastmath` the flags of the "
+              "function whose compilation first needs it, and caches that compile. `design_aux` stated none, so "
+              "when the lane benchmark's setup called it from Python before any sweep had run on an empty cache, "
+              "every later sweep loaded a `design_aux` without fusion: metrics 1e-12 relative away from three "
+              "fresh compiles (empty `NUMBA_CACHE_DIR`, `PYTHONHASHSEED` 1, 1 and 2), which agreed with each other "
+              "and with the baselines' caches. Reproduced by calling `design_aux` first in a fresh process. "
+              "`design_aux` and `srs_work` now state `fastmath=FAST` (tests/test_kernel_flags.py). A fresh "
+              "compile of the sweep kernel (its first `sweep_batch` call, 4 designs, load 1.4–2.0) took 68–71 s "
+              "with fusion on and 75–77 s with it off.", ""]
     return lines
 
 
