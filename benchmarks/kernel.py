@@ -34,6 +34,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import numba
 import numpy as np
@@ -152,7 +153,11 @@ def _ab(kernels, n_designs: int, rounds: int = 5) -> dict:
 
 # --------------------------------------------------------------------------- profile by parts
 
-def profile(n_designs: int = 64, rounds: int = 5) -> dict:
+def _trajectory(n_designs: int) -> SimpleNamespace:
+    """The profile's case: ``n_designs`` × stacked Design E under the severe shock (``batch``,
+    ``inp``, the SRS bank ``coef``, ``n_pad``, ``n_freq``), and one design's parts (``body``,
+    ``iso``, ``iso_pos``, ``bumps``) with its trajectory by :func:`batsusp.model.kernel.integrate`
+    (``states``, ``forces``, the body accelerations ``g`` in g) for the parts timed alone."""
     design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
     inp = load_input("severe_shock")
     batch = sweep.make_batch([design] * n_designs, ["shock"] * n_designs)
@@ -164,6 +169,13 @@ def profile(n_designs: int = 64, rounds: int = 5) -> dict:
     states, forces = np.zeros((inp.n, 12)), np.zeros((inp.n, 3))
     K.integrate(d.x0[0], inp.accel_m_s2, inp.dt_s, int(d.substeps[0]), body, iso, iso_pos, bumps, states, forces)
     g = np.ascontiguousarray(forces / body["mass_kg"] / K.G_M_S2)
+    return SimpleNamespace(batch=batch, inp=inp, coef=coef, n_pad=n_pad, n_freq=freqs.size, body=body, iso=iso,
+                           iso_pos=iso_pos, bumps=bumps, states=states, forces=forces, g=g)
+
+def profile(n_designs: int = 64, rounds: int = 5) -> dict:
+    t = _trajectory(n_designs)
+    batch, inp, d, coef = t.batch, t.inp, t.batch.designs, t.coef
+    body, iso, iso_pos, bumps, states, forces, g = t.body, t.iso, t.iso_pos, t.bumps, t.states, t.forces, t.g
     rhs_per_sample = 4 * int(d.substeps[0])
     parts = {
         "whole run": lambda: sweep.run_batch(batch, inp),
@@ -280,20 +292,13 @@ def _parts_ab(kernels: dict, n_designs: int = 64, rounds: int = 5) -> dict:
     per-sample metrics, each alone) for each of ``kernels`` (name: (kernel module, its
     ``kernel_parts`` module)), in turn, round after round; one thread, process CPU, best of
     ``rounds``; ns per design-step by part, then by kernel."""
-    design = design_from_config(load_config(configs_dir() / "stacked_E.yaml"))
-    inp = load_input("severe_shock")
-    d = sweep.make_batch([design] * n_designs, ["shock"] * n_designs).designs
-    freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
-    ni, nb = int(d.n_iso[0]), int(d.n_bump[0])
-    body, iso = d.body[0], d.isolators[0]
-    iso_pos, bumps = np.ascontiguousarray(d.iso_pos_m[0, :ni]), np.ascontiguousarray(d.bumps[0, :nb])
-    states, forces = np.zeros((inp.n, 12)), np.zeros((inp.n, 3))
-    K.integrate(d.x0[0], inp.accel_m_s2, inp.dt_s, int(d.substeps[0]), body, iso, iso_pos, bumps, states, forces)
-    g = np.ascontiguousarray(forces / body["mass_kg"] / K.G_M_S2)
+    t = _trajectory(n_designs)
+    inp, d, coef, n_pad, n_freq = t.inp, t.batch.designs, t.coef, t.n_pad, t.n_freq
+    body, iso, iso_pos, bumps, states, forces, g = t.body, t.iso, t.iso_pos, t.bumps, t.states, t.forces, t.g
     per_sample = 4 * int(d.substeps[0])
     calls = {}
     for name, (kmod, parts) in kernels.items():
-        calls["whole batch run", name] = _caller(kmod, d, inp, coef, n_pad, freqs.size)[0]
+        calls["whole batch run", name] = _caller(kmod, d, inp, coef, n_pad, n_freq)[0]
         calls["SRS filter bank", name] = lambda p=parts: p.srs_alone(g, coef, n_designs)
         calls[f"right-hand sides ({per_sample} per sample)", name] = lambda p=parts: p.rhs_alone(
             states, inp.accel_m_s2, body, iso, iso_pos, bumps, n_designs, per_sample)
