@@ -96,6 +96,13 @@ METRICS = _record(["peak_x_g", "peak_y_g", "peak_z_g", "iso_x_m", "iso_y_m", "is
 CARRY = _record([("srs_queued", "i8"), ("samples_done", "i8"), ("window_filled", "i8"), ("windows_closed", "i8"),
                  ("ended", "b1")])
 
+#: what one :func:`sweep_batch` call integrates of a design's run: the samples ``u[lo:hi]`` of the
+#: call's input (one more than it has when ``last`` is false: the next block's first), whether they
+#: start (``first``) and end (``last``) its input, and the first of its windows this block closes
+#: (its row in the call's ``win_*`` outputs); with it the designs of one call may stand at different
+#: samples of one record (:func:`batsusp.sweep.batch.run_batch` interleaving a few long runs)
+BLOCK = _record([("lo", "i8"), ("hi", "i8"), ("first", "b1"), ("last", "b1"), ("win_lo", "i8")])
+
 #: what :func:`design_aux` derives once per design from the isolator points: their count, sums
 #: and second moments, the box around them, and the body's inverse mass and inertias (a divide
 #: costs ~10 multiplies)
@@ -1037,7 +1044,8 @@ def _close_window(met, wm, pen_max, wpen, win_met, win_pen, win_state, x, n_win)
     return n_win + 1
 
 
-def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bool = True, last: bool = True):
+def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bool = True, last: bool = True,
+                blocks=None, run=None):
     """Integrate every design of a padded batch under one input, every sweep metric fused in.
 
     Parameters
@@ -1061,6 +1069,14 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bo
         Whether ``u`` starts and ends the input: a long input runs block by block, each block
         continuing from the state the one before left in ``out`` (:func:`_run_design`); a block
         that is not the last ends with the next block's first sample.
+    blocks : numpy.ndarray, optional
+        (n,) :data:`BLOCK`: per design the samples of ``u`` it integrates in this call, and its
+        own ``first``/``last`` (which then replace the arguments); its history rows are those
+        samples' rows of ``out.hist_g`` (when kept), its windows go to ``out.win_*`` from row
+        ``win_lo``. Default: every design ``u`` whole.
+    run : numpy.ndarray, optional
+        (k,) int64, the designs this call integrates (default all), spread over numba's threads
+        one per thread: the others' outputs are left as they are.
 
     Notes
     -----
@@ -1070,27 +1086,36 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bo
     spread over numba's threads; the kernel releases the GIL, so another Python thread can
     prepare the next batch meanwhile.
     """
-    _sweep_batch(u, dt, srs_coef, n_pad, *designs, *out, window, first, last)
+    n = designs.x0.shape[0]
+    if blocks is None:
+        blocks = np.zeros(n, BLOCK)
+        blocks["hi"], blocks["first"], blocks["last"] = u.shape[0], first, last
+    _sweep_batch(u, dt, srs_coef, n_pad, *designs, *out, window, blocks,
+                 np.arange(n, dtype=np.int64) if run is None else np.asarray(run, dtype=np.int64))
 
 
 @njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
 def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_m, n_iso, bumps, n_bump, probes,
                  n_probe, metrics, srs_peak_g, pen_max_m, probe_max_m, hist_g, win_met, win_pen_m, win_state, state, srs_w,
                  srs_q,
-                 carry, open_win, open_pen_m, snap_state, snap_srs_w, snap_srs_q, snap_carry, snap_met, window, first,
-                 last):
-    """:func:`_run_design` for every design d, in parallel: the fields of :class:`Designs`
+                 carry, open_win, open_pen_m, snap_state, snap_srs_w, snap_srs_q, snap_carry, snap_met, window, blocks,
+                 run):
+    """:func:`_run_design` for every design d of ``run``, in parallel: the fields of :class:`Designs`
     (``substeps`` … ``n_probe``) and of :class:`Outputs` (``metrics`` … ``snap_met``), in their
-    order, then ``window``, ``first`` and ``last``, as :func:`sweep_batch` documents them. Each design's slices are cut
-    once, outside its integration loop."""
-    for d in prange(x0.shape[0]):
+    order, then ``window``, ``blocks`` and ``run``, as :func:`sweep_batch` documents them. Each
+    design's slices are cut once, outside its integration loop."""
+    for j in prange(run.shape[0]):
+        d = run[j]
         nb, npr = n_bump[d], n_probe[d]
-        _run_design(u, dt, substeps[d], x0[d], body[d], isolators[d], iso_pos_m[d, :n_iso[d]], bumps[d, :nb],
+        b = blocks[d]
+        lo, wl = b.lo, b.win_lo
+        n_d = b.hi - lo if b.last else b.hi - lo - 1
+        _run_design(u[lo:b.hi], dt, substeps[d], x0[d], body[d], isolators[d], iso_pos_m[d, :n_iso[d]], bumps[d, :nb],
                     srs_coef, n_pad, probes[d, :npr], metrics[d], srs_peak_g[d], pen_max_m[d, :nb],
-                    probe_max_m[d, :npr], hist_g[d], window, win_met[d], win_pen_m[d, :, :nb], win_state[d], state[d],
-                    srs_w[d],
+                    probe_max_m[d, :npr], hist_g[d, lo:lo + n_d], window, win_met[d, wl:], win_pen_m[d, wl:, :nb],
+                    win_state[d, wl:], state[d], srs_w[d],
                     srs_q[d], carry[d], open_win[d:d + 1], open_pen_m[d, :nb], snap_state[d], snap_srs_w[d],
-                    snap_srs_q[d], snap_carry[d:d + 1], snap_met[d:d + 1], first, last)
+                    snap_srs_q[d], snap_carry[d:d + 1], snap_met[d:d + 1], b.first, b.last)
 
 
 sweep_batch.kernel = _sweep_batch  # the compiled function behind the wrapper (cache_is_warm reads it)

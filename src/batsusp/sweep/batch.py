@@ -6,8 +6,10 @@ metric fused in (:func:`batsusp.model.kernel.sweep_batch`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from ..analysis import signals as analysis
@@ -75,14 +77,21 @@ def srs_setup(sample_rate_hz: float):
 
 
 def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False, window: int = 0,
-              resume: list | None = None) -> kernel.Outputs:
+              resume: list | None = None, threads: int | None = None) -> kernel.Outputs:
     """Integrate a batch under one input with every metric fused (:func:`kernel.sweep_batch`);
     entry d of each output is design d's. ``window`` > 0 keeps the metrics per window of that
     many samples (``win_met``, ``win_pen_m``: :class:`batsusp.analysis.extremes.Exposure`).
 
     ``resume``: per design a run's snapshot (:func:`snapshot` of an earlier run of it, all at
     one sample s): each design continues that run from sample s instead of starting at 0 (its
-    outputs are those of the whole record; windows, probes and history cover samples s on)."""
+    outputs are those of the whole record; windows, probes and history cover samples s on).
+
+    ``threads``: the numba threads the kernel calls are planned for (default
+    ``numba.get_num_threads()``). A batch of a few runs that do not divide evenly over them (three
+    long vibration runs on two cores) runs in blocks, interleaved so that every call keeps every
+    thread busy (:func:`_interleaved`); a run continued block by block is the run in one call, bit
+    for bit (:func:`batsusp.model.kernel.sweep_batch`), so the outputs do not depend on ``threads``.
+    """
     freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
     d = batch.designs
     start = 0 if resume is None else int(resume[0][3]["samples_done"])
@@ -96,8 +105,56 @@ def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False, window: 
             if int(carry["samples_done"]) != start:
                 raise ValueError("run_batch: resume snapshots start at different samples")
             out.state[k], out.srs_w[k], out.srs_q[k], out.carry[k], out.metrics[k] = x, w, xb, carry, met
-    kernel.sweep_batch(u, inp.dt_s, coef, n_pad, d, out, window, resume is None, True)
+    _integrate(u, inp.dt_s, coef, n_pad, d, out, window, resume is None, True, threads)
     return out
+
+
+def _integrate(u, dt, coef, n_pad, designs, out, window, first, last, threads) -> None:
+    """:func:`batsusp.model.kernel.sweep_batch` over ``u`` (a block of the input, as it documents
+    ``first`` and ``last``), in one call or, for a few runs that do not divide evenly over the
+    ``threads`` (None: numba's), in the interleaved calls of :func:`_interleaved`."""
+    n = designs.x0.shape[0]
+    n_samples = u.shape[0] if last else u.shape[0] - 1
+    calls = _interleaved(n, n_samples, numba.get_num_threads() if threads is None else threads)
+    if calls is None:
+        kernel.sweep_batch(u, dt, coef, n_pad, designs, out, window, first, last)
+        return
+    blocks = np.zeros(n, kernel.BLOCK)
+    windows_before = out.carry["windows_closed"].copy()  # this block's windows start at row 0
+    for call in calls:
+        for r, lo, hi in call:
+            ends = last and hi == n_samples
+            blocks[r] = (lo, hi if ends else hi + 1, first and lo == 0, ends,
+                         out.carry[r]["windows_closed"] - windows_before[r])
+        kernel.sweep_batch(u, dt, coef, n_pad, designs, out, window, blocks=blocks, run=[r for r, _, _ in call])
+
+
+def _interleaved(n_runs: int, n_samples: int, threads: int) -> list | None:
+    """The kernel calls that keep ``threads`` threads busy over ``n_runs`` runs of ``n_samples``
+    samples each, or None when one call over them all does as well.
+
+    One call gives each thread a run, so 3 runs on 2 threads take two runs' time where 1.5 would
+    do. Each run is cut into ``threads / gcd(n_runs, threads)`` blocks instead, and each call
+    advances by one block the ``threads`` runs with the most blocks left: 3 runs on 2 threads
+    make three calls of two half runs, 1.5 runs' time. Returns per call a list of ``(run, lo,
+    hi)``, samples ``lo`` to ``hi`` of that run; a run's blocks come in order. One call is kept
+    when the runs divide evenly over the threads, are no more than them, or are many (four
+    per thread or more: the last round's idle share is small, and fewer calls cost less).
+    """
+    if threads <= 1 or n_runs <= threads or n_runs % threads == 0 or n_runs >= 4 * threads:
+        return None
+    parts = threads // math.gcd(n_runs, threads)
+    if n_samples < 2 * parts:
+        return None
+    cuts = [n_samples * p // parts for p in range(parts + 1)]
+    done = [0] * n_runs
+    calls = []
+    while min(done) < parts:
+        pick = sorted((r for r in range(n_runs) if done[r] < parts), key=lambda r: (done[r], r))[:threads]
+        calls.append([(r, cuts[done[r]], cuts[done[r] + 1]) for r in pick])
+        for r in pick:
+            done[r] += 1
+    return calls
 
 
 def snapshot(out: kernel.Outputs, k: int) -> tuple:
@@ -108,12 +165,13 @@ def snapshot(out: kernel.Outputs, k: int) -> tuple:
             out.snap_met[k].copy())
 
 
-def stream_batch(batch: Batch, blocks, sample_rate_hz: float) -> kernel.Outputs:
+def stream_batch(batch: Batch, blocks, sample_rate_hz: float, threads: int | None = None) -> kernel.Outputs:
     """:func:`run_batch` over an input given as consecutive blocks ((n_i, 3) m/s² arrays, e.g.
     :func:`batsusp.inputs.standards.exposure_blocks`): the state, the metrics and the SRS are carried
     from block to block (:func:`batsusp.model.kernel.sweep_batch`'s ``first``/``last``), so memory is
     that of one block whatever the duration, and the outputs equal, bit for bit, those of
-    :func:`run_batch` on the blocks joined (tests/test_long_tests.py). No history is kept."""
+    :func:`run_batch` on the blocks joined (tests/test_long_tests.py). No history is kept.
+    ``threads`` as :func:`run_batch`'s: a few runs interleave within each block."""
     freqs, coef, n_pad = srs_setup(sample_rate_hz)
     d = batch.designs
     out = kernel.Outputs.empty(d.x0.shape[0], freqs.size, d.bumps.shape[1], d.probes.shape[1], 0)
@@ -121,7 +179,7 @@ def stream_batch(batch: Batch, blocks, sample_rate_hz: float) -> kernel.Outputs:
     it = iter(blocks)
     prev, first = next(it), True
     for blk in it:  # each block but the last carries the next one's first sample (the step after its last)
-        kernel.sweep_batch(np.vstack([prev, blk[:1]]), dt, coef, n_pad, d, out, 0, first, False)
+        _integrate(np.vstack([prev, blk[:1]]), dt, coef, n_pad, d, out, 0, first, False, threads)
         prev, first = blk, False
-    kernel.sweep_batch(np.ascontiguousarray(prev), dt, coef, n_pad, d, out, 0, first, True)
+    _integrate(np.ascontiguousarray(prev), dt, coef, n_pad, d, out, 0, first, True, threads)
     return out
