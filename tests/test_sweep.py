@@ -121,7 +121,9 @@ def test_vibration_reuse_equals_full_simulation():
 
 
 def _compare(a, b):
-    cols = [c for c in a.columns]
+    # vibration_reused says how a row was computed, which rows of its chunk shared a run: a design
+    # alone with its isolator design in a chunk runs with all its stops and shares nothing (docs/sweep.md)
+    cols = [c for c in a.columns if c != "vibration_reused"]
     pd.testing.assert_frame_equal(a[cols], b[cols], check_exact=False, rtol=1e-12, atol=0)
 
 

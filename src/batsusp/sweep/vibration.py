@@ -3,13 +3,17 @@
 Bump stops exert no force until engaged (docs/model.md §7), so each distinct isolator/damping
 design is simulated once without stops, with probes at every stop element of its variants; a
 variant whose stops the probes prove untouched (over every state the integrator evaluated)
-reuses that run exactly, the others are simulated in full.
+reuses that run exactly, the others are simulated in full. An isolator design with one variant
+only runs once, with its stops: there is nothing to share.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from collections import Counter
+from concurrent.futures import ThreadPoolExecutor
 
+import numba
 import numpy as np
 
 from ..analysis import signals as analysis
@@ -61,6 +65,10 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
         active = [set(d.bumps) for d in designs]
     else:
         active = [set() if active is None else set(active[i]) & set(d.bumps) for i, d in enumerate(designs)]
+        peers = Counter((keys[i][0], substeps[i]) for i in range(n))
+        for i, d in enumerate(designs):  # a run no other design shares starts with all its stops: a
+            if peers[keys[i][0], substeps[i]] == 1:  # run without them would run again once they engage
+                active[i] = set(d.bumps)
 
     def runs_of(members) -> list:
         """The runs of ``members`` (all of one family, or all): one per (isolator design,
@@ -100,27 +108,25 @@ def vibration_results(designs, sets, inp, substeps, reuse, keys, full, window: i
                            substeps=[substeps[members[0]] for members in part])
         r = run_batch(batch, inp, keep_history=stats, window=window,
                       resume=None if resume is None else [resume[members[0]] for members in part])
+        settled: dict = {}  # run k: the members it settles
         for k, members in enumerate(part):
-            iso_db = st = None  # computed for the first member the run settles (none: not at all)
-            labels = batch.arrays[k].bump_labels
-            rep_pen = dict(zip(labels, r.pen_max_m[k, : batch.n_bump[k]]))
-            rep_col = {label: j for j, label in enumerate(labels)}
             for m, (idx, eng, groups_of) in zip(members, maps[k]):
                 reach = r.probe_max_m[k, idx] if idx.size else np.zeros(0)
                 newly = {g for g, hit in zip(groups_of, reach > eng) if hit}
                 if newly:
                     active[m] |= newly
                     still.append(m)
-                    continue
-                if stats and st is None:  # one response PSD for the 35-Hz isolation and every requirement's
-                    f_in, p_in = _input_psd(inp)  # memoised: computed on the first run that needs it
-                    _, p_out = analysis.psd(r.hist_g[k], inp.sample_rate_hz)
-                    with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
-                        iso_db = np.where(excited, analysis.isolation_from_psd(ISOLATION_HZ, f_in, p_in, p_out).db,
-                                          np.nan)
-                    st = _record_stats(r.hist_g[k], inp, f_in, p_in, p_out, iso_hz, duration_s, sine)
+                else:
+                    settled.setdefault(k, []).append(m)
+        post = _run_statistics(r.hist_g, list(settled), inp, iso_hz, duration_s, sine, excited) if stats else {}
+        for k, members in settled.items():
+            iso_db, st = post.get(k, (None, None))
+            labels = batch.arrays[k].bump_labels
+            rep_pen = dict(zip(labels, r.pen_max_m[k, : batch.n_bump[k]]))
+            rep_col = {label: j for j, label in enumerate(labels)}
+            for m in members:
                 pen = np.array([rep_pen.get(label, 0.0) for label in full[m].bump_labels])
-                shared = len(members) > 1 or active[m] != set(designs[m].bumps)
+                shared = len(part[k]) > 1 or active[m] != set(designs[m].bumps)
                 win = None
                 if window > 0:  # an element of a group the shared run left out never touched: 0
                     wp = np.zeros((r.win_met.shape[1], len(full[m].bump_labels)))
@@ -140,12 +146,10 @@ def _schedule(first: list, run, runs_of) -> None:
     of runs and returns the members to run again, ``runs_of(members)`` groups those into runs;
     in rounds, :data:`VIB_BATCH` runs a batch, each batch one kernel call over numba's threads.
 
-    Running each run as a task on a thread of its own, an isolator design's next round as
-    soon as its own runs were done, measured 1.31–1.35× on two cores for three
-    designs, but a kernel called from a new thread pool per call aborted the process once in
-    a full test run (GNU OpenMP, numba's ``omp`` layer), so it was withdrawn; a second
-    attempt (the serial kernel on one persistent pool) aborted once too, and was withdrawn as
-    well (docs/performance.md, "Small sweeps on several cores")."""
+    A round of fewer runs than would fill the threads evenly (three on two cores) still keeps
+    every core busy: :func:`batsusp.sweep.batch.run_batch` interleaves their blocks. Running each
+    run as a task on a thread of its own was tried twice and withdrawn twice (it aborted the
+    process: docs/performance.md, "Small sweeps on several cores")."""
     todo = first
     while todo:
         still = []
@@ -154,11 +158,41 @@ def _schedule(first: list, run, runs_of) -> None:
         todo = runs_of(still)
 
 
-def _record_stats(hist_g, inp: TrayInput, f_hz, p_in, p_out, iso_hz, duration_s, sine: bool) -> dict:
+def _run_statistics(hist_g, runs: list, inp: TrayInput, iso_hz, duration_s, sine: bool, excited) -> dict:
+    """Per run k of ``runs``, ``(isolation_35hz_db, stats)`` from its history ``hist_g[k]``
+    (g): one response PSD for the 35-Hz isolation and every requirement's frequency
+    (:func:`_record_stats`). The PSDs and RMS are numpy's work, which releases the GIL, so the
+    runs' and the input's are made at once on as many threads as numba has (the cores the
+    runs had): after a few long runs they would otherwise leave all but one core idle."""
+    if not runs:
+        return {}
+    fs = inp.sample_rate_hz
+
+    def response(k):
+        return analysis.psd(hist_g[k], fs)[1], record_statistics(hist_g[k], fs, duration_s)
+
+    threads = min(numba.get_num_threads(), len(runs) + 1)
+    if threads <= 1:
+        (f_in, p_in), done = _input_psd(inp), [response(k) for k in runs]
+    else:
+        with ThreadPoolExecutor(threads, thread_name_prefix="batsusp-stats") as pool:
+            first = pool.submit(_input_psd, inp)
+            done = list(pool.map(response, runs))
+            f_in, p_in = first.result()
+    out = {}
+    for k, (p_out, rs) in zip(runs, done):
+        with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
+            iso_db = np.where(excited, analysis.isolation_from_psd(ISOLATION_HZ, f_in, p_in, p_out).db, np.nan)
+        out[k] = iso_db, _record_stats(hist_g[k], inp, f_in, p_in, p_out, iso_hz, duration_s, sine, rs)
+    return out
+
+
+def _record_stats(hist_g, inp: TrayInput, f_hz, p_in, p_out, iso_hz, duration_s, sine: bool, rs=None) -> dict:
     """RMS and expected peak of one response record (NaN for a sine, which has no Gaussian
     peaks to extrapolate), and its isolation at each of ``iso_hz`` (NaN on the axes the input
-    does not excite) from the input's and the record's PSDs ``p_in``, ``p_out`` on ``f_hz``."""
-    out = record_statistics(hist_g, inp.sample_rate_hz, duration_s)
+    does not excite) from the input's and the record's PSDs ``p_in``, ``p_out`` on ``f_hz``;
+    ``rs``: the record's :func:`batsusp.analysis.frequency.record_statistics` when made already."""
+    out = record_statistics(hist_g, inp.sample_rate_hz, duration_s) if rs is None else dict(rs)
     if sine:
         out = {k: np.full(3, np.nan) for k in out}
     excited = np.abs(inp.accel_m_s2).max(axis=0) > 0
