@@ -4,8 +4,10 @@
 time domain; ``--designs 2`` keeps the first two damping values, ``--length-s`` sets the record)
 swept by :func:`batsusp.run_sweep` on 1 worker and on 2, alternating, best of ``--repeats``, in
 one process, compile excluded (a short warm-up sweep first). One chunk: with fewer chunks than
-workers the chunk takes the idle cores (:class:`batsusp.sweep.LocalExecutor`), its vibration
-runs go in rounds, each one kernel call over them (:func:`batsusp.sweep.vibration._schedule`).
+workers the chunk takes the idle cores (:class:`batsusp.sweep.LocalExecutor`); each design,
+alone with its isolators, runs once with its stops (:func:`batsusp.sweep.vibration.vibration_results`),
+the three runs in interleaved blocks that keep both threads busy (:func:`batsusp.sweep.batch.run_batch`),
+then their PSDs and RMS on both threads at once.
 The rows of 1 and 2 workers are compared (equal in every column), and the process CPU time of
 each sweep is kept beside its wall time (on a shared machine the CPU a job gets can be the same
 whatever its thread count: then only the CPU column says whether the second worker added

@@ -198,16 +198,25 @@ def psd(accel, sample_rate_hz: float, resolution_hz: float = 0.5):
     nper = min(max(8, min(nper, n)), n)
     step = nper - nper // 2
     window = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(nper) / nper)  # periodic Hann
-    segs = np.lib.stride_tricks.sliding_window_view(x, nper, axis=0)[::step]  # (segments, k, nper)
-    segs = segs - segs.mean(axis=-1, keepdims=True)
-    spec = np.fft.rfft(segs * window, axis=-1)
-    p = (spec.real**2 + spec.imag**2) / (sample_rate_hz * (window**2).sum())
+    # each column contiguous, its segments a view; reduced _PSD_BATCH segments at a time, so the
+    # temporaries stay a few MB however long the record (a 40-min record's all at once took
+    # GBs, and the page faults of that memory cost more than the FFTs)
+    segs = np.lib.stride_tricks.sliding_window_view(np.ascontiguousarray(x.T), nper, axis=-1)[:, ::step]
+    total = np.zeros((x.shape[1], nper // 2 + 1))
+    for a in range(0, segs.shape[1], _PSD_BATCH):
+        part = segs[:, a:a + _PSD_BATCH]
+        spec = np.fft.rfft((part - part.mean(axis=-1, keepdims=True)) * window, axis=-1)
+        total += (spec.real**2 + spec.imag**2).sum(axis=1)
+    p = total / (segs.shape[1] * sample_rate_hz * (window**2).sum())
     p[..., 1:] *= 2  # one-sided: every bin but DC (and Nyquist, below) holds both halves
     if nper % 2 == 0:
         p[..., -1] /= 2
-    p = p.mean(axis=0).T
     f = np.fft.rfftfreq(nper, 1.0 / sample_rate_hz)
-    return f, (p[:, 0] if one_d else p)
+    return f, (p[0] if one_d else p.T)
+
+
+#: segments :func:`psd` transforms at once (32 × 3 axes × 10,000 samples: 7.7 MB)
+_PSD_BATCH = 32
 
 
 @dataclass
