@@ -183,19 +183,22 @@ def _run_statistics(hist_g, runs: list, inp: TrayInput, iso_hz, duration_s, sine
     for k, (p_out, rs) in zip(runs, done):
         with np.errstate(divide="ignore", invalid="ignore"):  # an axis the input leaves still: NaN
             iso_db = np.where(excited, analysis.isolation_from_psd(ISOLATION_HZ, f_in, p_in, p_out).db, np.nan)
-        out[k] = iso_db, _record_stats(hist_g[k], inp, f_in, p_in, p_out, iso_hz, duration_s, sine, rs)
+        out[k] = iso_db, _record_stats(hist_g[k], inp, f_in, p_in, p_out, iso_hz, duration_s, sine, rs, excited)
     return out
 
 
-def _record_stats(hist_g, inp: TrayInput, f_hz, p_in, p_out, iso_hz, duration_s, sine: bool, rs=None) -> dict:
+def _record_stats(hist_g, inp: TrayInput, f_hz, p_in, p_out, iso_hz, duration_s, sine: bool, rs=None,
+                  excited=None) -> dict:
     """RMS and expected peak of one response record (NaN for a sine, which has no Gaussian
     peaks to extrapolate), and its isolation at each of ``iso_hz`` (NaN on the axes the input
     does not excite) from the input's and the record's PSDs ``p_in``, ``p_out`` on ``f_hz``;
-    ``rs``: the record's :func:`batsusp.analysis.frequency.record_statistics` when made already."""
+    ``rs``: the record's :func:`batsusp.analysis.frequency.record_statistics` when made already,
+    ``excited``: the input's axes that move when known."""
     out = record_statistics(hist_g, inp.sample_rate_hz, duration_s) if rs is None else dict(rs)
     if sine:
         out = {k: np.full(3, np.nan) for k in out}
-    excited = np.abs(inp.accel_m_s2).max(axis=0) > 0
+    if excited is None:
+        excited = np.abs(inp.accel_m_s2).max(axis=0) > 0
     out["isolation_db"] = {}
     for f in iso_hz:
         with np.errstate(divide="ignore", invalid="ignore"):
