@@ -437,9 +437,10 @@ def _contract_off_section(co: dict) -> list[str]:
               "every later sweep loaded a `design_aux` without fusion: metrics 1e-12 relative away from three "
               "fresh compiles (empty `NUMBA_CACHE_DIR`, `PYTHONHASHSEED` 1, 1 and 2), which agreed with each other "
               "and with the baselines' caches. Reproduced by calling `design_aux` first in a fresh process. "
-              "`design_aux` and `srs_work` now state `fastmath=FAST` (tests/test_kernel_flags.py). A fresh "
-              "compile of the sweep kernel (its first `sweep_batch` call, 4 designs, load 1.4–2.0) took 68–71 s "
-              "with fusion on and 75–77 s with it off.", ""]
+              "`design_aux` and `srs_work` now state `fastmath=FAST` (tests/test_kernel_flags.py); a fresh process "
+              "that calls `design_aux` first now gives the fresh compiles' bits. A fresh compile of the sweep "
+              "kernel (its first `sweep_batch` call, 4 designs, load 0.2–2.0) took 68–71 s with fusion on (69 s "
+              "after the change) and 75–77 s with it off.", ""]
     return lines
 
 
