@@ -18,14 +18,21 @@ average before it (a shared machine: read the ratios).
     python benchmarks/step_control.py      # prints the table, writes benchmarks/step_control.json
     python benchmarks/step_control.py --sweep --base /tmp/base --rounds 2   # adds "sweep" to it
     python benchmarks/step_control.py --chunks --rounds 2   # adds "chunks" to it
+    python benchmarks/step_control.py --coarse --rounds 5   # adds "coarse" to it
 
 ``--chunks`` measures the check's own cost in one process, in short alternating pieces (what a
 loaded machine needs): four of the sweep's chunks (256 consecutive designs, chunks 0, 6, 12 and
 18) under the three inputs on one thread, each without the check, with it, with it but a shock's
-finer runs whole (not split at the first contact: the check before, emulated in this code) and
-with it but its finer runs whole and not shared (every checked row rerun alone with all its
-stops: the check before issue 18), each piece's wall and CPU seconds (the CPU the loaded
-machine's other jobs change less).
+coarse run kept in 0.05-s windows for its snapshots (the check before the kernel's
+``snap_every``, emulated in this code), with it but a shock's finer runs whole (not split at the
+first contact: the check before that, emulated too) and with it but its finer runs whole and
+not shared (every checked row rerun alone with all its stops: the check before issue 18), each
+piece's wall and CPU seconds (the CPU the loaded machine's other jobs change less).
+
+``--coarse`` times the coarse run alone: ``run_batch`` of chunk 0 under the typical shock on
+one thread, without snapshots but at the record's start (the run without the check), with a
+snapshot every 0.05 s (``snap_every``, the check's run now) and with 0.05-s windows (the
+check's run before), alternating; the three runs' metrics and snapshots are compared.
 """
 
 from __future__ import annotations
@@ -47,6 +54,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
+from batsusp.analysis.extremes import window_samples  # noqa: E402
 from batsusp.sweep import evaluate_designs, plan_sweep  # noqa: E402
 
 CHUNK = 256
@@ -87,7 +95,7 @@ def main():
                         "max_substeps": int(max(r["substeps"] for r in rows))}
             print(f"{key:<34}{dt:7.1f} s {len(base) / dt:7.0f} designs/s  feasible under all inputs {n_all:5d}  "
                   f"checked {checked:5d}  refused {refused:4d}", flush=True)
-    _write({k: v for k, v in json.loads(_JSON.read_text()).items() if k in ("sweep", "chunks")} | out)
+    _write({k: v for k, v in json.loads(_JSON.read_text()).items() if k in ("sweep", "chunks", "coarse")} | out)
 
 
 _JSON = Path(__file__).parent / "step_control.json"
@@ -153,7 +161,7 @@ def chunk_table(rounds: int) -> dict:
     numba.set_num_threads(1)
     plan = plan_sweep("stacked")
     chunks = [plan.space.designs(*plan.chunk_range(c)) for c in (0, 6, 12, 18)]
-    shared_runs, snapshot = sweep_rows.vibration_results, sweep_rows.snapshot
+    shared_runs, snapshot, batch_run = sweep_rows.vibration_results, sweep_rows.snapshot, sweep_rows.run_batch
 
     def alone(*args, **kwargs):  # the check's calls (they pass ``active``), every design alone with all its stops
         if "active" in kwargs:
@@ -165,16 +173,22 @@ def chunk_table(rounds: int) -> dict:
         snap[3]["samples_done"] = 0
         return snap
 
+    def windowed(batch, inp, snap_every=0, **kwargs):  # a shock's coarse run in 0.05-s windows, snapshots at their starts
+        if snap_every > 0:
+            kwargs["window"] = snap_every
+        return batch_run(batch, inp, **kwargs)
+
     evaluate_designs(chunks[0][:2], plan.inputs)  # compile or load the kernels
-    modes = {"off": (shared_runs, snapshot), "on": (shared_runs, snapshot), "on, whole": (shared_runs, whole),
-             "on, whole unshared": (alone, whole)}
+    modes = {"off": (shared_runs, snapshot, batch_run), "on": (shared_runs, snapshot, batch_run),
+             "on, windows": (shared_runs, snapshot, windowed), "on, whole": (shared_runs, whole, windowed),
+             "on, whole unshared": (alone, whole, windowed)}
     seconds = {m: [] for m in modes}
     cpu = {m: [] for m in modes}
     loads = []
     for r in range(rounds):
         for c, designs in enumerate(chunks):
-            for mode, (runs, snap) in modes.items():
-                sweep_rows.vibration_results, sweep_rows.snapshot = runs, snap
+            for mode, (runs, snap, win) in modes.items():
+                sweep_rows.vibration_results, sweep_rows.snapshot, sweep_rows.run_batch = runs, snap, win
                 loads.append(os.getloadavg()[0])
                 t0, c0 = time.perf_counter(), time.process_time()
                 evaluate_designs(designs, plan.inputs, step_check=mode != "off")
@@ -182,7 +196,7 @@ def chunk_table(rounds: int) -> dict:
                 cpu[mode].append(time.process_time() - c0)
                 print(f"round {r + 1} chunk {c} check {mode:<19}{seconds[mode][-1]:7.1f} s, CPU {cpu[mode][-1]:6.1f} s "
                       f"(load {loads[-1]:.2f})", flush=True)
-    sweep_rows.vibration_results, sweep_rows.snapshot = shared_runs, snapshot
+    sweep_rows.vibration_results, sweep_rows.snapshot, sweep_rows.run_batch = shared_runs, snapshot, batch_run
     total = {m: sum(v) for m, v in seconds.items()}
     total_cpu = {m: sum(v) for m, v in cpu.items()}
     out = {"seconds": seconds, "cpu_seconds": cpu, "load_1min": loads,
@@ -195,12 +209,64 @@ def chunk_table(rounds: int) -> dict:
     return out
 
 
+def coarse_table(rounds: int) -> dict:
+    """The coarse shock run alone (:func:`batsusp.sweep.batch.run_batch`, one thread): chunk 0
+    of stacked.yaml under the typical shock without snapshots past the start, with one every
+    0.05 s, and in 0.05-s windows, alternating; per mode the wall and CPU seconds of each run,
+    and whether the modes' metrics and (for the two last) snapshots are equal."""
+    from batsusp.model.design import compile_designs, stiffness_set_for
+    from batsusp.model.steps import plan_steps, stiffest_modes
+    from batsusp.sweep.batch import make_batch, run_batch, snapshot
+
+    numba.set_num_threads(1)
+    plan = plan_sweep("stacked")
+    inp = next(i for i in plan.inputs if i.name == "typical_shock")
+    designs = plan.space.designs(*plan.chunk_range(0))
+    sets = [stiffness_set_for(d, inp.kind) for d in designs]
+    assert len(set(sets)) == 1  # one stiffness set per input in this space
+    arrays = compile_designs(designs, sets[0])
+    substeps = [plan_steps(d, a, inp.dt_s, mode=m).substeps
+                for d, a, m in zip(designs, arrays, stiffest_modes(designs, arrays))]
+    batch = make_batch(designs, sets, arrays=arrays, substeps=substeps)
+    w = window_samples(inp.sample_rate_hz)
+    modes = {"no snapshots": {}, "snap_every 0.05 s": {"snap_every": w}, "windows 0.05 s": {"window": w}}
+    run_batch(batch, inp, **modes["windows 0.05 s"])  # compile or load the kernel
+    seconds = {m: [] for m in modes}
+    cpu = {m: [] for m in modes}
+    loads, outs = [], {}
+    for r in range(rounds):
+        for mode, kwargs in modes.items():
+            loads.append(os.getloadavg()[0])
+            t0, c0 = time.perf_counter(), time.process_time()
+            outs[mode] = run_batch(batch, inp, **kwargs)
+            seconds[mode].append(time.perf_counter() - t0)
+            cpu[mode].append(time.process_time() - c0)
+            print(f"round {r + 1} {mode:<18}{seconds[mode][-1]:7.2f} s, CPU {cpu[mode][-1]:6.2f} s "
+                  f"(load {loads[-1]:.2f})", flush=True)
+    equal_metrics = all(o.metrics.tobytes() == outs["no snapshots"].metrics.tobytes() for o in outs.values())
+    a, b = outs["snap_every 0.05 s"], outs["windows 0.05 s"]
+    equal_snapshots = all(  # where the split starts and the state there (what the finer prefix replaces)
+        x.tobytes() == y.tobytes() for k in range(len(designs))
+        for x, y in zip(snapshot(a, k)[:3] + (snapshot(a, k)[3]["samples_done"],),
+                        snapshot(b, k)[:3] + (snapshot(b, k)[3]["samples_done"],)))
+    total_cpu = {m: sum(v) for m, v in cpu.items()}
+    out = {"designs": len(designs), "samples": inp.n, "seconds": seconds, "cpu_seconds": cpu, "load_1min": loads,
+           "cpu_ratio": {m: total_cpu[m] / total_cpu["no snapshots"] for m in modes},
+           "ratio": {m: sum(seconds[m]) / sum(seconds["no snapshots"]) for m in modes},
+           "metrics_equal": equal_metrics, "snapshots_equal": equal_snapshots}
+    print("against no snapshots: " + ", ".join(f"{m} {out['ratio'][m]:.3f}× wall, {out['cpu_ratio'][m]:.3f}× CPU"
+                                               for m in modes if m != "no snapshots")
+          + f"; metrics equal {equal_metrics}, snapshots equal {equal_snapshots}")
+    return out
+
+
 if __name__ == "__main__":
     import argparse
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sweep", action="store_true", help="time batsusp sweep with and without the check")
     parser.add_argument("--chunks", action="store_true", help="time the check's cost on four chunks, in one process")
+    parser.add_argument("--coarse", action="store_true", help="time the coarse shock run's snapshots against windows")
     parser.add_argument("--base", default=None, help="a checkout of the code to compare with (--sweep)")
     parser.add_argument("--rounds", type=int, default=2, help="alternating rounds (--sweep)")
     args = parser.parse_args()
@@ -208,5 +274,7 @@ if __name__ == "__main__":
         _write({**json.loads(_JSON.read_text()), "sweep": sweep_table(args.base, args.rounds)})
     elif args.chunks:
         _write({**json.loads(_JSON.read_text()), "chunks": chunk_table(args.rounds)})
+    elif args.coarse:
+        _write({**json.loads(_JSON.read_text()), "coarse": coarse_table(args.rounds)})
     else:
         main()

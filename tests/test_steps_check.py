@@ -84,11 +84,14 @@ def test_the_shared_step_check_equals_every_row_rerun_alone(stacked_designs, nam
             assert ("not converged in the step" in row["reasons"]) == e[1]
 
 
-def test_a_run_resumed_from_its_snapshot_at_the_same_step_is_the_whole_run(stacked_designs):
-    """The kernel's snapshot at the start of the window in which a stop is first touched,
-    continued at the same substeps, gives the whole run's metrics, SRS and penetrations bit for
-    bit; the snapshot lies after the record's start and before the first contact (a run over
-    the samples before it touches no stop), and a run that never touches keeps its last window's."""
+@pytest.mark.parametrize("windowed,snap_every", [(True, 0), (True, 7), (False, 7)])
+def test_a_run_resumed_from_its_snapshot_at_the_same_step_is_the_whole_run(stacked_designs, windowed, snap_every):
+    """The kernel's last snapshot before a stop is first touched, continued at the same
+    substeps, gives the whole run's metrics, SRS and penetrations bit for bit, and with windows
+    the whole run's windows from the one open at the snapshot on; the snapshot lies after the
+    record's start on its cadence (window starts, or every ``snap_every`` windows' length + 3
+    samples: mid-window), no stop is touched before it and one is before the next, and a run that
+    never touches keeps its last. Snapshots do not change the run."""
     from batsusp.analysis.extremes import window_samples
     from batsusp.model.design import stiffness_set_for
     from batsusp.model.steps import plan_steps
@@ -100,23 +103,42 @@ def test_a_run_resumed_from_its_snapshot_at_the_same_step_is_the_whole_run(stack
     batch = make_batch(designs, sets)
     substeps = [plan_steps(d, a, inp.dt_s).substeps for d, a in zip(designs, batch.arrays)]
     batch = make_batch(designs, sets, arrays=batch.arrays, substeps=substeps)
-    window = window_samples(inp.sample_rate_hz)
-    whole = run_batch(batch, inp, window=window)
+    w = window_samples(inp.sample_rate_hz)
+    window = w if windowed else 0
+    every = snap_every * w + 3 if snap_every else w  # snapshots between window starts: 7 windows and 3 samples
+    whole = run_batch(batch, inp, window=window, snap_every=every if snap_every else 0)
+    plain = run_batch(batch, inp, window=window)
+    assert whole.metrics.tobytes() == plain.metrics.tobytes() and np.array_equal(whole.win_met, plain.win_met)
     assert whole.metrics["stop_touched"].all()
+    filled = []
     for k in range(len(designs)):
         snap = snapshot(whole, k)
         start = int(snap[3]["samples_done"])
-        assert 0 < start < inp.n and start % window == 0
+        filled.append(int(snap[3]["window_filled"]))
+        assert 0 < start < inp.n and start % every == 0 and filled[-1] == (start % window if window else start)
         one = make_batch([designs[k]], [sets[k]], arrays=[batch.arrays[k]], substeps=[substeps[k]])
-        resumed = run_batch(one, inp, resume=[snap])
+        resumed = run_batch(one, inp, window=window, resume=[snap])
         assert resumed.metrics[0].tobytes() == whole.metrics[k].tobytes()
         assert np.array_equal(resumed.srs_peak_g[0], whole.srs_peak_g[k])
         assert np.array_equal(resumed.pen_max_m[0, : one.n_bump[0]], whole.pen_max_m[k, : batch.n_bump[k]])
-        before = run_batch(one, dataclasses.replace(inp, accel_m_s2=inp.accel_m_s2[:start]), window=window)
-        assert not before.metrics["stop_touched"][0] and whole.win_met[k, start // window]["stop_touched"]
-    calm = run_batch(batch, dataclasses.replace(inp, accel_m_s2=0.01 * inp.accel_m_s2), window=window)
+        if window:
+            nb, first = one.n_bump[0], start // window
+            assert resumed.win_met.shape[1] == whole.win_met.shape[1] - first
+            assert resumed.win_met[0].tobytes() == whole.win_met[k, first:].tobytes()
+            assert np.array_equal(resumed.win_pen_m[0, :, :nb], whole.win_pen_m[k, first:, :nb])
+            assert np.array_equal(resumed.win_state[0], whole.win_state[k, first:])
+        before = run_batch(one, dataclasses.replace(inp, accel_m_s2=inp.accel_m_s2[:start]))
+        after = run_batch(one, dataclasses.replace(inp, accel_m_s2=inp.accel_m_s2[:start + every + 1]))
+        assert not before.metrics["stop_touched"][0] and after.metrics["stop_touched"][0]
+    assert any(filled) == bool(snap_every)  # mid-window snapshots were resumed
+    calm = run_batch(batch, dataclasses.replace(inp, accel_m_s2=0.01 * inp.accel_m_s2), window=window,
+                     snap_every=every if snap_every else 0)
     assert not calm.metrics["stop_touched"].any()
-    assert (calm.snap_carry["samples_done"] == (inp.n - 1) // window * window).all()
+    assert (calm.snap_carry["samples_done"] == (inp.n - 1) // every * every).all()
+    one = make_batch(designs[:1], sets[:1], arrays=batch.arrays[:1], substeps=substeps[:1])
+    late = run_batch(one, dataclasses.replace(inp, accel_m_s2=0.01 * inp.accel_m_s2), window=window,
+                     resume=[snapshot(calm, 0)])  # its maxima lie before the snapshot: in its metrics or open window
+    assert late.metrics[0].tobytes() == calm.metrics[0].tobytes()
 
 
 def _space_sample(config, step):

@@ -171,14 +171,15 @@ class Outputs(NamedTuple):
     carry: np.ndarray  # (n,) CARRY
     open_win: np.ndarray  # (n,) METRICS of the window not yet closed
     open_pen_m: np.ndarray  # (n, max_bump) its penetrations
-    # the run at the start of the window in which a stop is first touched (its last window's
-    # start when none is): the state and SRS carry, and the metrics folded before it; its
-    # penetrations are all 0 (no stop touched before), its open window empty (_run_design)
+    # the run at its last snapshot before a stop is first touched (_run_design's snap_every):
+    # the state and SRS carry, the metrics folded before it and its open window's; the open
+    # window's penetrations are all 0 there (no stop touched before)
     snap_state: np.ndarray  # (n, 12)
     snap_srs_w: np.ndarray  # (n, SRS_STATE + 9, n_freq)
     snap_srs_q: np.ndarray  # (n, 2 + SRS_BLOCK, 3)
     snap_carry: np.ndarray  # (n,) CARRY
     snap_met: np.ndarray  # (n,) METRICS
+    snap_open_win: np.ndarray  # (n,) METRICS
 
     @classmethod
     def empty(cls, n: int, n_freq: int, max_bump: int, max_probe: int, n_hist: int, n_win: int = 0) -> "Outputs":
@@ -189,7 +190,7 @@ class Outputs(NamedTuple):
                    np.zeros((n, n_win, max_bump)), np.zeros((n, n_win, 12)), np.zeros((n, 12)), np.zeros((n, SRS_STATE + 9, n_freq)),
                    np.zeros((n, 2 + SRS_BLOCK, 3)), np.zeros(n, CARRY), np.zeros(n, METRICS), np.zeros((n, max_bump)),
                    np.zeros((n, 12)), np.zeros((n, SRS_STATE + 9, n_freq)), np.zeros((n, 2 + SRS_BLOCK, 3)),
-                   np.zeros(n, CARRY), np.zeros(n, METRICS))
+                   np.zeros(n, CARRY), np.zeros(n, METRICS), np.zeros(n, METRICS))
 
 
 #: the runaway bound on the Euler angles (rad): the small-angle model means nothing near it,
@@ -900,7 +901,7 @@ def _fold_window(met, wm, pen_max, wpen):
 def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad, probes,
                met, srs_peak, pen_max, probe_max, hist, window, win_met, win_pen, win_state,
                x_carry, w_carry, xb_carry, carry, wm_carry, wpen_carry, snap_x, snap_w, snap_xb, snap_carry, snap_met,
-               first, last):
+               snap_wm, first, last, snap_every):
     """Integrate one design over its input (or one block of it), folding every metric in as it goes.
 
     The design is as in :func:`integrate`; ``srs_coef`` (5, nf) the SRS filter bank
@@ -929,12 +930,15 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
     last holds one more row than it has samples: the next block's first, which the RK4 step
     after its last sample interpolates to.
 
-    Until a window touches a stop, each window's start is kept in ``snap_x``, ``snap_w``,
-    ``snap_xb``, ``snap_carry`` (a (1,) :data:`CARRY` array) and ``snap_met`` (a (1,)
-    :data:`METRICS` array): the carry a block starting at that sample would find, so that a
-    run from there (``first`` False, the penetrations and the open window empty) continues
-    this one, bit for bit at the same substeps (the step check's rerun from the first contact,
-    :func:`batsusp.sweep.rows.check_steps`).
+    Until a stop is touched, the run is kept every ``snap_every`` samples of the record (at
+    each window's start when ``snap_every`` ≤ 0) in ``snap_x``, ``snap_w``, ``snap_xb``,
+    ``snap_carry`` (a (1,) :data:`CARRY` array), ``snap_met`` and ``snap_wm`` (the open
+    window's; (1,) :data:`METRICS` arrays): the carry a block starting at that sample would
+    find, so that a run from there (``first`` False, the open window's penetrations 0: no stop
+    was touched) continues this one, bit for bit at the same substeps (the step check's rerun
+    from the first contact, :func:`batsusp.sweep.rows.check_steps`). A snapshot between window
+    starts spares the windows' cost: each restarts the running travel maxima that let
+    :func:`_rhs_core` skip an isolator's travel work.
     """
     n = u.shape[0] if last else u.shape[0] - 1
     no_pen = np.zeros(0)
@@ -966,6 +970,7 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
     span = window if window > 0 else np.iinfo(np.int64).max
     n_win = 0
     filled = carry.window_filled
+    due = -carry.samples_done % snap_every if snap_every > 0 else 0  # the block's first multiple of snap_every
     sums_arr, faces = design_aux(body, iso_pos, bumps)
     body, iso, sums = _values(body, iso, sums_arr[0])
     bound = body.diverge_m
@@ -974,13 +979,16 @@ def _run_design(u, dt, substeps, x0, body, iso, iso_pos, bumps, srs_coef, n_pad,
             met.diverged_at = carry.samples_done + k
             carry.ended = True
             break
-        if filled == 0 and not met.stop_touched:  # a window starts and none before touched a stop
+        if not (met.stop_touched or wm.stop_touched) and (  # no stop touched yet, and a snapshot is due
+                filled == 0 if snap_every <= 0 else k == due):
+            due += snap_every
             _store(x, snap_x)
             snap_w[:] = w
             snap_xb[:] = xb
             snap_met[0] = met
+            snap_wm[0] = wm
             sc = snap_carry[0]
-            sc.srs_queued, sc.samples_done, sc.window_filled = nb, carry.samples_done + k, 0
+            sc.srs_queued, sc.samples_done, sc.window_filled = nb, carry.samples_done + k, filled
             sc.windows_closed, sc.ended = carry.windows_closed + n_win, False
         k1, f, travel, touching = _rhs_core(
             x, u[k, 0], u[k, 1], u[k, 2], body, iso, iso_pos, bumps, sums, faces,
@@ -1037,7 +1045,8 @@ def _close_window(met, wm, pen_max, wpen, win_met, win_pen, win_state, x, n_win)
     return n_win + 1
 
 
-def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bool = True, last: bool = True):
+def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bool = True, last: bool = True,
+                snap_every: int = 0):
     """Integrate every design of a padded batch under one input, every sweep metric fused in.
 
     Parameters
@@ -1061,6 +1070,9 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bo
         Whether ``u`` starts and ends the input: a long input runs block by block, each block
         continuing from the state the one before left in ``out`` (:func:`_run_design`); a block
         that is not the last ends with the next block's first sample.
+    snap_every : int
+        Samples of the record between the snapshots kept until a stop is first touched
+        (``out.snap_*``, :func:`_run_design`); ≤ 0: at each window's start.
 
     Notes
     -----
@@ -1070,18 +1082,18 @@ def sweep_batch(u, dt, srs_coef, n_pad, designs, out, window: int = 0, first: bo
     spread over numba's threads; the kernel releases the GIL, so another Python thread can
     prepare the next batch meanwhile.
     """
-    _sweep_batch(u, dt, srs_coef, n_pad, *designs, *out, window, first, last)
+    _sweep_batch(u, dt, srs_coef, n_pad, *designs, *out, window, first, last, snap_every)
 
 
 @njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
 def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_m, n_iso, bumps, n_bump, probes,
                  n_probe, metrics, srs_peak_g, pen_max_m, probe_max_m, hist_g, win_met, win_pen_m, win_state, state, srs_w,
                  srs_q,
-                 carry, open_win, open_pen_m, snap_state, snap_srs_w, snap_srs_q, snap_carry, snap_met, window, first,
-                 last):
+                 carry, open_win, open_pen_m, snap_state, snap_srs_w, snap_srs_q, snap_carry, snap_met, snap_open_win,
+                 window, first, last, snap_every):
     """:func:`_run_design` for every design d, in parallel: the fields of :class:`Designs`
-    (``substeps`` … ``n_probe``) and of :class:`Outputs` (``metrics`` … ``snap_met``), in their
-    order, then ``window``, ``first`` and ``last``, as :func:`sweep_batch` documents them. Each design's slices are cut
+    (``substeps`` … ``n_probe``) and of :class:`Outputs` (``metrics`` … ``snap_open_win``), in their
+    order, then ``window``, ``first``, ``last`` and ``snap_every``, as :func:`sweep_batch` documents them. Each design's slices are cut
     once, outside its integration loop."""
     for d in prange(x0.shape[0]):
         nb, npr = n_bump[d], n_probe[d]
@@ -1090,7 +1102,8 @@ def _sweep_batch(u, dt, srs_coef, n_pad, substeps, x0, body, isolators, iso_pos_
                     probe_max_m[d, :npr], hist_g[d], window, win_met[d], win_pen_m[d, :, :nb], win_state[d], state[d],
                     srs_w[d],
                     srs_q[d], carry[d], open_win[d:d + 1], open_pen_m[d, :nb], snap_state[d], snap_srs_w[d],
-                    snap_srs_q[d], snap_carry[d:d + 1], snap_met[d:d + 1], first, last)
+                    snap_srs_q[d], snap_carry[d:d + 1], snap_met[d:d + 1], snap_open_win[d:d + 1], first, last,
+                    snap_every)
 
 
 sweep_batch.kernel = _sweep_batch  # the compiled function behind the wrapper (cache_is_warm reads it)

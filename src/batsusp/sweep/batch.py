@@ -75,37 +75,45 @@ def srs_setup(sample_rate_hz: float):
 
 
 def run_batch(batch: Batch, inp: TrayInput, keep_history: bool = False, window: int = 0,
-              resume: list | None = None) -> kernel.Outputs:
+              resume: list | None = None, snap_every: int = 0) -> kernel.Outputs:
     """Integrate a batch under one input with every metric fused (:func:`kernel.sweep_batch`);
     entry d of each output is design d's. ``window`` > 0 keeps the metrics per window of that
-    many samples (``win_met``, ``win_pen_m``: :class:`batsusp.analysis.extremes.Exposure`).
+    many samples (``win_met``, ``win_pen_m``: :class:`batsusp.analysis.extremes.Exposure`);
+    ``snap_every`` > 0 keeps the run's snapshot (:func:`snapshot`) every that many samples
+    until a stop is touched, ≤ 0 at each window's start.
 
     ``resume``: per design a run's snapshot (:func:`snapshot` of an earlier run of it, all at
     one sample s): each design continues that run from sample s instead of starting at 0 (its
-    outputs are those of the whole record; windows, probes and history cover samples s on)."""
+    outputs are those of the whole record; windows, probes and history cover samples s on,
+    the first window the one open at s). ``window`` is then the earlier run's own, or 0."""
     freqs, coef, n_pad = srs_setup(inp.sample_rate_hz)
     d = batch.designs
     start = 0 if resume is None else int(resume[0][3]["samples_done"])
+    filled = 0 if resume is None else max(int(snap[3]["window_filled"]) for snap in resume)
+    if window > 0 and filled >= window:
+        raise ValueError(f"run_batch: a snapshot {filled} samples into its window resumed with windows of {window}")
     u = inp.accel_m_s2[start:]
-    n_win = -(-u.shape[0] // window) if window > 0 else 0
+    n_win = -(-(filled + u.shape[0]) // window) if window > 0 else 0
     out = kernel.Outputs.empty(d.x0.shape[0], freqs.size, d.bumps.shape[1], d.probes.shape[1],
                                u.shape[0] if keep_history else 0, n_win)
     if resume is not None:  # a call over no sample initialises every output, then the snapshots load
         kernel.sweep_batch(u[:1], inp.dt_s, coef, n_pad, d, out, window, True, False)
-        for k, (x, w, xb, carry, met) in enumerate(resume):
+        for k, (x, w, xb, carry, met, open_win) in enumerate(resume):
             if int(carry["samples_done"]) != start:
                 raise ValueError("run_batch: resume snapshots start at different samples")
             out.state[k], out.srs_w[k], out.srs_q[k], out.carry[k], out.metrics[k] = x, w, xb, carry, met
-    kernel.sweep_batch(u, inp.dt_s, coef, n_pad, d, out, window, resume is None, True)
+            out.open_win[k] = open_win  # its penetrations stay 0: no stop was touched before a snapshot
+    kernel.sweep_batch(u, inp.dt_s, coef, n_pad, d, out, window, resume is None, True, snap_every)
     return out
 
 
 def snapshot(out: kernel.Outputs, k: int) -> tuple:
     """Design k's snapshot in ``out`` (:class:`batsusp.model.kernel.Outputs`, ``snap_*``): the
-    carry at the start of the window in which its run first touched a stop, what
-    :func:`run_batch`'s ``resume`` continues from (copies: ``out`` may be dropped)."""
+    carry at the last snapshot (:func:`run_batch`'s ``snap_every``) before its run first
+    touched a stop, what :func:`run_batch`'s ``resume`` continues from (copies: ``out`` may
+    be dropped)."""
     return (out.snap_state[k].copy(), out.snap_srs_w[k].copy(), out.snap_srs_q[k].copy(), out.snap_carry[k].copy(),
-            out.snap_met[k].copy())
+            out.snap_met[k].copy(), out.snap_open_win[k].copy())
 
 
 def stream_batch(batch: Batch, blocks, sample_rate_hz: float) -> kernel.Outputs:

@@ -465,7 +465,8 @@ def evaluate_designs(designs: list[Design], inputs: list[TrayInput], reuse_vibra
         results = dict(zip(timed, _time_results([designs[i] for i in timed], [sets[i] for i in timed], inp,
                                                 [steps[i] for i in timed], reuse_vibration,
                                                 [keys[i] for i in timed] if inp.kind == "vibration" else None,
-                                                [arrays[i] for i in timed], _window_of(inp, step_check))))
+                                                [arrays[i] for i in timed], _window_of(inp, step_check),
+                                                _snap_every_of(inp, step_check))))
         if exposure_of(inp).streamed and timed:  # exposure: full: the metrics of the whole test, streamed
             for i, (met, srs_peak, pen) in zip(timed, _stream_results(
                     [designs[i] for i in timed], [sets[i] for i in timed], [arrays[i] for i in timed],
@@ -516,12 +517,21 @@ def _lengthen_unresolved(designs, rows, inp, reuse_vibration, step_check, shared
 def _window_of(inp, step_check: bool) -> int:
     """Samples per kept window of the kernel's runs of ``inp`` (0: none): the extrapolation's
     (:func:`batsusp.analysis.extremes.exposure_of`), or for the step check of a long record
-    (:data:`batsusp.model.steps.STRETCH_MIN_RECORD_S`), whose stretches start on window ends,
-    and of a shock, rerun from the start of the window of its first contact (:func:`check_steps`)."""
+    (:data:`batsusp.model.steps.STRETCH_MIN_RECORD_S`), whose stretches start on window ends."""
     window = exposure_of(inp).window
-    if not window and step_check and (inp.kind == "shock" or inp.duration_s >= STRETCH_MIN_RECORD_S):
+    if not window and step_check and inp.duration_s >= STRETCH_MIN_RECORD_S:
         window = window_samples(inp.sample_rate_hz)
     return window
+
+
+def _snap_every_of(inp, step_check: bool) -> int:
+    """Samples between the kernel's snapshots of a run of ``inp`` (0: none but at window
+    starts): for the step check of a shock run without windows, whose finer rerun starts from
+    the last snapshot before its first contact (:func:`check_steps`), every window's length
+    (:func:`batsusp.analysis.extremes.window_samples`) without the windows' cost."""
+    if step_check and inp.kind == "shock" and not _window_of(inp, step_check):
+        return window_samples(inp.sample_rate_hz)
+    return 0
 
 
 def _compile(designs, todo, compiled, modes, shared):
@@ -540,21 +550,23 @@ def _compile(designs, todo, compiled, modes, shared):
             compiled[(i, s)], modes[(i, s)] = a, m
 
 
-def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays, window: int = 0) -> list:
+def _time_results(designs, sets, inp, steps, reuse_vibration, keys, arrays, window: int = 0,
+                  snap_every: int = 0) -> list:
     """Kernel runs of ``designs`` under ``inp``: vibration through :func:`vibration_results`,
     shocks as one batch; per design (arrays, metrics, srs, pen_max, isolation_35hz_db, shared, stats,
     windows), ``windows`` = (win_met, win_pen_m, win_state, snapshot) kept when ``window`` > 0
-    (samples per window; the snapshot is :func:`batsusp.sweep.batch.snapshot`'s)."""
+    (samples per window) or a shock's ``snap_every`` > 0 (no windows: samples between
+    snapshots); the snapshot is :func:`batsusp.sweep.batch.snapshot`'s."""
     if not designs:
         return []
     if inp.kind == "vibration":
         return vibration_results(designs, sets, inp, [st.substeps for st in steps], reuse_vibration, keys, arrays,
                                  window)
     batch = make_batch(designs, sets, arrays=arrays, substeps=[st.substeps for st in steps])
-    r = run_batch(batch, inp, window=window)
+    r = run_batch(batch, inp, window=window, snap_every=snap_every)
     return [(batch.arrays[i], r.metrics[i], r.srs_peak_g[i], r.pen_max_m[i, : batch.n_bump[i]], None, False, None,
-             (r.win_met[i], r.win_pen_m[i, :, : batch.n_bump[i]], r.win_state[i], snapshot(r, i)) if window > 0
-             else None)
+             (r.win_met[i], r.win_pen_m[i, :, : batch.n_bump[i]], r.win_state[i], snapshot(r, i))
+             if window > 0 or snap_every > 0 else None)
             for i in range(len(designs))]
 
 
@@ -592,8 +604,9 @@ def check_steps(designs, rows, inp, reuse_vibration, shared: bool = True, window
     A record of :data:`batsusp.model.steps.STRETCH_MIN_RECORD_S` or more is checked on the
     stretches around its largest responses (:func:`_check_stretches`, ``windows``: per row
     index the run's ``(arrays, win_met, win_pen_m, win_state, snapshot)``), a shorter one whole;
-    a shock's finer run is split at the start of the window in which its run first touched a
-    stop (:func:`batsusp.sweep.batch.snapshot`): the samples before, where its stops lie idle,
+    a shock's finer run is split at its run's last snapshot before it first touched a stop
+    (:func:`batsusp.sweep.batch.snapshot`, one every 0.05 s: :func:`_snap_every_of`): the
+    samples before, where its stops lie idle,
     are run once per isolator design (:func:`_split_runs`, exact). The check always runs
     on the record, also for ``exposure: full`` (docs/long_tests.md). With ``reuse_vibration``
     the finer runs are shared as the vibration runs are (:func:`_finer_runs`: exact), under
@@ -675,8 +688,8 @@ def _finer_rows(finer, coarse_rows, inp, reuse: bool, shared: bool, starts: list
     ``evaluate_designs(finer, [inp], step_check=False)``'s in every column the check reads
     (the runs shared by :func:`_finer_runs`; ``coarse_rows`` the rows being checked).
 
-    ``starts[i]``: a sample before which design i's coarse run touched no stop (the start of
-    its first contact's window): there its finer run is split (:func:`_split_runs`), exactly.
+    ``starts[i]``: a sample before which design i's coarse run touched no stop (its last
+    snapshot before its first contact): there its finer run is split (:func:`_split_runs`), exactly.
     ``compiled[i]``: (arrays, stiffest mode) of design i (default: compiled here)."""
     if compiled is None:
         sets = [stiffness_set_for(d, inp.kind) for d in finer]
