@@ -760,6 +760,9 @@ def _check_stretches(designs, rows, inp, todo, windows, reuse: bool = True) -> N
     whose runs were one shared vibration run share one rerun (:func:`_finer_runs`)."""
     n, window = inp.n, window_samples(inp.sample_rate_hz)
     coarse, groups = {}, {}
+    # each row's sharing keys once (its parameters: a stretch's start state is not among them)
+    keys = dict(zip(todo, _finer_keys([dataclasses.replace(designs[i], substeps=STEP_CHECK_FACTOR * rows[i]["substeps"])
+                                       for i in todo])))
     for i in todo:
         arr, win_met, win_pen = windows[i][:3]
         cols = _window_columns(designs[i], arr, win_met, win_pen)
@@ -779,7 +782,7 @@ def _check_stretches(designs, rows, inp, todo, windows, reuse: bool = True) -> N
                  for i in members]
         arrays = [windows[i][0] for i in members]
         runs = _finer_runs(finer, arrays, seg, reuse, [_touched_groups(designs[i], rows[i]) for i in members],
-                           stats=False)
+                           stats=False, keys=[keys[i] for i in members])
         cols = _kernel_columns(np.array([r[1] for r in runs], dtype=kernel.METRICS), np.array([r[2] for r in runs]))
         for k, i in enumerate(members):
             thick, rows_of, pen = arrays[k].bumps["thickness_m"], arrays[k].group_rows, runs[k][3]
