@@ -18,7 +18,8 @@ average before it (a shared machine: read the ratios).
     python benchmarks/step_control.py      # prints the table, writes benchmarks/step_control.json
     python benchmarks/step_control.py --sweep --base /tmp/base --rounds 2   # adds "sweep" to it
     python benchmarks/step_control.py --chunks --rounds 2   # adds "chunks" to it
-    python benchmarks/step_control.py --coarse --rounds 5   # adds "coarse" to it
+    python benchmarks/step_control.py --coarse --rounds 20   # adds "coarse" to it
+    python benchmarks/step_control.py --parts --rounds 1   # adds "parts" to it
 
 ``--chunks`` measures the check's own cost in one process, in short alternating pieces (what a
 loaded machine needs): four of the sweep's chunks (256 consecutive designs, chunks 0, 6, 12 and
@@ -33,6 +34,10 @@ piece's wall and CPU seconds (the CPU the loaded machine's other jobs change les
 one thread, without snapshots but at the record's start (the run without the check), with a
 snapshot every 0.05 s (``snap_every``, the check's run now) and with 0.05-s windows (the
 check's run before), alternating; the three runs' metrics and snapshots are compared.
+
+``--parts`` says where the check's CPU goes: the same four chunks, one input at a time,
+without and with the check, the check's finer kernel runs timed by kind (a shock's prefix,
+its continuations, whole reruns, a long record's stretches) and the rest (its Python).
 """
 
 from __future__ import annotations
@@ -95,7 +100,7 @@ def main():
                         "max_substeps": int(max(r["substeps"] for r in rows))}
             print(f"{key:<34}{dt:7.1f} s {len(base) / dt:7.0f} designs/s  feasible under all inputs {n_all:5d}  "
                   f"checked {checked:5d}  refused {refused:4d}", flush=True)
-    _write({k: v for k, v in json.loads(_JSON.read_text()).items() if k in ("sweep", "chunks", "coarse")} | out)
+    _write({k: v for k, v in json.loads(_JSON.read_text()).items() if k in ("sweep", "chunks", "coarse", "parts")} | out)
 
 
 _JSON = Path(__file__).parent / "step_control.json"
@@ -209,6 +214,70 @@ def chunk_table(rounds: int) -> dict:
     return out
 
 
+def parts_table(rounds: int) -> dict:
+    """Where the check's time goes: the four chunks of :func:`chunk_table`, one input at a
+    time, one thread, without the check and with it, alternating; of the check's CPU seconds,
+    the finer kernel runs by kind (``vibration_results`` calls of the check: a shock's prefix
+    before the split, the continuations from its snapshots, finer runs whole, a long record's
+    stretches), what the coarse run costs more with the check (its snapshots or windows), and
+    the rest, the check's Python (rows, verdicts, sharing keys). Sums over the chunks and rounds."""
+    from batsusp.sweep import rows as sweep_rows
+
+    numba.set_num_threads(1)
+    plan = plan_sweep("stacked")
+    chunks = [plan.space.designs(*plan.chunk_range(c)) for c in (0, 6, 12, 18)]
+    real, real_batch = sweep_rows.vibration_results, sweep_rows.run_batch
+    spent: dict = {}
+    record = {}
+
+    def timed(designs, sets, inp, *args, active=None, resume=None, **kwargs):
+        kind = ("coarse" if active is None  # the rows' own run (a vibration input), not the check's
+                else "continuations" if resume is not None else "whole" if inp.n == record["n"]
+                else "prefix" if inp.kind == "shock" else "stretches")
+        c0 = time.process_time()
+        out = real(designs, sets, inp, *args, active=active, resume=resume, **kwargs)
+        spent[kind] = spent.get(kind, 0.0) + time.process_time() - c0
+        return out
+
+    def timed_batch(*args, **kwargs):  # a shock's coarse run
+        c0 = time.process_time()
+        out = real_batch(*args, **kwargs)
+        spent["coarse"] = spent.get("coarse", 0.0) + time.process_time() - c0
+        return out
+
+    evaluate_designs(chunks[0][:2], plan.inputs)  # compile or load the kernels
+    table = {}
+    sweep_rows.vibration_results, sweep_rows.run_batch = timed, timed_batch
+    try:
+        for r in range(rounds):
+            for inp in plan.inputs:
+                t = table.setdefault(inp.name, {"off": 0.0, "on": 0.0, "rows_checked": 0, "refused": 0})
+                record["n"] = inp.n
+                for designs in chunks:
+                    for check in (False, True):
+                        spent.clear()
+                        c0 = time.process_time()
+                        rows = evaluate_designs(designs, [inp], step_check=check)
+                        t["on" if check else "off"] += time.process_time() - c0
+                        for k, v in spent.items():
+                            key = f"{k} {'on' if check else 'off'}" if k == "coarse" else k
+                            t[key] = t.get(key, 0.0) + v
+                        if check:
+                            if r == 0:
+                                t["rows_checked"] += sum(x["step_check_diff"] == x["step_check_diff"] for x in rows)
+                                t["refused"] += sum(x["step_check_diff"] > 0.02 for x in rows)
+                print(f"round {r + 1} {inp.name:<14} " + ", ".join(f"{k} {v:.2f}" for k, v in t.items()), flush=True)
+    finally:
+        sweep_rows.vibration_results, sweep_rows.run_batch = real, real_batch
+    for t in table.values():
+        t["rows_checked"], t["refused"] = int(t["rows_checked"]), int(t["refused"])
+        t["check"] = t["on"] - t["off"]
+        t["coarse, check's part"] = t["coarse on"] - t["coarse off"]
+        t["rest"] = t["check"] - t["coarse, check's part"] - sum(t.get(k, 0.0) for k in
+                                                                 ("prefix", "continuations", "whole", "stretches"))
+    return {"rounds": rounds, "cpu_seconds": table, "load_1min": os.getloadavg()[0]}
+
+
 def coarse_table(rounds: int) -> dict:
     """The coarse shock run alone (:func:`batsusp.sweep.batch.run_batch`, one thread): chunk 0
     of stacked.yaml under the typical shock without snapshots past the start, with one every
@@ -250,11 +319,15 @@ def coarse_table(rounds: int) -> dict:
         for x, y in zip(snapshot(a, k)[:3] + (snapshot(a, k)[3]["samples_done"],),
                         snapshot(b, k)[:3] + (snapshot(b, k)[3]["samples_done"],)))
     total_cpu = {m: sum(v) for m, v in cpu.items()}
+    median = {m: float(np.median(v)) for m, v in cpu.items()}
     out = {"designs": len(designs), "samples": inp.n, "seconds": seconds, "cpu_seconds": cpu, "load_1min": loads,
            "cpu_ratio": {m: total_cpu[m] / total_cpu["no snapshots"] for m in modes},
            "ratio": {m: sum(seconds[m]) / sum(seconds["no snapshots"]) for m in modes},
+           "cpu_median": median, "cpu_min": {m: min(v) for m, v in cpu.items()},
+           "cpu_median_ratio": {m: median[m] / median["no snapshots"] for m in modes},
            "metrics_equal": equal_metrics, "snapshots_equal": equal_snapshots}
-    print("against no snapshots: " + ", ".join(f"{m} {out['ratio'][m]:.3f}× wall, {out['cpu_ratio'][m]:.3f}× CPU"
+    print("against no snapshots: " + ", ".join(f"{m} {out['ratio'][m]:.3f}× wall, {out['cpu_ratio'][m]:.3f}× CPU "
+                                               f"({out['cpu_median_ratio'][m]:.3f}× median CPU)"
                                                for m in modes if m != "no snapshots")
           + f"; metrics equal {equal_metrics}, snapshots equal {equal_snapshots}")
     return out
@@ -266,6 +339,7 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sweep", action="store_true", help="time batsusp sweep with and without the check")
     parser.add_argument("--chunks", action="store_true", help="time the check's cost on four chunks, in one process")
+    parser.add_argument("--parts", action="store_true", help="where the check's CPU goes, per input, on four chunks")
     parser.add_argument("--coarse", action="store_true", help="time the coarse shock run's snapshots against windows")
     parser.add_argument("--base", default=None, help="a checkout of the code to compare with (--sweep)")
     parser.add_argument("--rounds", type=int, default=2, help="alternating rounds (--sweep)")
@@ -274,6 +348,8 @@ if __name__ == "__main__":
         _write({**json.loads(_JSON.read_text()), "sweep": sweep_table(args.base, args.rounds)})
     elif args.chunks:
         _write({**json.loads(_JSON.read_text()), "chunks": chunk_table(args.rounds)})
+    elif args.parts:
+        _write({**json.loads(_JSON.read_text()), "parts": parts_table(args.rounds)})
     elif args.coarse:
         _write({**json.loads(_JSON.read_text()), "coarse": coarse_table(args.rounds)})
     else:
