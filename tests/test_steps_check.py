@@ -141,6 +141,27 @@ def test_a_run_resumed_from_its_snapshot_at_the_same_step_is_the_whole_run(stack
     assert late.metrics[0].tobytes() == calm.metrics[0].tobytes()
 
 
+@pytest.mark.parametrize("windowed", [True, False])
+def test_snapshots_between_window_starts_are_the_same_in_interleaved_blocks(stacked_designs, windowed):
+    """Three runs on two threads go in half-run blocks (:func:`batsusp.sweep.batch._interleaved`):
+    the snapshots every ``snap_every`` samples, due across a block's boundary, and every other
+    output are the one call's, bit for bit."""
+    from batsusp.analysis.extremes import window_samples
+    from batsusp.model.design import stiffness_set_for
+    from batsusp.sweep.batch import make_batch, run_batch
+
+    inp = load_input("typical_shock")
+    designs = stacked_designs[:3]
+    batch = make_batch(designs, [stiffness_set_for(d, inp.kind) for d in designs])
+    w = window_samples(inp.sample_rate_hz)
+    kwargs = {"window": w if windowed else 0, "snap_every": 7 * w + 3}
+    one = run_batch(batch, inp, threads=1, **kwargs)
+    many = run_batch(batch, inp, threads=2, **kwargs)
+    for name in one._fields:
+        assert getattr(one, name).tobytes() == getattr(many, name).tobytes(), name
+    assert (one.snap_carry["samples_done"] > inp.n // 2).all()  # past the blocks' boundary: due there
+
+
 def _space_sample(config, step):
     """Every ``step``-th design of ``config``'s space and its shock inputs."""
     plan = plan_sweep(config)
