@@ -198,16 +198,18 @@ def psd(accel, sample_rate_hz: float, resolution_hz: float = 0.5):
     nper = min(max(8, min(nper, n)), n)
     step = nper - nper // 2
     window = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(nper) / nper)  # periodic Hann
-    # each column contiguous, its segments a view; reduced _PSD_BATCH segments at a time, so the
-    # temporaries stay a few MB however long the record (a 40-min record's all at once took
+    # _PSD_BATCH segments at a time, from a copy of their rows with each column contiguous, so
+    # the temporaries stay a few MB however long the record (a 40-min record's all at once took
     # GBs, and the page faults of that memory cost more than the FFTs)
-    segs = np.lib.stride_tricks.sliding_window_view(np.ascontiguousarray(x.T), nper, axis=-1)[:, ::step]
+    n_seg = (n - nper) // step + 1
     total = np.zeros((x.shape[1], nper // 2 + 1))
-    for a in range(0, segs.shape[1], _PSD_BATCH):
-        part = segs[:, a:a + _PSD_BATCH]
+    for a in range(0, n_seg, _PSD_BATCH):
+        count = min(_PSD_BATCH, n_seg - a)
+        rows = np.ascontiguousarray(x[a * step:(a + count - 1) * step + nper].T)
+        part = np.lib.stride_tricks.sliding_window_view(rows, nper, axis=-1)[:, ::step]  # (k, count, nper)
         spec = np.fft.rfft((part - part.mean(axis=-1, keepdims=True)) * window, axis=-1)
         total += (spec.real**2 + spec.imag**2).sum(axis=1)
-    p = total / (segs.shape[1] * sample_rate_hz * (window**2).sum())
+    p = total / (n_seg * sample_rate_hz * (window**2).sum())
     p[..., 1:] *= 2  # one-sided: every bin but DC (and Nyquist, below) holds both halves
     if nper % 2 == 0:
         p[..., -1] /= 2
