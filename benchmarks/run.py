@@ -163,9 +163,16 @@ def end_to_end(config):
     calls = []
     real = kernel.sweep_batch
 
-    def recording_kernel(*args):
-        calls.append((args[:-1], [(a.shape, a.dtype) for a in args[-1]]))  # inputs; the Outputs re-made on replay
-        real(*args)
+    big = {"hist_g", "win_met", "win_pen_m", "win_state"}  # re-made as zeros on replay
+
+    def recording_kernel(u, dt, coef, n_pad, designs, out, *args, **kw):
+        # the inputs and the Outputs as the call found them (a block continues the carry the
+        # one before left: state, SRS, metrics), the histories and windows by shape only
+        found = [(name, a.shape, a.dtype) if name in big else (name, a.copy())
+                 for name, a in zip(kernel.Outputs._fields, out)]
+        calls.append(((u, dt, coef, n_pad, designs), found, args,
+                      {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in kw.items()}))
+        real(u, dt, coef, n_pad, designs, out, *args, **kw)
 
     kernel.sweep_batch = recording_kernel
     try:
@@ -176,8 +183,9 @@ def end_to_end(config):
     finally:
         kernel.sweep_batch = real
     t0, c0 = time.perf_counter(), time.process_time()
-    for args, outputs in calls:
-        real(*args, kernel.Outputs(*(np.zeros(shape, dtype) for shape, dtype in outputs)))
+    for head, found, args, kw in calls:
+        out = kernel.Outputs(*(np.zeros(f[1], f[2]) if len(f) == 3 else f[1].copy() for f in found))
+        real(*head, out, *args, **kw)
     kernel_alone, kernel_cpu = time.perf_counter() - t0, time.process_time() - c0
     # CPU seconds of all threads, too: on a machine other work shares, the wall times measure
     # the neighbours as much as the sweep, the CPU ratio is the share the sweep's own work allows
@@ -199,9 +207,9 @@ def python_per_design(config, chunks=(1, 2, 3, 4)):
     inside = [0.0]
     real = kernel.sweep_batch
 
-    def timed_kernel(*args):
+    def timed_kernel(*args, **kw):
         t0 = time.thread_time()
-        real(*args)
+        real(*args, **kw)
         inside[0] += time.thread_time() - t0
 
     numba.set_num_threads(1)
