@@ -148,15 +148,14 @@ def record_statistics(accel_g, sample_rate_hz: float, duration_s: float) -> dict
         σ · :func:`peak_factor` (ν₀, ``duration_s``).
     """
     x = np.asarray(accel_g, dtype=float)
-    x = x.reshape(x.shape[0], -1)
     n, mean = x.shape[0], x.mean(axis=0)
-    squares, slopes = np.zeros(x.shape[1]), np.zeros(x.shape[1])
+    squares, slopes = np.zeros(x.shape[1:]), np.zeros(x.shape[1:])
     for a in range(0, n, _STATS_BLOCK):  # a block at a time: a 40-min record's temporaries were GBs
         part = x[a:a + _STATS_BLOCK + 1] - mean  # one row more: the difference across the cut
         squares += (part[:_STATS_BLOCK] ** 2).sum(axis=0)
         slopes += (np.diff(part, axis=0) ** 2).sum(axis=0)
     sigma = np.sqrt(squares / n)
-    rate = np.sqrt(slopes / (n - 1) if n > 1 else np.full(x.shape[1], np.nan)) * sample_rate_hz
+    rate = np.sqrt(slopes / (n - 1) if n > 1 else np.full(x.shape[1:], np.nan)) * sample_rate_hz
     with np.errstate(divide="ignore", invalid="ignore"):
         nu0 = np.where(sigma > 0, rate / (2 * np.pi * sigma), 0.0)
     return {"response_grms_g": sigma, "nu0_hz": nu0, "expected_peak_accel_g": sigma * peak_factor(nu0, duration_s)}
